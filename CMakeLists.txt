@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(tentacles VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Modified tentacles path planner for differential-drive robots")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TENTACLES_BUILD_APPS "Build the tentacles command-line tool (needs CLI11, cairo, yaml-cpp, nlohmann-json)" ON)
+option(TENTACLES_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(TENTACLES_BUILD_BENCHMARKS "Build the Google Benchmark cases" ON)
+option(TENTACLES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(TENTACLES_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+
+# The core: geometry, world, selection, planner, simulator. No I/O, no third-party dependencies.
+add_library(tentacles
+  src/params.cpp
+  src/speed_set.cpp
+  src/tentacle.cpp
+  src/pattern.cpp
+)
+add_library(tentacles::tentacles ALIAS tentacles)
+target_include_directories(tentacles PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(tentacles PUBLIC cxx_std_20)
+target_compile_options(tentacles PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+set_target_properties(tentacles PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME tentacles)
+
+install(TARGETS tentacles EXPORT tentaclesTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/tentacles DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tentaclesTargets NAMESPACE tentacles:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacles)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/tentaclesConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tentaclesConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacles)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tentaclesConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tentaclesConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tentaclesConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tentacles)
+
+if(TENTACLES_BUILD_APPS)
+  # Found here, not in the subdirectories, so that the imported targets are visible to apps/ and tests/ too.
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(fmt REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
+  add_subdirectory(adapters)
+  add_subdirectory(apps)
+endif()
+
+if(TENTACLES_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(TENTACLES_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

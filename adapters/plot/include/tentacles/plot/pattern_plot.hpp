@@ -1,0 +1,26 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tentacles/plot/figure.hpp"
+#include "tentacles/tentacle.hpp"
+
+namespace tentacles::plot {
+
+/// What a picture of one pattern shows (thesis Figs. 4.4-4.6).
+struct PatternPicture {
+  std::string title;
+  std::string subtitle;
+  std::vector<Tentacle> pattern;         // drawn solid
+  std::vector<Tentacle> comparison;      // drawn dashed underneath, when not empty (the classic pattern)
+  std::optional<int> highlighted_index;  // the previous tentacle, drawn thick
+  double spacing = 0.02;                 // sampling of the drawn curves [m]
+};
+
+/// Draws the pattern in the ego frame, on equal metric axes, with the start marked.
+void draw_pattern(const PatternPicture& picture, const std::filesystem::path& path, ImageFormat format);
+
+}  // namespace tentacles::plot

@@ -1,0 +1,9 @@
+add_executable(tentacles_cli
+  main.cpp
+  cli_common.cpp
+  pattern_command.cpp
+)
+set_target_properties(tentacles_cli PROPERTIES OUTPUT_NAME tentacles)
+target_link_libraries(tentacles_cli PRIVATE tentacles::tentacles tentacles::io tentacles::plot CLI11::CLI11 fmt::fmt)
+target_compile_options(tentacles_cli PRIVATE -Wall -Wextra -Wpedantic)
+install(TARGETS tentacles_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,13 @@
+#pragma once
+
+namespace tentacles::cli {
+
+// Exit codes of the `tentacles` tool; the README lists them.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInternal = 1;            // a bug or an unexpected failure
+inline constexpr int kExitBadInput = 2;            // bad option, file or value
+inline constexpr int kExitDestinationInvalid = 3;  // destination off the map or not free for the robot
+inline constexpr int kExitAllBlocked = 4;          // every tentacle eliminated
+inline constexpr int kExitNotArrived = 5;          // iteration cap or no progress
+
+}  // namespace tentacles::cli

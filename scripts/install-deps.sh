@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what tentacles needs to build and test, from Debian 12 packages only. Runs apt as root or through sudo.
+# With --ros it also installs ROS 1 (ros-core-dev and the message packages) for the ROS node.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtbb-dev
+  libcairo2-dev fonts-dejavu-core
+)
+if [[ "${1:-}" == "--ros" ]]; then
+  packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev python3)
+fi
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+sudo=()
+if [[ $(id -u) -ne 0 ]]; then sudo=(sudo); fi
+echo "install-deps: installing ${missing[*]}"
+"${sudo[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,162 @@
+#include "tentacles/tentacle.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "angles.hpp"
+#include "check.hpp"
+
+namespace tentacles {
+
+using detail::require_finite;
+using detail::require_positive;
+
+std::string_view to_string(Method method) {
+  return method == Method::modified ? "modified" : "classic";
+}
+
+Method parse_method(std::string_view text) {
+  if (text == "modified") return Method::modified;
+  if (text == "classic") return Method::classic;
+  throw InvalidArgument("method = \"" + std::string(text) + "\": must be modified or classic");
+}
+
+namespace {
+
+// 8-point Gauss-Legendre nodes and weights on [-1, 1]: exact for polynomials up to degree 15.
+constexpr std::array<double, 8> kNodes = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                          -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                          0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kWeights = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                            0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                            0.2223810344533745, 0.1012285362903763};
+
+// The integrand e^{iφ(s)} has derivatives of order m bounded by about (max|φ'| + sqrt|φ''|)^m. Keeping that
+// product below this per panel makes the 8-point rule's error far below 1e-12 of the panel's length.
+constexpr double kPhasePerPanel = 0.5;
+
+}  // namespace
+
+Pose advance(const Pose& pose, double curvature, double curvature_rate, double length) {
+  Pose out = pose;
+  if (curvature_rate == 0.0) {
+    // A circle (or line): the chord has length L sinc(κL/2) and points along the mean heading.
+    const double half_turn = 0.5 * curvature * length;
+    const double chord = length * detail::sinc(half_turn);
+    out.x += chord * std::cos(pose.theta + half_turn);
+    out.y += chord * std::sin(pose.theta + half_turn);
+  } else {
+    const double end_curvature = curvature + curvature_rate * length;
+    const double max_curvature = std::max(std::abs(curvature), std::abs(end_curvature));
+    const double phase_scale = (max_curvature + std::sqrt(std::abs(curvature_rate))) * length;
+    const int panels = std::max(1, static_cast<int>(std::ceil(phase_scale / kPhasePerPanel)));
+    const double panel_length = length / panels;
+    double sum_x = 0.0;
+    double sum_y = 0.0;
+    for (int panel = 0; panel < panels; ++panel) {
+      const double middle = (panel + 0.5) * panel_length;
+      for (std::size_t i = 0; i < kNodes.size(); ++i) {
+        const double s = middle + 0.5 * panel_length * kNodes[i];
+        const double heading = pose.theta + s * (curvature + 0.5 * curvature_rate * s);
+        sum_x += kWeights[i] * std::cos(heading);
+        sum_y += kWeights[i] * std::sin(heading);
+      }
+    }
+    out.x += 0.5 * panel_length * sum_x;
+    out.y += 0.5 * panel_length * sum_y;
+  }
+  out.theta = detail::wrap_angle(pose.theta + length * (curvature + 0.5 * curvature_rate * length));
+  return out;
+}
+
+Tentacle::Tentacle(Method method, const MotionState& start, const TentacleSpec& spec)
+    : method_(method), start_(start), spec_(spec) {
+  require_finite("start.x", start.pose.x);
+  require_finite("start.y", start.pose.y);
+  require_finite("start.theta", start.pose.theta);
+  require_finite("start.yaw_rate", start.yaw_rate);
+  require_positive("speed", spec.speed);
+  require_finite("curvature", spec.curvature);
+  require_positive("length", spec.length);
+  require_positive("rotational_acceleration", spec.rotational_acceleration);
+  start_.pose.theta = detail::wrap_angle(start.pose.theta);
+
+  const double v = spec.speed;
+  const double start_curvature = start.yaw_rate / v;
+  // A yaw rate that equals ω_j up to round-off (ω_j / v * v) needs no transient.
+  const double tolerance = 1e-12 * std::max(1.0, std::abs(spec.curvature));
+  if (method == Method::classic || std::abs(start_curvature - spec.curvature) <= tolerance) {
+    start_curvature_ = spec.curvature;
+    curvature_rate_ = 0.0;
+    transient_length_ = 0.0;
+  } else {
+    start_curvature_ = start_curvature;
+    // dκ/ds = (dω/dt) / v^2 with |dω/dt| = α, toward κ_j.
+    const double rate = spec.rotational_acceleration / (v * v);
+    curvature_rate_ = spec.curvature > start_curvature ? rate : -rate;
+    transient_length_ = std::min(spec.length, std::abs(spec.curvature - start_curvature) / rate);
+  }
+  transient_end_ = advance(start_.pose, start_curvature_, curvature_rate_, transient_length_);
+  end_ = state_at(spec.length);
+}
+
+std::optional<double> Tentacle::radius() const {
+  if (spec_.curvature == 0.0) return std::nullopt;
+  return 1.0 / spec_.curvature;
+}
+
+bool Tentacle::ends_in_transient() const {
+  return curvature_rate_ != 0.0 && curvature_at(spec_.length) != spec_.curvature;
+}
+
+double Tentacle::curvature_at(double s) const {
+  if (s < transient_length_) return start_curvature_ + curvature_rate_ * s;
+  if (transient_length_ >= spec_.length && curvature_rate_ != 0.0)
+    return start_curvature_ + curvature_rate_ * transient_length_;
+  return spec_.curvature;
+}
+
+MotionState Tentacle::state_at(double s) const {
+  if (!(s >= 0.0 && s <= spec_.length))
+    detail::fail("arc_length", s, "in [0, " + detail::format_number(spec_.length) + "]");
+  MotionState state;
+  if (s <= transient_length_) {
+    state.pose = advance(start_.pose, start_curvature_, curvature_rate_, s);
+  } else {
+    state.pose = advance(transient_end_, spec_.curvature, 0.0, s - transient_length_);
+  }
+  state.yaw_rate = spec_.speed * curvature_at(s);
+  return state;
+}
+
+std::vector<TentacleSample> Tentacle::sample(double spacing) const {
+  require_positive("spacing", spacing);
+  const auto steps = static_cast<std::size_t>(std::ceil(spec_.length / spacing - 1e-9));
+  std::vector<TentacleSample> samples;
+  samples.reserve(steps + 1);
+  // The transient is integrated step by step from the previous sample (short panels, exact to round-off); the
+  // arc is evaluated in closed form from where the transient ends, so no error accumulates along it.
+  Pose previous = start_.pose;
+  double previous_s = 0.0;
+  for (std::size_t n = 0; n <= steps; ++n) {
+    const double s = n == steps ? spec_.length : static_cast<double>(n) * spacing;
+    TentacleSample sample;
+    sample.arc_length = s;
+    sample.time = s / spec_.speed;
+    if (s <= transient_length_) {
+      const double curvature_there = start_curvature_ + curvature_rate_ * previous_s;
+      sample.state.pose = advance(previous, curvature_there, curvature_rate_, s - previous_s);
+      previous = sample.state.pose;
+      previous_s = s;
+    } else {
+      sample.state.pose = advance(transient_end_, spec_.curvature, 0.0, s - transient_length_);
+    }
+    sample.state.yaw_rate = spec_.speed * curvature_at(s);
+    samples.push_back(sample);
+  }
+  return samples;
+}
+
+}  // namespace tentacles

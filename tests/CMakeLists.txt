@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(tentacles_tests
+  test_params.cpp
+  test_speed_set.cpp
+  test_tentacle.cpp
+)
+target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
+gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
+
+if(TENTACLES_BUILD_APPS)
+  add_executable(tentacles_cli_tests
+    test_cli_pattern.cpp
+  )
+  target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io nlohmann_json::nlohmann_json
+                        GTest::gtest GTest::gtest_main)
+  target_compile_definitions(tentacles_cli_tests PRIVATE TENTACLES_CLI_PATH="$<TARGET_FILE:tentacles_cli>")
+  add_dependencies(tentacles_cli_tests tentacles_cli)
+  gtest_discover_tests(tentacles_cli_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# find_package(tentacles) from another project, against an installed copy. Skipped in sanitizer builds, whose
+# flags the consumer would not share.
+if(NOT TENTACLES_SANITIZE)
+  add_test(NAME InstallAndFindPackage
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(InstallAndFindPackage PROPERTIES PASS_REGULAR_EXPRESSION "tentacle 68 ends at")
+endif()

@@ -1,0 +1,68 @@
+#pragma once
+
+// Runs the `tentacles` binary as a user would, capturing its exit code, standard output and standard error.
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace tentacles::test {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string shell_quote(const std::string& word) {
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+inline CommandResult run_tentacles(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const auto err_path =
+      std::filesystem::temp_directory_path() /
+      ("tentacles-test-stderr-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  std::string command = shell_quote(TENTACLES_CLI_PATH);
+  for (const auto& arg : args) command += " " + shell_quote(arg);
+  command += " 2>" + shell_quote(err_path.string()) + " </dev/null";
+  CommandResult result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 65536> buffer;
+  std::size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  std::stringstream text;
+  text << err.rdbuf();
+  result.err = text.str();
+  std::filesystem::remove(err_path);
+  return result;
+}
+
+/// A fresh, empty directory under the system's temporary directory.
+inline std::filesystem::path fresh_directory(const std::string& name) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("tentacles-test-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline int count_lines(const std::string& text) {
+  int lines = 0;
+  for (char c : text) lines += c == '\n';
+  return lines;
+}
+
+}  // namespace tentacles::test
