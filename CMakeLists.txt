@@ -28,6 +28,7 @@ add_library(tentacles
   src/speed_set.cpp
   src/tentacle.cpp
   src/pattern.cpp
+  src/grid.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC
@@ -58,6 +59,8 @@ if(TENTACLES_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
+  pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  find_package(yaml-cpp REQUIRED)
   add_subdirectory(adapters)
   add_subdirectory(apps)
 endif()

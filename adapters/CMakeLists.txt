@@ -6,7 +6,8 @@ add_library(tentacles_io
 )
 add_library(tentacles::io ALIAS tentacles_io)
 target_include_directories(tentacles_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
-target_link_libraries(tentacles_io PUBLIC tentacles::tentacles nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(tentacles_io PUBLIC tentacles::tentacles nlohmann_json::nlohmann_json
+                      PRIVATE fmt::fmt yaml-cpp PkgConfig::PNG)
 target_compile_options(tentacles_io PRIVATE -Wall -Wextra -Wpedantic)
 
 add_library(tentacles_plot

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtbb-dev
-  libcairo2-dev fonts-dejavu-core
+  libcairo2-dev libpng-dev fonts-dejavu-core
 )
 if [[ "${1:-}" == "--ros" ]]; then
   packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev python3)
