@@ -22,19 +22,29 @@ endif()
 
 include(GNUInstallDirs)
 
-# The core: geometry, world, selection, planner, simulator. No I/O, no third-party dependencies.
+find_package(fmt REQUIRED)
+
+# The core: geometry, world, selection, planner, simulator. No I/O; its one dependency is fmt, for messages.
 add_library(tentacles
   src/params.cpp
   src/speed_set.cpp
   src/tentacle.cpp
   src/pattern.cpp
   src/grid.cpp
+  src/geometry.cpp
+  src/robot.cpp
+  src/world.cpp
+  src/distance_field.cpp
+  src/collision.cpp
+  src/critics.cpp
+  src/planner.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(tentacles PUBLIC cxx_std_20)
+target_link_libraries(tentacles PRIVATE fmt::fmt)
 target_compile_options(tentacles PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 set_target_properties(tentacles PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME tentacles)
 
@@ -55,7 +65,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tentaclesConfig.cmake ${CMAKE_CURRENT_
 if(TENTACLES_BUILD_APPS)
   # Found here, not in the subdirectories, so that the imported targets are visible to apps/ and tests/ too.
   find_package(nlohmann_json 3 REQUIRED)
-  find_package(fmt REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)

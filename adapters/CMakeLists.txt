@@ -3,6 +3,9 @@
 add_library(tentacles_io
   io/src/files.cpp
   io/src/pattern_io.cpp
+  io/src/scenario.cpp
+  io/src/plan_io.cpp
+  io/src/map_server.cpp
 )
 add_library(tentacles::io ALIAS tentacles_io)
 target_include_directories(tentacles_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)
@@ -13,6 +16,7 @@ target_compile_options(tentacles_io PRIVATE -Wall -Wextra -Wpedantic)
 add_library(tentacles_plot
   plot/src/figure.cpp
   plot/src/pattern_plot.cpp
+  plot/src/plan_plot.cpp
 )
 add_library(tentacles::plot ALIAS tentacles_plot)
 target_include_directories(tentacles_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)

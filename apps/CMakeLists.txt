@@ -2,6 +2,7 @@ add_executable(tentacles_cli
   main.cpp
   cli_common.cpp
   pattern_command.cpp
+  plan_command.cpp
 )
 set_target_properties(tentacles_cli PROPERTIES OUTPUT_NAME tentacles)
 target_link_libraries(tentacles_cli PRIVATE tentacles::tentacles tentacles::io tentacles::plot CLI11::CLI11 fmt::fmt)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tentacles/params.hpp"
+
 namespace tentacles::cli {
 
 CLI::Validator finite_number() {
@@ -28,6 +30,31 @@ std::string resolve_format(const std::optional<std::string>& format, const std::
   for (const char* known : {"json", "csv", "svg", "png"})
     if (extension == std::string(".") + known) return known;
   return fallback;
+}
+
+std::filesystem::path prepare_output_directory(const std::string& directory) {
+  if (directory.empty()) throw UsageError("--out: must name a directory");
+  const std::filesystem::path path(directory);
+  std::error_code error;
+  std::filesystem::create_directories(path, error);
+  if (error) throw UsageError("--out = " + directory + ": cannot create the directory: " + error.message());
+  if (!std::filesystem::is_directory(path, error))
+    throw UsageError("--out = " + directory + ": not a directory");
+  return path;
+}
+
+void apply_overrides(io::Scenario& scenario, const std::optional<std::string>& method,
+                     const std::optional<int>& speed_set, const std::optional<std::uint64_t>& seed) {
+  if (method) scenario.planner.method = parse_method(*method);
+  if (speed_set) {
+    validate_speed_set(scenario.planner.pattern, *speed_set);
+    scenario.planner.speed_set = *speed_set;
+  }
+  if (seed) {
+    if (scenario.map.source != io::MapSpec::Source::random)
+      throw UsageError("--seed: scenario " + scenario.path.string() + " has no random map");
+    scenario.map.random.seed = *seed;
+  }
 }
 
 }  // namespace tentacles::cli

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tentacles/io/scenario.hpp"
+
 namespace tentacles::cli {
 
 /// A user-facing error: printed as one line, exits with kExitBadInput (or the given code).
@@ -25,5 +27,12 @@ CLI::Validator finite_number();
 /// The output format asked for, or the one that the output file's extension names, or `fallback`.
 std::string resolve_format(const std::optional<std::string>& format, const std::string& output,
                            const std::string& fallback);
+
+/// Creates the directory if needed and checks that it can be written; throws UsageError naming it otherwise.
+std::filesystem::path prepare_output_directory(const std::string& directory);
+
+/// Applies the command line's overrides to a scenario, with the scenario's own checks.
+void apply_overrides(io::Scenario& scenario, const std::optional<std::string>& method,
+                     const std::optional<int>& speed_set, const std::optional<std::uint64_t>& seed);
 
 }  // namespace tentacles::cli

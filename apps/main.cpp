@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tentacles 0.1.0");
   int exit_code = kExitOk;
   add_pattern_command(app, exit_code);
+  add_plan_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -131,30 +131,36 @@ MotionState Tentacle::state_at(double s) const {
   return state;
 }
 
+TentacleSample Tentacle::step(const TentacleSample& from, double to) const {
+  if (!(to >= from.arc_length && to <= spec_.length))
+    detail::fail(
+        "arc_length", to,
+        "in [" + detail::format_number(from.arc_length) + ", " + detail::format_number(spec_.length) + "]");
+  TentacleSample sample;
+  sample.arc_length = to;
+  sample.time = to / spec_.speed;
+  // Inside the transient, integrate on from the earlier sample (short panels, exact to round-off); on the
+  // arc, evaluate in closed form from where the transient ends, so no error accumulates along it.
+  if (to <= transient_length_) {
+    const double curvature_there = start_curvature_ + curvature_rate_ * from.arc_length;
+    sample.state.pose = advance(from.state.pose, curvature_there, curvature_rate_, to - from.arc_length);
+  } else {
+    sample.state.pose = advance(transient_end_, spec_.curvature, 0.0, to - transient_length_);
+  }
+  sample.state.yaw_rate = spec_.speed * curvature_at(to);
+  return sample;
+}
+
 std::vector<TentacleSample> Tentacle::sample(double spacing) const {
   require_positive("spacing", spacing);
   const auto steps = static_cast<std::size_t>(std::ceil(spec_.length / spacing - 1e-9));
   std::vector<TentacleSample> samples;
   samples.reserve(steps + 1);
-  // The transient is integrated step by step from the previous sample (short panels, exact to round-off); the
-  // arc is evaluated in closed form from where the transient ends, so no error accumulates along it.
-  Pose previous = start_.pose;
-  double previous_s = 0.0;
+  TentacleSample previous{0.0, 0.0, start_};
   for (std::size_t n = 0; n <= steps; ++n) {
     const double s = n == steps ? spec_.length : static_cast<double>(n) * spacing;
-    TentacleSample sample;
-    sample.arc_length = s;
-    sample.time = s / spec_.speed;
-    if (s <= transient_length_) {
-      const double curvature_there = start_curvature_ + curvature_rate_ * previous_s;
-      sample.state.pose = advance(previous, curvature_there, curvature_rate_, s - previous_s);
-      previous = sample.state.pose;
-      previous_s = s;
-    } else {
-      sample.state.pose = advance(transient_end_, spec_.curvature, 0.0, s - transient_length_);
-    }
-    sample.state.yaw_rate = spec_.speed * curvature_at(s);
-    samples.push_back(sample);
+    previous = step(previous, s);
+    samples.push_back(previous);
   }
   return samples;
 }

@@ -5,6 +5,8 @@ add_executable(tentacles_tests
   test_params.cpp
   test_speed_set.cpp
   test_tentacle.cpp
+  test_collision.cpp
+  test_planner.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
@@ -12,10 +14,12 @@ gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
 if(TENTACLES_BUILD_APPS)
   add_executable(tentacles_cli_tests
     test_cli_pattern.cpp
+    test_cli_plan.cpp
   )
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io nlohmann_json::nlohmann_json
                         GTest::gtest GTest::gtest_main)
-  target_compile_definitions(tentacles_cli_tests PRIVATE TENTACLES_CLI_PATH="$<TARGET_FILE:tentacles_cli>")
+  target_compile_definitions(tentacles_cli_tests PRIVATE TENTACLES_CLI_PATH="$<TARGET_FILE:tentacles_cli>"
+                             TENTACLES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(tentacles_cli_tests tentacles_cli)
   gtest_discover_tests(tentacles_cli_tests DISCOVERY_TIMEOUT 60)
 endif()
@@ -26,4 +30,20 @@ if(NOT TENTACLES_SANITIZE)
   add_test(NAME InstallAndFindPackage
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
   set_tests_properties(InstallAndFindPackage PROPERTIES PASS_REGULAR_EXPRESSION "tentacle 68 ends at")
+endif()
+
+# The ROS map_server loader, against hand-made maps and the shared benchmark maps (read-only; skipped when absent).
+# libpng writes the test's own PNGs.
+if(TENTACLES_BUILD_APPS)
+  add_executable(tentacles_io_tests
+    test_map_server.cpp
+    test_scenario.cpp
+  )
+  target_link_libraries(tentacles_io_tests PRIVATE tentacles::tentacles tentacles::io PkgConfig::PNG
+                        GTest::gtest GTest::gtest_main)
+  target_compile_definitions(tentacles_io_tests PRIVATE
+                             TENTACLES_BENCHMARKS_DIR="${CMAKE_SOURCE_DIR}/../shared/benchmarks"
+                             TENTACLES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(tentacles_io_tests PRIVATE -Wall -Wextra)
+  gtest_discover_tests(tentacles_io_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -7,13 +7,13 @@
 
 namespace tentacles {
 
-/// Where a grid lies in the world, with map_server's conventions: cell (0, 0) is the lower-left one, its lower-left
-/// corner is at `origin`, and the grid's x axis points along origin.theta.
+/// Where a grid lies in the world, with map_server's conventions: cell (0, 0) is the lower-left one, its
+/// lower-left corner is at `origin`, and the grid's x axis points along origin.theta.
 struct GridInfo {
-  int width = 0;            // cells along the grid's x axis
-  int height = 0;           // cells along the grid's y axis
-  double resolution = 0.02; // cell side [m/cell]; the thesis's 50 cells/m
-  Pose origin;              // pose of the lower-left corner of cell (0, 0) in the world frame
+  int width = 0;             // cells along the grid's x axis
+  int height = 0;            // cells along the grid's y axis
+  double resolution = 0.02;  // cell side [m/cell]; the thesis's 50 cells/m
+  Pose origin;               // pose of the lower-left corner of cell (0, 0) in the world frame
 };
 
 /// A grid coordinate in cells, continuous: cell (i, j) spans [i, i+1) x [j, j+1).
@@ -22,8 +22,8 @@ struct GridPoint {
   double y = 0.0;
 };
 
-/// An occupancy grid with ROS's values: -1 unknown, 0 free, 100 occupied, and 1..99 in between. Row-major with row 0
-/// at the bottom (smallest grid y), as nav_msgs/OccupancyGrid stores it.
+/// An occupancy grid with ROS's values: -1 unknown, 0 free, 100 occupied, and 1..99 in between. Row-major
+/// with row 0 at the bottom (smallest grid y), as nav_msgs/OccupancyGrid stores it.
 class OccupancyGrid {
  public:
   static constexpr std::int8_t kUnknown = -1;

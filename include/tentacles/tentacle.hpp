@@ -59,6 +59,10 @@ class Tentacle {
   /// The state at arc length s ∈ [0, L]; throws InvalidArgument outside it.
   MotionState state_at(double arc_length) const;
   MotionState end() const { return end_; }
+  /// The sample at arc length `to`, integrated onward from an earlier sample of this tentacle (cheaper than
+  /// state_at for a short step inside the transient). Throws InvalidArgument unless from.arc_length <= to <=
+  /// L.
+  TentacleSample step(const TentacleSample& from, double to) const;
   /// Samples from s = 0 to L, every `spacing` metres, the last one exactly at L.
   std::vector<TentacleSample> sample(double spacing = 0.02) const;
 

@@ -377,6 +377,39 @@ void Panel::text(Point at, const std::string& label, double size_px, const Color
   anchored_text(cr, label, x, y, 0.0, 1.0);
 }
 
+void Panel::raster(const std::vector<std::uint8_t>& darkness, int width, int height, double origin_x,
+                   double origin_y, double rotation, double cell_size) {
+  if (width <= 0 || height <= 0) return;
+  cairo_surface_t* image = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+  cairo_surface_flush(image);
+  unsigned char* data = cairo_image_surface_get_data(image);
+  const int stride = cairo_image_surface_get_stride(image);
+  for (int y = 0; y < height; ++y) {
+    // Image row 0 is the top; raster row 0 is the bottom.
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(height - 1 - y) * stride);
+    for (int x = 0; x < width; ++x) {
+      const std::uint32_t alpha = darkness[static_cast<std::size_t>(y) * width + x];
+      row[x] = alpha << 24;  // premultiplied black at that opacity
+    }
+  }
+  cairo_surface_mark_dirty(image);
+  cairo_t* cr = canvas_->cr;
+  clip();
+  const auto [px, py] = to_pixels({origin_x, origin_y});
+  cairo_translate(cr, px, py);
+  cairo_scale(cr, scale_x_, -scale_y_);
+  cairo_rotate(cr, rotation);
+  cairo_scale(cr, cell_size, cell_size);
+  // Flip back so that image row 0 (the top) lands at the raster's top.
+  cairo_translate(cr, 0.0, height);
+  cairo_scale(cr, 1.0, -1.0);
+  cairo_set_source_surface(cr, image, 0.0, 0.0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_paint(cr);
+  unclip();
+  cairo_surface_destroy(image);
+}
+
 void Panel::legend(const std::vector<LegendEntry>& entries) {
   if (entries.empty()) return;
   cairo_t* cr = canvas_->cr;

@@ -3,6 +3,7 @@
 // A small plotting layer over cairo: panels with metric axes, polylines, markers and legends, saved as PNG or
 // SVG. It knows nothing about tentacles; the drawings of patterns and plans are built on it.
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -71,6 +72,10 @@ class Panel {
   /// An arrow of `length_px` from `at` along `heading` [rad], in data orientation.
   void arrow(Point at, double heading, double length_px, const LineStyle& style);
   void text(Point at, const std::string& label, double size_px, const Color& color);
+  /// A grey-level raster (0 white .. 255 black), `width` x `height` cells of `cell_size` units, row 0 at the
+  /// bottom, whose lower-left corner sits at (origin_x, origin_y), rotated by `rotation` [rad] about it.
+  void raster(const std::vector<std::uint8_t>& darkness, int width, int height, double origin_x,
+              double origin_y, double rotation, double cell_size);
   void legend(const std::vector<LegendEntry>& entries);
   const Bounds& bounds() const { return bounds_; }
 

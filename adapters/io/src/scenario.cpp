@@ -1,0 +1,358 @@
+#include "tentacles/io/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "tentacles/error.hpp"
+#include "tentacles/io/map_server.hpp"
+
+namespace tentacles::io {
+
+namespace {
+
+// Reads one YAML mapping, tracking the key path for messages and refusing keys it was not asked about.
+class Section {
+ public:
+  Section(const std::string& file, YAML::Node node, std::string path)
+      : file_(file), node_(node), path_(std::move(path)) {
+    if (node_ && !node_.IsMap()) fail_here("must be a mapping");
+  }
+
+  /// "file: key: message", or "file: key = value: rule" when the message starts with "= value".
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    const bool names_value = message.rfind("= ", 0) == 0;
+    throw std::runtime_error(file_ + ": " + qualified_name(key) + (names_value ? " " : ": ") + message);
+  }
+  [[noreturn]] void fail_here(const std::string& message) const {
+    throw std::runtime_error(file_ + ": " + (path_.empty() ? std::string("top level") : path_) + ": " +
+                             message);
+  }
+
+  /// A core validation message ("field = value: rule") as this section's "file: section.field = value: rule".
+  [[noreturn]] void fail_validation(const std::string& message) const {
+    const bool qualified = path_.empty() || message.rfind(path_, 0) == 0;
+    throw std::runtime_error(file_ + ": " + (qualified ? "" : path_ + ".") + message);
+  }
+
+  bool has(const std::string& key) {
+    seen_.insert(key);
+    return node_ && node_[key] && !node_[key].IsNull();
+  }
+
+  YAML::Node node(const std::string& key) {
+    seen_.insert(key);
+    return node_ ? node_[key] : YAML::Node();
+  }
+
+  Section section(const std::string& key) { return Section(file_, node(key), qualified_name(key)); }
+
+  double number(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    if (!has(key)) {
+      if (fallback) return *fallback;
+      fail(key, "missing");
+    }
+    return as_number(node(key), key);
+  }
+
+  double as_number(const YAML::Node& value, const std::string& key) const {
+    if (!value.IsScalar()) fail(key, "must be a number");
+    try {
+      return value.as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(file_ + ": " + qualified_name(key) + " = \"" + value.Scalar() +
+                               "\": must be a number");
+    }
+  }
+
+  double finite(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    const double value = number(key, fallback);
+    if (!std::isfinite(value)) fail(key, "= " + node(key).Scalar() + ": must be a finite number");
+    return value;
+  }
+
+  long integer(const std::string& key, std::optional<long> fallback = std::nullopt) {
+    if (!has(key)) {
+      if (fallback) return *fallback;
+      fail(key, "missing");
+    }
+    const YAML::Node value = node(key);
+    try {
+      return value.as<long>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(file_ + ": " + qualified_name(key) + " = \"" + value.Scalar() +
+                               "\": must be a whole number");
+    }
+  }
+
+  std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
+    if (!has(key)) {
+      if (fallback) return *fallback;
+      fail(key, "missing");
+    }
+    const YAML::Node value = node(key);
+    if (!value.IsScalar()) fail(key, "must be text");
+    return value.Scalar();
+  }
+
+  bool flag(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    try {
+      return node(key).as<bool>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(file_ + ": " + qualified_name(key) + " = \"" + node(key).Scalar() +
+                               "\": must be true or false");
+    }
+  }
+
+  /// Fails on any key that no reader asked about.
+  void no_other_keys() const {
+    if (!node_) return;
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.Scalar();
+      if (!seen_.count(key)) fail_here("unknown key '" + key + "'");
+    }
+  }
+
+  std::string qualified_name(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> seen_;
+};
+
+Vec2 read_point(const Section& owner, const YAML::Node& node, const std::string& key) {
+  if (!node.IsSequence() || node.size() != 2) owner.fail(key, "must be a point [x, y]");
+  const Vec2 p{owner.as_number(node[0], key + "[0]"), owner.as_number(node[1], key + "[1]")};
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) owner.fail(key, "must be a finite point [x, y]");
+  return p;
+}
+
+Shape read_shape(Section& list, const YAML::Node& node, const std::string& key) {
+  Section shape(list.file(), node, list.qualified_name(key));
+  if (shape.has("circle")) {
+    Section c = shape.section("circle");
+    Circle circle{{c.finite("x"), c.finite("y")}, c.finite("radius")};
+    if (!(circle.radius > 0.0)) c.fail("radius", "= " + std::to_string(circle.radius) + ": must be > 0");
+    c.no_other_keys();
+    shape.no_other_keys();
+    return circle;
+  }
+  if (shape.has("rectangle")) {
+    Section r = shape.section("rectangle");
+    Rectangle rectangle{
+        {r.finite("x"), r.finite("y")}, r.finite("length"), r.finite("width"), r.finite("yaw", 0.0)};
+    if (!(rectangle.length > 0.0)) r.fail("length", "must be > 0");
+    if (!(rectangle.width > 0.0)) r.fail("width", "must be > 0");
+    r.no_other_keys();
+    shape.no_other_keys();
+    return rectangle;
+  }
+  shape.fail_here("must be {circle: {x, y, radius}} or {rectangle: {x, y, length, width, yaw}}");
+}
+
+MapSpec read_map(Section map, const std::filesystem::path& folder) {
+  MapSpec spec;
+  const std::string source = map.text("source", "random");
+  if (source == "random")
+    spec.source = MapSpec::Source::random;
+  else if (source == "file")
+    spec.source = MapSpec::Source::file;
+  else if (source == "geometry")
+    spec.source = MapSpec::Source::geometry;
+  else
+    map.fail("source", "= \"" + source + "\": must be random, file or geometry");
+
+  RandomMapParams& r = spec.random;
+  if (spec.source != MapSpec::Source::file) {
+    r.width = map.finite("width", r.width);
+    r.height = map.finite("height", r.height);
+    r.resolution = map.finite("resolution", r.resolution);
+  }
+  if (spec.source == MapSpec::Source::random) {
+    r.obstacle_count = static_cast<int>(map.integer("obstacles", r.obstacle_count));
+    r.seed = static_cast<std::uint64_t>(map.integer("seed", static_cast<long>(r.seed)));
+    r.min_size = map.finite("min_size", r.min_size);
+    r.max_size = map.finite("max_size", r.max_size);
+    r.circle_share = map.finite("circle_share", r.circle_share);
+    r.rotate_rectangles = map.flag("rotate_rectangles", r.rotate_rectangles);
+    r.keep_clear = map.finite("keep_clear", r.keep_clear);
+  }
+  if (spec.source == MapSpec::Source::file) {
+    spec.file = map.text("file");
+    if (spec.file.is_relative()) spec.file = folder / spec.file;
+  }
+  spec.unknown_is_free = map.flag("unknown_is_free", false);
+  if (map.has("shapes")) {
+    const YAML::Node shapes = map.node("shapes");
+    if (!shapes.IsSequence()) map.fail("shapes", "must be a list");
+    for (std::size_t i = 0; i < shapes.size(); ++i)
+      spec.shapes.push_back(read_shape(map, shapes[i], "shapes[" + std::to_string(i) + "]"));
+  }
+  try {
+    validate(r);
+  } catch (const InvalidArgument& e) {
+    map.fail_validation(e.what());
+  }
+  map.no_other_keys();
+  return spec;
+}
+
+Robot read_robot(Section& top) {
+  const YAML::Node node = top.node("robot");
+  if (!node || node.IsNull()) return norma();
+  if (node.IsScalar()) {
+    const std::string name = node.Scalar();
+    if (name == "norma") return norma();
+    if (name == "point") return point_robot();
+    top.fail("robot",
+             "= \"" + name + "\": must be norma, point, or {footprint: [[x, y], ...], track_width: ...}");
+  }
+  Section section = top.section("robot");
+  Robot robot;
+  robot.name = section.text("name", "custom");
+  robot.track_width = section.finite("track_width", robot.track_width);
+  if (section.has("length") || section.has("width")) {
+    robot.footprint = rectangle_footprint(section.finite("length"), section.finite("width"),
+                                          section.finite("axle_from_centre", 0.0));
+  } else if (section.has("footprint")) {
+    const YAML::Node vertices = section.node("footprint");
+    if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+      robot.footprint.vertices.push_back(
+          read_point(section, vertices[i], "footprint[" + std::to_string(i) + "]"));
+  }
+  section.no_other_keys();
+  try {
+    validate(robot);
+  } catch (const InvalidArgument& e) {
+    section.fail_validation(e.what());
+  }
+  return robot;
+}
+
+PlannerConfig read_planner(Section p) {
+  PlannerConfig c;
+  const std::string method = p.text("method", "modified");
+  try {
+    c.method = parse_method(method);
+  } catch (const InvalidArgument& e) {
+    p.fail("method", "= \"" + method + "\": must be modified or classic");
+  }
+  c.speed_set = static_cast<int>(p.integer("speed_set", c.speed_set));
+  c.pattern.rotational_acceleration = p.finite("rotational_acceleration", c.pattern.rotational_acceleration);
+  c.pattern.speed_scale = p.finite("speed_scale", c.pattern.speed_scale);
+  c.pattern.length_scale = p.finite("length_scale", c.pattern.length_scale);
+  c.sigma = p.finite("sigma", c.sigma);
+  c.goal_weight = p.finite("goal_weight", c.goal_weight);
+  c.time_weight = p.finite("time_weight", c.time_weight);
+  c.arrival_tolerance = p.finite("arrival_tolerance", c.arrival_tolerance);
+  c.max_iterations = static_cast<int>(p.integer("max_iterations", c.max_iterations));
+  c.progress_window = static_cast<int>(p.integer("progress_window", c.progress_window));
+  c.min_progress = p.finite("min_progress", c.min_progress);
+  c.control_period = p.finite("control_period", c.control_period);
+  p.no_other_keys();
+  try {
+    validate(c);
+  } catch (const InvalidArgument& e) {
+    p.fail_validation(e.what());
+  }
+  return c;
+}
+
+}  // namespace
+
+Scenario read_scenario(const std::filesystem::path& path) {
+  YAML::Node root;
+  const std::string file = path.string();
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+    throw std::runtime_error(file + ": cannot read: " +
+                             (std::filesystem::exists(path, error) ? "not a regular file" : "no such file"));
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::ParserException& e) {
+    throw std::runtime_error(file + ": not valid YAML: line " + std::to_string(e.mark.line + 1) +
+                             ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(file + ": cannot read: " + e.what());
+  }
+  if (!root.IsMap()) throw std::runtime_error(file + ": must be a YAML mapping of scenario keys");
+  Section top(file, root, "");
+  Scenario scenario;
+  scenario.path = path;
+  scenario.name = top.text("name", path.stem().string());
+  scenario.description = top.text("description", "");
+  scenario.map = read_map(top.section("map"), path.parent_path());
+
+  if (top.has("boundaries")) {
+    const YAML::Node list = top.node("boundaries");
+    if (!list.IsSequence()) top.fail("boundaries", "must be a list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Section b(file, list[i], "boundaries[" + std::to_string(i) + "]");
+      Boundary boundary;
+      const YAML::Node points = b.node("points");
+      if (!points.IsSequence() || points.size() < 2)
+        b.fail("points", "must be a list of at least two [x, y] points");
+      for (std::size_t k = 0; k < points.size(); ++k)
+        boundary.points.push_back(read_point(b, points[k], "points[" + std::to_string(k) + "]"));
+      for (std::size_t k = 0; k + 1 < boundary.points.size(); ++k)
+        if (norm(boundary.points[k + 1] - boundary.points[k]) == 0.0)
+          b.fail("points", "repeats point " + std::to_string(k) + ": segments must have a length");
+      const std::string side = b.text("drivable", "left");
+      if (side == "left")
+        boundary.drivable = DrivableSide::left;
+      else if (side == "right")
+        boundary.drivable = DrivableSide::right;
+      else
+        b.fail("drivable", "= \"" + side + "\": must be left or right");
+      b.no_other_keys();
+      scenario.boundaries.push_back(boundary);
+    }
+  }
+
+  Section start = top.section("start");
+  scenario.start.pose = {start.finite("x"), start.finite("y"), start.finite("theta", 0.0)};
+  scenario.start.yaw_rate = start.finite("yaw_rate", 0.0);
+  start.no_other_keys();
+  Section destination = top.section("destination");
+  scenario.destination = {destination.finite("x"), destination.finite("y")};
+  destination.no_other_keys();
+  scenario.robot = read_robot(top);
+  scenario.planner = read_planner(top.section("planner"));
+  top.no_other_keys();
+  return scenario;
+}
+
+std::shared_ptr<World> build_world(const Scenario& s) {
+  auto world = std::make_shared<World>();
+  switch (s.map.source) {
+    case MapSpec::Source::random:
+      try {
+        *world = random_obstacle_world(s.map.random, {{s.start.pose.x, s.start.pose.y}, s.destination});
+      } catch (const InvalidArgument& e) {
+        throw std::runtime_error(s.path.string() + ": map: " + e.what());
+      }
+      break;
+    case MapSpec::Source::file:
+      world->grid = load_map_server(s.map.file);
+      break;
+    case MapSpec::Source::geometry:
+      *world = empty_world(s.map.random.width, s.map.random.height, s.map.random.resolution);
+      break;
+  }
+  for (const Shape& shape : s.map.shapes) {
+    world->obstacles.push_back(shape);
+    rasterize(world->grid, shape);
+  }
+  world->boundaries = s.boundaries;
+  world->unknown_is_free = s.map.unknown_is_free;
+  return world;
+}
+
+}  // namespace tentacles::io

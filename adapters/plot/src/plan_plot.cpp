@@ -1,0 +1,119 @@
+#include "tentacles/plot/plan_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tentacles::plot {
+
+std::vector<Point> tentacle_polyline(const Tentacle& tentacle, double length) {
+  std::vector<Point> points;
+  const double step = std::max(0.02, length / 200.0);
+  TentacleSample cursor{0.0, 0.0, tentacle.start()};
+  const auto steps = static_cast<long>(std::ceil(length / step - 1e-9));
+  for (long n = 0; n <= steps; ++n) {
+    cursor = tentacle.step(cursor, n == steps ? length : static_cast<double>(n) * step);
+    points.push_back({cursor.state.pose.x, cursor.state.pose.y});
+  }
+  return points;
+}
+
+Bounds world_bounds(const World& world) {
+  Bounds b;
+  const OccupancyGrid& g = world.grid;
+  for (const auto& [cx, cy] :
+       {std::pair{0.0, 0.0}, std::pair{double(g.width()), 0.0}, std::pair{0.0, double(g.height())},
+        std::pair{double(g.width()), double(g.height())}}) {
+    double x, y;
+    g.to_world({cx, cy}, x, y);
+    b.include(x, y);
+  }
+  return b;
+}
+
+void draw_world(Panel& panel, const World& world) {
+  const OccupancyGrid& g = world.grid;
+  constexpr double kMaxRasterCells = 4e6;
+  if (world.obstacles.empty() || static_cast<double>(g.width()) * g.height() <= kMaxRasterCells) {
+    // Shrink to at most ~2000 pixels a side, keeping an obstacle visible if any cell of its block has one.
+    const int factor = std::max(1, static_cast<int>(std::ceil(std::max(g.width(), g.height()) / 2000.0)));
+    const int w = (g.width() + factor - 1) / factor, h = (g.height() + factor - 1) / factor;
+    std::vector<std::uint8_t> darkness(static_cast<std::size_t>(w) * h, 0);
+    for (int y = 0; y < g.height(); ++y)
+      for (int x = 0; x < g.width(); ++x) {
+        const std::int8_t v = g.at(x, y);
+        const std::uint8_t dark = is_obstacle(world, x, y) ? 255 : (v < 0 ? 70 : 0);
+        auto& cell = darkness[static_cast<std::size_t>(y / factor) * w + x / factor];
+        cell = std::max(cell, dark);
+      }
+    panel.raster(darkness, w, h, g.info().origin.x, g.info().origin.y, g.info().origin.theta,
+                 g.resolution() * factor);
+  }
+  for (const Shape& shape : world.obstacles) {
+    if (const auto* c = std::get_if<Circle>(&shape)) {
+      panel.circle({c->centre.x, c->centre.y}, c->radius, colors::black);
+    } else {
+      std::vector<Point> outline;
+      for (const Vec2& v : corners(std::get<Rectangle>(shape))) outline.push_back({v.x, v.y});
+      panel.polygon(outline, colors::black);
+    }
+  }
+  for (const Boundary& boundary : world.boundaries) {
+    std::vector<Point> line;
+    for (const Vec2& p : boundary.points) line.push_back({p.x, p.y});
+    panel.polyline(line, LineStyle{colors::black, 5.0, false});
+  }
+  // The map's edge.
+  const Bounds b = world_bounds(world);
+  panel.polyline(
+      {{b.min_x, b.min_y}, {b.max_x, b.min_y}, {b.max_x, b.max_y}, {b.min_x, b.max_y}, {b.min_x, b.min_y}},
+      LineStyle{colors::gray, 1.0, false});
+}
+
+void draw_candidates(Panel& panel, const PlanResult& plan) {
+  const LineStyle eliminated{Color{0.85, 0.12, 0.10, 0.55}, 0.8, false};
+  const LineStyle feasible{Color{0.10, 0.62, 0.20, 0.55}, 0.8, false};
+  for (const StepResult& step : plan.steps)
+    for (std::size_t i = 0; i < step.tentacles.size(); ++i) {
+      const CandidateVerdict& v = step.verdicts[i];
+      panel.polyline(tentacle_polyline(step.tentacles[i], v.checked_length),
+                     v.reason == Elimination::none ? feasible : eliminated);
+    }
+  for (const Segment& segment : plan.segments)
+    panel.polyline(tentacle_polyline(segment.tentacle, segment.length), LineStyle{colors::blue, 2.6, false});
+}
+
+void draw_endpoints(Panel& panel, const MotionState& start, Vec2 destination, double arrival_tolerance) {
+  std::vector<Point> circle;
+  for (int i = 0; i <= 120; ++i) {
+    const double a = 2.0 * 3.14159265358979 * i / 120;
+    circle.push_back(
+        {destination.x + arrival_tolerance * std::cos(a), destination.y + arrival_tolerance * std::sin(a)});
+  }
+  panel.polyline(circle, LineStyle{colors::red, 1.2, true});
+  panel.marker({start.pose.x, start.pose.y}, Marker::star, 20.0, colors::blue);
+  panel.marker({destination.x, destination.y}, Marker::star, 20.0, colors::red);
+}
+
+void draw_plan(const PlanPicture& picture, const std::filesystem::path& path, ImageFormat format) {
+  const Bounds bounds = world_bounds(*picture.world).padded(0.02);
+  const double aspect = (bounds.max_y - bounds.min_y) / (bounds.max_x - bounds.min_x);
+  const int width = 1100;
+  const int height = std::clamp(static_cast<int>(std::round(1000.0 * aspect)) + 120, 500, 1600);
+  Figure figure(width, height);
+  figure.title(picture.title);
+  Axes axes;
+  axes.title = picture.subtitle;
+  Panel panel = figure.add_panel(0.0, 34.0, width, height - 34.0, bounds, axes);
+  draw_world(panel, *picture.world);
+  if (picture.plan) draw_candidates(panel, *picture.plan);
+  draw_endpoints(panel, picture.start, picture.destination, picture.arrival_tolerance);
+  panel.legend({{"eliminated tentacle", LineStyle{colors::red, 1.5, false}},
+                {"feasible tentacle", LineStyle{colors::green, 1.5, false}},
+                {"chosen tentacle", LineStyle{colors::blue, 2.6, false}},
+                {"obstacle / boundary", LineStyle{colors::black, 5.0, false}},
+                {"start", LineStyle{colors::blue, 1.0, false}, true, Marker::star},
+                {"destination", LineStyle{colors::red, 1.0, false}, true, Marker::star}});
+  figure.save(path, format);
+}
+
+}  // namespace tentacles::plot

@@ -1,0 +1,85 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "tentacles/distance_field.hpp"
+#include "tentacles/robot.hpp"
+#include "tentacles/tentacle.hpp"
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+/// Why the prerequisite selection eliminated a tentacle (spec §6), or `none` when it survived.
+enum class Elimination : std::uint8_t { none = 0, obstacle = 1, boundary = 2, off_map = 3 };
+inline constexpr std::size_t kEliminationKinds = 4;
+std::string_view to_string(Elimination reason);
+
+/// Counts per reason, indexed by Elimination.
+using EliminationCounts = std::array<int, kEliminationKinds>;
+
+/// A world prepared for collision checks: the obstacle mask and its distance field. Building it costs a pass
+/// over the grid; do it once per map, then share it (it is immutable) among checkers and threads.
+class CollisionMap {
+ public:
+  explicit CollisionMap(std::shared_ptr<const World> world);
+
+  const World& world() const { return *world_; }
+  const OccupancyGrid& grid() const { return world_->grid; }
+  bool obstacle(int x, int y) const { return mask_[static_cast<std::size_t>(y) * grid().width() + x] != 0; }
+  const DistanceField& distance_field() const { return distance_; }
+  std::size_t memory_bytes() const { return mask_.size() + distance_.memory_bytes(); }
+
+ private:
+  std::shared_ptr<const World> world_;
+  std::vector<std::uint8_t> mask_;
+  DistanceField distance_;
+};
+
+/// How the sweep along a tentacle is checked. Both give the same answer on the same sample lattice; `fast`
+/// skips the samples that the distance field, the map edge and the boundaries prove free.
+enum class CheckMode { fast, reference };
+
+struct SweepResult {
+  Elimination reason = Elimination::none;
+  double arc_length = 0.0;  // where the first failing sample lies; the checked length when none failed [m]
+  int samples = 0;          // samples on the lattice
+  int exact_checks = 0;     // samples checked cell by cell
+};
+
+/// The footprint swept along tentacles, against one prepared world (spec §6 prerequisite selection).
+///
+/// A pose fails, in this order, when the footprint leaves the map (off_map), touches or crosses a boundary
+/// (boundary), or overlaps an obstacle cell's square (obstacle). The sweep samples the tentacle on a lattice
+/// of arc lengths fine enough that no footprint point moves a whole cell between samples, so it cannot
+/// tunnel.
+class CollisionChecker {
+ public:
+  CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode = CheckMode::fast);
+
+  const Robot& robot() const { return robot_; }
+  const CollisionMap& map() const { return *map_; }
+  CheckMode mode() const { return mode_; }
+
+  /// The exact verdict for one pose.
+  Elimination check_pose(const Pose& pose) const;
+  /// Sweeps the footprint along the tentacle from s = 0 to `up_to` (at most the tentacle's length).
+  SweepResult sweep(const Tentacle& tentacle, double up_to) const;
+  /// The lattice spacing used for this tentacle [m].
+  double sample_spacing(const Tentacle& tentacle) const;
+  /// A radius about the pose's reference point within which nothing fails [m]; 0 when unknown or none.
+  double free_radius(const Pose& pose) const;
+
+ private:
+  bool footprint_hits_obstacle(const Pose& pose) const;
+
+  std::shared_ptr<const CollisionMap> map_;
+  Robot robot_;
+  CheckMode mode_;
+  double circumscribed_radius_;
+};
+
+}  // namespace tentacles

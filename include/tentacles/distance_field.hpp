@@ -1,0 +1,30 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace tentacles {
+
+/// For every cell, the Euclidean distance from its centre to the nearest obstacle cell's centre, in cells,
+/// rounded down (so it is a lower bound), saturating at kFar. Exact (Felzenszwalb & Huttenlocher's lower
+/// envelope of parabolas), linear in the number of cells, 2 bytes a cell.
+class DistanceField {
+ public:
+  static constexpr std::uint16_t kFar = 65535;
+
+  DistanceField() = default;
+  /// `obstacle` is row-major, width x height, non-zero for obstacle cells.
+  DistanceField(const std::vector<std::uint8_t>& obstacle, int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::uint16_t at(int x, int y) const { return cells_[static_cast<std::size_t>(y) * width_ + x]; }
+  std::size_t memory_bytes() const { return cells_.size() * sizeof(std::uint16_t); }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::uint16_t> cells_;
+};
+
+}  // namespace tentacles

@@ -1,0 +1,128 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tentacles/collision.hpp"
+#include "tentacles/critics.hpp"
+#include "tentacles/params.hpp"
+#include "tentacles/speed_set.hpp"
+#include "tentacles/tentacle.hpp"
+
+namespace tentacles {
+
+/// The planner's settings (spec §5-§7), with the thesis's defaults.
+struct PlannerConfig {
+  Method method = Method::modified;
+  int speed_set = 0;
+  PatternParams pattern;           // includes α, the rotational acceleration
+  double sigma = 0.4;              // σ, the smallest zoom-in rate [-]
+  double goal_weight = 4.0;        // α1, weight of d_g [1/m]
+  double time_weight = 1.0;        // α2, weight of t_path [1/s]
+  double arrival_tolerance = 5.0;  // arrived within this distance of the destination [m]
+  int max_iterations = 500;        // the loop always ends after this many tentacles
+  int progress_window = 30;        // stop with no_progress when this many tentacles in a row ...
+  double min_progress = 0.25;      // ... bring the robot no nearer than this to the destination [m]
+  double control_period = 0.0;  // > 0: lengths rounded to whole control periods, L = v n Δt (spec §8) [s]
+  bool dead_end_check = true;   // beyond the thesis: never choose a tentacle from whose end every tentacle is
+                                // blocked, when another candidate has a way on
+  CheckMode check_mode = CheckMode::fast;
+};
+
+/// Throws InvalidArgument naming the field and the value.
+void validate(const PlannerConfig& config);
+
+/// What the prerequisite and final selection made of one candidate.
+struct CandidateVerdict {
+  int index = 0;
+  Elimination reason = Elimination::none;
+  double checked_length =
+      0.0;  // how much of it counts: its length, or less where it enters the arrival circle [m]
+  double blocked_at = 0.0;     // arc length of the first failing sample, when eliminated [m]
+  bool arrives = false;        // enters the arrival circle
+  double cost = 0.0;           // h, for feasible candidates
+  double goal_distance = 0.0;  // d_g at checked_length [m]
+  bool dead_end = false;  // feasible, but every tentacle from its end is blocked (checked only as needed)
+};
+
+/// One planning step: state -> candidates -> verdicts -> choice (or why nothing survived).
+struct StepResult {
+  MotionState state;
+  double zoom = 1.0;
+  std::vector<Tentacle> tentacles;
+  std::vector<CandidateVerdict> verdicts;
+  std::optional<int> chosen;   // index into tentacles
+  EliminationCounts counts{};  // per reason, counts[none] are the feasible ones
+  int dead_ends = 0;           // feasible candidates passed over because they lead into a dead end
+  int feasible() const { return counts[0]; }
+};
+
+enum class PlanStatus { arrived, destination_invalid, all_blocked, iteration_limit, no_progress };
+std::string_view to_string(PlanStatus status);
+
+/// A chosen tentacle as it was driven: from its start state for `length` metres.
+struct Segment {
+  Tentacle tentacle;
+  double length = 0.0;  // [m], at most the tentacle's length
+  double zoom = 1.0;
+  int step = 0;  // index into PlanResult::steps
+};
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::iteration_limit;
+  std::string message;
+  std::vector<Segment> segments;
+  std::vector<StepResult> steps;  // every step's candidates, for pictures and markers
+  double length() const;          // [m]
+  double duration() const;        // [s]
+  MotionState end_state() const;
+};
+
+/// The planned path as rows (x, y, theta, t), every `spacing` metres along each segment and at each segment's
+/// end.
+struct PathPoint {
+  double x, y, theta, t;
+};
+std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& start, double spacing = 0.1);
+
+/// Whether the destination can be reached at all (spec §7 step 1).
+struct DestinationCheck {
+  bool valid = true;
+  std::string reason;  // why not, in words
+};
+
+/// The planner of thesis Fig. 5.6. Immutable once built; step() and plan() may run in several threads at
+/// once.
+class Planner {
+ public:
+  Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerConfig config,
+          std::vector<WeightedCritic> critics = {});
+
+  const PlannerConfig& config() const { return config_; }
+  const CollisionChecker& checker() const { return checker_; }
+  const SpeedSet& speed_set() const { return set_; }
+
+  /// The candidate tentacles from a state at a zoom-in rate.
+  std::vector<Tentacle> generate(const MotionState& state, double zoom) const;
+  /// One step: generate, prerequisite selection, final selection.
+  StepResult step(const MotionState& state, Vec2 destination, double zoom, double travelled_length) const;
+  DestinationCheck check_destination(Vec2 destination) const;
+  /// The whole loop from a start state.
+  PlanResult plan(const MotionState& start, Vec2 destination) const;
+
+ private:
+  PlannerConfig config_;
+  SpeedSet set_;
+  CollisionChecker checker_;
+  bool has_way_on(const MotionState& state, Vec2 destination, double zoom) const;
+
+  std::vector<WeightedCritic> critics_;
+};
+
+/// Where a tentacle first comes within `tolerance` of `destination`, searched up to its length; empty if
+/// never.
+std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, double tolerance);
+
+}  // namespace tentacles

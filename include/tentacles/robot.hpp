@@ -1,0 +1,43 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tentacles/geometry.hpp"
+
+namespace tentacles {
+
+/// The robot's outline in its body frame, about the drive-axle midpoint (x forward, y left). Convex and
+/// counter-clockwise; an empty outline is a point robot.
+struct Footprint {
+  std::vector<Vec2> vertices;
+
+  bool is_point() const { return vertices.empty(); }
+  /// The largest distance of a vertex from the axle midpoint [m]: a disc of this radius holds the robot.
+  double circumscribed_radius() const;
+  /// The outline placed at `pose`, in the world frame (a single point for a point robot).
+  std::vector<Vec2> at(const Pose& pose) const;
+};
+
+struct Robot {
+  std::string name = "norma";
+  Footprint footprint;
+  double track_width = 0.54;  // ℓ, distance between the drive wheels [m]
+};
+
+/// Throws InvalidArgument naming the field: a footprint that is not convex and counter-clockwise, a vertex
+/// that is not finite, a non-positive track width.
+void validate(const Robot& robot);
+
+/// A rectangle of `length` x `width` metres; the axle midpoint sits `axle_from_centre` metres ahead of its
+/// centre.
+Footprint rectangle_footprint(double length, double width, double axle_from_centre = 0.0);
+
+/// Norma, the thesis's Permobil C300 (spec §8): 0.915 x 0.635 m, centred on the axle midpoint. The track
+/// width is the chair's 0.54 m wheel spacing as we assume it; set yours for your chair.
+Robot norma();
+
+/// A point robot, as the thesis's simulations use.
+Robot point_robot();
+
+}  // namespace tentacles

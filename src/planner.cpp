@@ -1,0 +1,283 @@
+#include "tentacles/planner.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "check.hpp"
+#include "tentacles/pattern.hpp"
+
+namespace tentacles {
+
+std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::arrived:
+      return "arrived";
+    case PlanStatus::destination_invalid:
+      return "destination_invalid";
+    case PlanStatus::all_blocked:
+      return "all_blocked";
+    case PlanStatus::iteration_limit:
+      return "iteration_limit";
+    case PlanStatus::no_progress:
+      return "no_progress";
+  }
+  return "unknown";
+}
+
+void validate(const PlannerConfig& c) {
+  validate(c.pattern);
+  validate_speed_set(c.pattern, c.speed_set);
+  if (!(c.sigma > 0.0 && c.sigma <= 1.0)) detail::fail("sigma", c.sigma, "in (0, 1]");
+  detail::require_non_negative("goal_weight", c.goal_weight);
+  detail::require_non_negative("time_weight", c.time_weight);
+  detail::require_positive("arrival_tolerance", c.arrival_tolerance);
+  if (c.max_iterations < 1) detail::fail("max_iterations", c.max_iterations, ">= 1");
+  if (c.progress_window < 1) detail::fail("progress_window", c.progress_window, ">= 1");
+  detail::require_non_negative("min_progress", c.min_progress);
+  detail::require_non_negative("control_period", c.control_period);
+}
+
+double PlanResult::length() const {
+  double total = 0.0;
+  for (const auto& segment : segments) total += segment.length;
+  return total;
+}
+
+double PlanResult::duration() const {
+  double total = 0.0;
+  for (const auto& segment : segments) total += segment.length / segment.tentacle.speed();
+  return total;
+}
+
+MotionState PlanResult::end_state() const {
+  if (segments.empty()) return {};
+  return segments.back().tentacle.state_at(segments.back().length);
+}
+
+std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& start, double spacing) {
+  detail::require_positive("spacing", spacing);
+  std::vector<PathPoint> points;
+  points.push_back({start.pose.x, start.pose.y, start.pose.theta, 0.0});
+  double t0 = 0.0;
+  for (const auto& segment : plan.segments) {
+    const Tentacle& t = segment.tentacle;
+    TentacleSample cursor{0.0, 0.0, t.start()};
+    const auto steps = static_cast<long>(std::ceil(segment.length / spacing - 1e-9));
+    for (long n = 1; n <= steps; ++n) {
+      cursor = t.step(cursor, n == steps ? segment.length : static_cast<double>(n) * spacing);
+      points.push_back({cursor.state.pose.x, cursor.state.pose.y, cursor.state.pose.theta, t0 + cursor.time});
+    }
+    t0 += segment.length / t.speed();
+  }
+  return points;
+}
+
+std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, double tolerance) {
+  // Sphere tracing: the distance to the destination changes by at most Δs over Δs of arc, so stepping by the
+  // excess distance can never step over the first entry.
+  constexpr double kMinStep = 1e-4;  // [m]
+  TentacleSample cursor{0.0, 0.0, tentacle.start()};
+  cursor = tentacle.step(cursor, 0.0);
+  while (true) {
+    const double d = std::hypot(cursor.state.pose.x - destination.x, cursor.state.pose.y - destination.y);
+    if (d <= tolerance) return cursor.arc_length;
+    if (cursor.arc_length >= tentacle.length()) return std::nullopt;
+    const double next = std::min(tentacle.length(), cursor.arc_length + std::max(d - tolerance, kMinStep));
+    cursor = tentacle.step(cursor, next);
+  }
+}
+
+Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerConfig config,
+                 std::vector<WeightedCritic> critics)
+    : config_((validate(config), config)),
+      set_(config.pattern, config.speed_set),
+      checker_(std::move(map), std::move(robot), config.check_mode),
+      critics_(critics.empty() ? thesis_critics(config.goal_weight, config.time_weight)
+                               : std::move(critics)) {}
+
+std::vector<Tentacle> Planner::generate(const MotionState& state, double zoom) const {
+  std::vector<Tentacle> tentacles;
+  tentacles.reserve(set_.tentacle_count());
+  for (int j = 0; j < set_.tentacle_count(); ++j) {
+    TentacleSpec spec = tentacle_spec(config_.pattern, set_, j, zoom);
+    if (config_.control_period > 0.0) {
+      // Whole control periods, so that a controller switching on its ticks drives exactly this length.
+      const double period_length = spec.speed * config_.control_period;
+      spec.length = std::max(1.0, std::round(spec.length / period_length)) * period_length;
+    }
+    tentacles.emplace_back(config_.method, state, spec);
+  }
+  return tentacles;
+}
+
+StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom,
+                         double travelled_length) const {
+  StepResult result;
+  result.state = state;
+  result.zoom = zoom;
+  result.tentacles = generate(state, zoom);
+  result.verdicts.resize(result.tentacles.size());
+  const StepContext context{destination, travelled_length, set_.speed()};
+  for (std::size_t i = 0; i < result.tentacles.size(); ++i) {
+    const Tentacle& tentacle = result.tentacles[i];
+    CandidateVerdict& verdict = result.verdicts[i];
+    verdict.index = tentacle.index();
+    const auto arrival = first_arrival(tentacle, destination, config_.arrival_tolerance);
+    verdict.arrives = arrival.has_value();
+    verdict.checked_length = arrival.value_or(tentacle.length());
+    const SweepResult sweep = checker_.sweep(tentacle, verdict.checked_length);
+    verdict.reason = sweep.reason;
+    ++result.counts[static_cast<std::size_t>(sweep.reason)];
+    if (sweep.reason != Elimination::none) {
+      verdict.blocked_at = sweep.arc_length;
+      continue;
+    }
+    const CandidateView view{&tentacle, verdict.checked_length, tentacle.state_at(verdict.checked_length)};
+    verdict.goal_distance = std::hypot(view.end.pose.x - destination.x, view.end.pose.y - destination.y);
+    double cost = 0.0;
+    for (const auto& term : critics_) cost += term.weight * term.critic->score(context, view);
+    verdict.cost = cost;
+  }
+  // Final selection: the lowest h wins (the lower index on a tie), unless it leads into a dead end.
+  std::vector<int> order;
+  for (std::size_t i = 0; i < result.verdicts.size(); ++i)
+    if (result.verdicts[i].reason == Elimination::none) order.push_back(static_cast<int>(i));
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return result.verdicts[a].cost < result.verdicts[b].cost; });
+  for (int i : order) {
+    CandidateVerdict& verdict = result.verdicts[i];
+    if (config_.dead_end_check && !verdict.arrives &&
+        !has_way_on(result.tentacles[i].state_at(verdict.checked_length), destination, zoom)) {
+      verdict.dead_end = true;
+      ++result.dead_ends;
+      continue;
+    }
+    result.chosen = i;
+    break;
+  }
+  return result;
+}
+
+bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom) const {
+  for (const Tentacle& next : generate(state, zoom)) {
+    const auto arrival = first_arrival(next, destination, config_.arrival_tolerance);
+    if (checker_.sweep(next, arrival.value_or(next.length())).reason == Elimination::none) return true;
+  }
+  return false;
+}
+
+DestinationCheck Planner::check_destination(Vec2 destination) const {
+  const World& world = checker_.map().world();
+  const OccupancyGrid& grid = world.grid;
+  if (!std::isfinite(destination.x) || !std::isfinite(destination.y))
+    return {false, fmt::format("destination ({}, {}) is not a finite point", destination.x, destination.y)};
+  if (!grid.contains(destination.x, destination.y)) {
+    double x0, y0, x1, y1;
+    grid.to_world({0.0, 0.0}, x0, y0);
+    grid.to_world({double(grid.width()), double(grid.height())}, x1, y1);
+    return {
+        false,
+        fmt::format("destination ({}, {}) is off the map, which spans ({:.3f}, {:.3f}) to ({:.3f}, {:.3f})",
+                    destination.x, destination.y, x0, y0, x1, y1)};
+  }
+  const GridPoint g = grid.to_grid(destination.x, destination.y);
+  if (checker_.map().obstacle(static_cast<int>(g.x), static_cast<int>(g.y)))
+    return {false, fmt::format("destination ({}, {}) is inside an obstacle", destination.x, destination.y)};
+  for (const Boundary& boundary : world.boundaries)
+    if (violates(boundary, {destination}))
+      return {false,
+              fmt::format("destination ({}, {}) lies beyond a boundary", destination.x, destination.y)};
+  constexpr int kHeadings = 16;
+  for (int h = 0; h < kHeadings; ++h) {
+    const Pose pose{destination.x, destination.y, 2.0 * std::numbers::pi * h / kHeadings};
+    if (checker_.check_pose(pose) == Elimination::none) return {};
+  }
+  return {false,
+          fmt::format("destination ({}, {}) is too tight: the robot's footprint collides there at every "
+                      "heading",
+                      destination.x, destination.y)};
+}
+
+namespace {
+
+std::string counts_text(const EliminationCounts& counts) {
+  return fmt::format("{} by obstacles, {} by boundaries, {} off the map", counts[1], counts[2], counts[3]);
+}
+
+}  // namespace
+
+PlanResult Planner::plan(const MotionState& start, Vec2 destination) const {
+  PlanResult result;
+  const DestinationCheck destination_check = check_destination(destination);
+  if (!destination_check.valid) {
+    result.status = PlanStatus::destination_invalid;
+    result.message = destination_check.reason;
+    return result;
+  }
+  const double total_distance = std::hypot(destination.x - start.pose.x, destination.y - start.pose.y);
+  if (total_distance <= config_.arrival_tolerance) {
+    result.status = PlanStatus::arrived;
+    result.message =
+        fmt::format("the start is already within {} m of the destination", config_.arrival_tolerance);
+    return result;
+  }
+  MotionState state = start;
+  double travelled = 0.0;
+  double best_distance = total_distance;
+  int since_progress = 0;
+  for (int iteration = 0; iteration < config_.max_iterations; ++iteration) {
+    const double distance = std::hypot(destination.x - state.pose.x, destination.y - state.pose.y);
+    const double zoom = zoom_in_rate(distance, total_distance, config_.sigma);
+    StepResult step = this->step(state, destination, zoom, travelled);
+    if (!step.chosen) {
+      result.status = PlanStatus::all_blocked;
+      result.message =
+          step.feasible() == 0
+              ? fmt::format("every one of the {} tentacles is blocked at step {} ({}): stopping",
+                            step.tentacles.size(), iteration, counts_text(step.counts))
+              : fmt::format(
+                    "all {} feasible tentacles at step {} lead into dead ends, the other {} are blocked "
+                    "({}): stopping",
+                    step.feasible(), iteration, step.tentacles.size() - step.feasible(),
+                    counts_text(step.counts));
+      result.steps.push_back(std::move(step));
+      return result;
+    }
+    const int chosen = *step.chosen;
+    const CandidateVerdict verdict = step.verdicts[chosen];
+    result.segments.push_back(
+        {step.tentacles[chosen], verdict.checked_length, zoom, static_cast<int>(result.steps.size())});
+    state = step.tentacles[chosen].state_at(verdict.checked_length);
+    travelled += verdict.checked_length;
+    result.steps.push_back(std::move(step));
+    if (verdict.arrives) {
+      result.status = PlanStatus::arrived;
+      result.message =
+          fmt::format("arrived within {} m of the destination after {} tentacles, {:.2f} m, {:.2f} s",
+                      config_.arrival_tolerance, result.segments.size(), result.length(), result.duration());
+      return result;
+    }
+    if (verdict.goal_distance < best_distance - config_.min_progress) {
+      best_distance = verdict.goal_distance;
+      since_progress = 0;
+    } else if (++since_progress >= config_.progress_window) {
+      result.status = PlanStatus::no_progress;
+      result.message = fmt::format(
+          "no progress: {} tentacles in a row came no nearer than {:.2f} m to the destination "
+          "(the greedy heuristic is stuck, e.g. behind a wall)",
+          since_progress, best_distance);
+      return result;
+    }
+  }
+  result.status = PlanStatus::iteration_limit;
+  result.message =
+      fmt::format("stopped after the iteration cap of {} tentacles, {:.2f} m from the destination",
+                  config_.max_iterations, best_distance);
+  return result;
+}
+
+}  // namespace tentacles

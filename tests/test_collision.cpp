@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "exact_geometry.hpp"
+#include "tentacles/collision.hpp"
+#include "tentacles/pattern.hpp"
+
+namespace tentacles {
+namespace {
+
+using test::footprint_distance;
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+World random_small_world(std::mt19937_64& rng, double size, double resolution, int shapes) {
+  World world = empty_world(size, size, resolution);
+  for (int i = 0; i < shapes; ++i) {
+    const Vec2 centre{uniform(rng, 0.0, size), uniform(rng, 0.0, size)};
+    Shape shape = uniform(rng, 0.0, 1.0) < 0.5
+                      ? Shape{Circle{centre, uniform(rng, 0.05, 1.5)}}
+                      : Shape{Rectangle{centre, uniform(rng, 0.05, 2.0), uniform(rng, 0.05, 2.0),
+                                        uniform(rng, -3.0, 3.0)}};
+    world.obstacles.push_back(shape);
+    rasterize(world.grid, shape);
+  }
+  return world;
+}
+
+TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = std::uniform_int_distribution<int>(1, 40)(rng),
+              h = std::uniform_int_distribution<int>(1, 40)(rng);
+    const double density = uniform(rng, 0.0, 0.2);
+    std::vector<std::uint8_t> obstacle(w * h);
+    for (auto& cell : obstacle) cell = uniform(rng, 0.0, 1.0) < density;
+    const DistanceField field(obstacle, w, h);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        double best = INFINITY;
+        for (int oy = 0; oy < h; ++oy)
+          for (int ox = 0; ox < w; ++ox)
+            if (obstacle[oy * w + ox]) best = std::min(best, std::hypot(double(x - ox), double(y - oy)));
+        const std::uint16_t expected =
+            std::isinf(best) ? DistanceField::kFar : static_cast<std::uint16_t>(std::floor(best + 1e-12));
+        ASSERT_EQ(field.at(x, y), expected) << "trial " << trial << " cell " << x << "," << y;
+      }
+  }
+}
+
+TEST(Rasterize, MarksCellsThatMeetTheShapeAndNoFarOnes) {
+  std::mt19937_64 rng(5);
+  const double resolution = 0.1, half_diagonal = resolution * std::sqrt(0.5);
+  for (int trial = 0; trial < 200; ++trial) {
+    World world = random_small_world(rng, 6.0, resolution, 1);
+    const Shape& shape = world.obstacles[0];
+    for (int y = 0; y < world.grid.height(); ++y)
+      for (int x = 0; x < world.grid.width(); ++x) {
+        double cx, cy;
+        world.grid.cell_centre(x, y, cx, cy);
+        const double d = distance_to(shape, {cx, cy});
+        if (d == 0.0) ASSERT_EQ(world.grid.at(x, y), OccupancyGrid::kOccupied) << "centre inside, not marked";
+        if (d > half_diagonal + 1e-12)
+          ASSERT_EQ(world.grid.at(x, y), OccupancyGrid::kFree) << "far cell marked";
+      }
+  }
+}
+
+TEST(CollisionChecker, AgreesWithExactGeometryWithinOneCell) {
+  std::mt19937_64 rng(17);
+  int collisions = 0, free_poses = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double resolution = trial % 2 ? 0.05 : 0.02;
+    auto world = std::make_shared<World>(random_small_world(rng, 8.0, resolution, 6));
+    auto map = std::make_shared<const CollisionMap>(world);
+    for (const Robot& robot : {norma(), point_robot()}) {
+      const CollisionChecker checker(map, robot);
+      for (int pose_trial = 0; pose_trial < 50; ++pose_trial) {
+        const Pose pose{uniform(rng, 1.0, 7.0), uniform(rng, 1.0, 7.0), uniform(rng, -3.2, 3.2)};
+        const Elimination verdict = checker.check_pose(pose);
+        const double exact = footprint_distance(robot.footprint.at(pose), world->obstacles);
+        // The grid is conservative: any true overlap is found; anything found is within a cell diagonal.
+        if (exact == 0.0) EXPECT_EQ(verdict, Elimination::obstacle) << "missed an overlap";
+        if (verdict == Elimination::obstacle) EXPECT_LE(exact, std::sqrt(2.0) * resolution + 1e-9);
+        if (exact > std::sqrt(2.0) * resolution) EXPECT_EQ(verdict, Elimination::none);
+        (verdict == Elimination::obstacle ? collisions : free_poses)++;
+      }
+    }
+  }
+  // Both outcomes were exercised.
+  EXPECT_GT(collisions, 500);
+  EXPECT_GT(free_poses, 500);
+}
+
+TEST(CollisionChecker, OffMapAndBoundaryHaveTheirOwnReasons) {
+  auto world = std::make_shared<World>(empty_world(20.0, 10.0, 0.05));
+  world->boundaries.push_back({{{0.0, 2.0}, {20.0, 2.0}}, DrivableSide::left});  // drive above y = 2
+  const CollisionChecker checker(std::make_shared<const CollisionMap>(world), norma());
+  EXPECT_EQ(checker.check_pose({10.0, 5.0, 0.0}), Elimination::none);
+  EXPECT_EQ(checker.check_pose({10.0, 2.2, 0.0}),
+            Elimination::boundary);  // the chair's side touches the line
+  EXPECT_EQ(checker.check_pose({10.0, 1.0, 0.0}), Elimination::boundary);  // beyond it
+  EXPECT_EQ(checker.check_pose({19.8, 5.0, 0.0}), Elimination::off_map);
+  EXPECT_EQ(checker.check_pose({-1.0, 5.0, 0.0}), Elimination::off_map);
+}
+
+TEST(CollisionChecker, SweepDoesNotTunnelThroughAOneCellWall) {
+  for (double resolution : {0.02, 0.05, 0.2}) {
+    auto world = std::make_shared<World>(empty_world(30.0, 10.0, resolution));
+    // A wall one cell thick across the path at x = 12.
+    for (int y = 0; y < world->grid.height(); ++y)
+      world->grid.set(static_cast<int>(12.0 / resolution), y, 100);
+    const CollisionChecker fast(std::make_shared<const CollisionMap>(world), point_robot(), CheckMode::fast);
+    const Tentacle straight(Method::classic, {{1.0, 5.0, 0.0}, 0.0}, TentacleSpec{40, 1.0, 0.0, 20.0, 0.2});
+    const SweepResult result = fast.sweep(straight, straight.length());
+    EXPECT_EQ(result.reason, Elimination::obstacle) << resolution;
+    EXPECT_NEAR(result.arc_length, 11.0, resolution + 0.02);
+    EXPECT_LT(result.exact_checks, result.samples / 4) << "the distance field should let it skip";
+  }
+}
+
+TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
+  std::mt19937_64 rng(29);
+  const PatternParams params;
+  int eliminated = 0, cases = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    auto world = std::make_shared<World>(random_small_world(rng, 40.0, 0.05, 25));
+    if (trial % 3 == 0)
+      world->boundaries.push_back(
+          {{{0.0, uniform(rng, 2, 10)}, {40.0, uniform(rng, 2, 10)}}, DrivableSide::left});
+    auto map = std::make_shared<const CollisionMap>(world);
+    const Robot robot = trial % 2 ? norma() : point_robot();
+    const CollisionChecker fast(map, robot, CheckMode::fast), reference(map, robot, CheckMode::reference);
+    for (int state_trial = 0; state_trial < 4; ++state_trial) {
+      const MotionState start{{uniform(rng, 5, 35), uniform(rng, 5, 35), uniform(rng, -3.2, 3.2)},
+                              uniform(rng, -0.2, 0.2)};
+      const int k = std::uniform_int_distribution<int>(0, 6)(rng);
+      for (const Tentacle& t : make_pattern(params, Method::modified, start, k, uniform(rng, 0.4, 1.0))) {
+        const double up_to = uniform(rng, 0.5, 1.0) * t.length();
+        const SweepResult a = fast.sweep(t, up_to), b = reference.sweep(t, up_to);
+        ASSERT_EQ(a.reason, b.reason) << "trial " << trial << " tentacle " << t.index();
+        ASSERT_DOUBLE_EQ(a.arc_length, b.arc_length);
+        ASSERT_LE(a.exact_checks, b.exact_checks);
+        eliminated += a.reason != Elimination::none;
+        ++cases;
+      }
+    }
+  }
+  EXPECT_GT(eliminated, cases / 10);
+  EXPECT_LT(eliminated, cases * 9 / 10);
+}
+
+}  // namespace
+}  // namespace tentacles

@@ -1,0 +1,257 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "exact_geometry.hpp"
+#include "tentacles/pattern.hpp"
+#include "tentacles/planner.hpp"
+
+namespace tentacles {
+namespace {
+
+std::shared_ptr<const CollisionMap> prepare(World world) {
+  return std::make_shared<const CollisionMap>(std::make_shared<const World>(std::move(world)));
+}
+
+World with_shapes(World world, const std::vector<Shape>& shapes) {
+  for (const Shape& shape : shapes) {
+    world.obstacles.push_back(shape);
+    rasterize(world.grid, shape);
+  }
+  return world;
+}
+
+PlannerConfig thesis_config(int speed_set = 0) {
+  PlannerConfig config;
+  config.speed_set = speed_set;
+  return config;
+}
+
+TEST(Planner, RejectsDestinationsOffTheMapInsideObstaclesAndTooTight) {
+  World world = with_shapes(empty_world(60.0, 40.0, 0.05),
+                            {Circle{{40.0, 20.0}, 5.0}, Rectangle{{20.0, 30.0}, 10.0, 10.0, 0.0},
+                             Rectangle{{20.0, 24.4}, 10.0, 0.5, 0.0}});
+  world.boundaries.push_back({{{0.0, 2.0}, {60.0, 2.0}}, DrivableSide::left});
+  const Planner planner(prepare(world), norma(), thesis_config());
+  const MotionState start{{5.0, 15.0, 0.0}, 0.0};
+  struct Case {
+    Vec2 destination;
+    std::string words;
+  };
+  for (const Case& c :
+       {Case{{70.0, 10.0}, "off the map"}, Case{{40.0, 21.0}, "inside an obstacle"},
+        Case{{-0.01, 10.0}, "off the map"}, Case{{30.0, 1.0}, "beyond a boundary"},
+        // a 0.35 m slot between two rectangles: no room for a 0.635 m wide chair at any heading
+        Case{{20.0, 24.82}, "too tight"}}) {
+    const PlanResult plan = planner.plan(start, c.destination);
+    EXPECT_EQ(plan.status, PlanStatus::destination_invalid) << c.words;
+    EXPECT_NE(plan.message.find(c.words), std::string::npos) << plan.message;
+    EXPECT_TRUE(plan.segments.empty());
+  }
+  EXPECT_TRUE(planner.check_destination({50.0, 30.0}).valid);
+}
+
+TEST(Planner, StopsAndCountsReasonsWhenEveryTentacleIsBlocked) {
+  // A box of walls 3 m around the start: every tentacle of set 0 (8 m or longer) hits one.
+  const World boxed =
+      with_shapes(empty_world(40.0, 40.0, 0.05),
+                  {Rectangle{{20.0, 23.5}, 8.0, 1.0, 0.0}, Rectangle{{20.0, 16.5}, 8.0, 1.0, 0.0},
+                   Rectangle{{23.5, 20.0}, 1.0, 8.0, 0.0}, Rectangle{{16.5, 20.0}, 1.0, 8.0, 0.0}});
+  const Planner boxed_planner(prepare(boxed), point_robot(), thesis_config());
+  PlanResult plan = boxed_planner.plan({{20.0, 20.0, 0.3}, 0.0}, {35.0, 35.0});
+  ASSERT_EQ(plan.status, PlanStatus::all_blocked);
+  ASSERT_EQ(plan.steps.size(), 1u);
+  EXPECT_EQ(plan.steps[0].counts[static_cast<int>(Elimination::obstacle)], 81);
+  EXPECT_NE(plan.message.find("81 by obstacles"), std::string::npos) << plan.message;
+  EXPECT_TRUE(plan.segments.empty());
+
+  // Facing the map's edge 2 m away: everything leaves the map.
+  const Planner edge_planner(prepare(empty_world(40.0, 40.0, 0.05)), norma(), thesis_config());
+  plan = edge_planner.plan({{38.0, 20.0, 0.0}, 0.0}, {5.0, 20.0});
+  ASSERT_EQ(plan.status, PlanStatus::all_blocked);
+  EXPECT_EQ(plan.steps[0].counts[static_cast<int>(Elimination::off_map)], 81);
+
+  // Facing a boundary 1 m ahead.
+  World road = empty_world(40.0, 40.0, 0.05);
+  road.boundaries.push_back(
+      {{{30.0, 0.0}, {30.0, 40.0}}, DrivableSide::left});  // heading north, west of x = 30 is on the left
+  const Planner road_planner(prepare(road), point_robot(), thesis_config());
+  plan = road_planner.plan({{29.0, 20.0, 0.0}, 0.0}, {5.0, 20.0});
+  ASSERT_EQ(plan.status, PlanStatus::all_blocked);
+  EXPECT_EQ(plan.steps[0].counts[static_cast<int>(Elimination::boundary)], 81);
+}
+
+TEST(Planner, ChainsTentaclesFromTheLastEndStateAndZoomsIn) {
+  // Set 8 is left out on purpose: here its tightest zoomed radius (11.7 m) makes it circle the destination,
+  // which AlwaysEndsEvenWhenTheGreedyHeuristicIsTrapped covers.
+  for (int k : {0, 2, 4, 6}) {
+    const World world = with_shapes(empty_world(200.0, 200.0, 0.1), {Circle{{70.0, 80.0}, 8.0}});
+    const Planner planner(prepare(world), norma(), thesis_config(k));
+    const MotionState start{{20.0, 25.0, 0.0}, 0.0};
+    const Vec2 destination{150.0, 160.0};
+    const PlanResult plan = planner.plan(start, destination);
+    ASSERT_EQ(plan.status, PlanStatus::arrived) << plan.message;
+    const double total = std::hypot(destination.x - start.pose.x, destination.y - start.pose.y);
+    MotionState expected_start = start;
+    for (const Segment& segment : plan.segments) {
+      const MotionState& s = segment.tentacle.start();
+      EXPECT_NEAR(s.pose.x, expected_start.pose.x, 1e-9);
+      EXPECT_NEAR(s.pose.y, expected_start.pose.y, 1e-9);
+      EXPECT_NEAR(std::remainder(s.pose.theta - expected_start.pose.theta, 2 * M_PI), 0.0, 1e-9);
+      EXPECT_NEAR(s.yaw_rate, expected_start.yaw_rate, 1e-12) << "the yaw rate carries over";
+      const double d = std::hypot(destination.x - s.pose.x, destination.y - s.pose.y);
+      EXPECT_NEAR(segment.zoom, std::clamp(0.4 + 0.6 * d / total, 0.4, 1.0), 1e-12);
+      expected_start = segment.tentacle.state_at(segment.length);
+    }
+    const MotionState end = plan.end_state();
+    EXPECT_LE(std::hypot(end.pose.x - destination.x, end.pose.y - destination.y), 5.0 + 1e-9);
+  }
+}
+
+TEST(Planner, ArrivalCutsTheTentacleWhereItFirstEntersTheCircle) {
+  std::mt19937_64 rng(41);
+  const PatternParams params;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int k = std::uniform_int_distribution<int>(0, 12)(rng);
+    const SpeedSet set(params, k);
+    const Tentacle t(Method::modified,
+                     {{0.0, 0.0, 0.0}, std::uniform_real_distribution<double>(-0.1, 0.1)(rng)},
+                     tentacle_spec(params, set, std::uniform_int_distribution<int>(0, 80)(rng)));
+    const MotionState probe = t.state_at(std::uniform_real_distribution<double>(0.3, 1.0)(rng) * t.length());
+    const Vec2 destination{probe.pose.x + std::uniform_real_distribution<double>(-6, 6)(rng),
+                           probe.pose.y + std::uniform_real_distribution<double>(-6, 6)(rng)};
+    const double tolerance = 5.0;
+    // Brute force: the first of 0.5 mm samples inside the circle.
+    std::optional<double> expected;
+    for (const auto& s : t.sample(0.0005))
+      if (std::hypot(s.state.pose.x - destination.x, s.state.pose.y - destination.y) <= tolerance) {
+        expected = s.arc_length;
+        break;
+      }
+    const auto found = first_arrival(t, destination, tolerance);
+    ASSERT_EQ(found.has_value(), expected.has_value()) << trial;
+    if (found) EXPECT_NEAR(*found, *expected, 0.0006) << trial;
+  }
+}
+
+TEST(Planner, FinalSelectionPicksTheLowestHeuristic) {
+  std::mt19937_64 rng(43);
+  for (int trial = 0; trial < 100; ++trial) {
+    RandomMapParams params;
+    params.resolution = 0.25;
+    params.seed = rng();
+    const MotionState start{{20.0, 25.0, std::uniform_real_distribution<double>(-3, 3)(rng)}, 0.0};
+    const Vec2 destination{65.0, 55.0};
+    PlannerConfig config = thesis_config(std::uniform_int_distribution<int>(0, 8)(rng));
+    config.dead_end_check = false;
+    const Planner planner(prepare(random_obstacle_world(params, {{20.0, 25.0}, destination})), point_robot(),
+                          config);
+    const double travelled = std::uniform_real_distribution<double>(0.0, 30.0)(rng);
+    const StepResult step = planner.step(start, destination, 0.8, travelled);
+    std::optional<int> best;
+    double best_cost = INFINITY;
+    int feasible = 0;
+    for (std::size_t i = 0; i < step.tentacles.size(); ++i) {
+      if (step.verdicts[i].reason != Elimination::none) continue;
+      ++feasible;
+      const MotionState end = step.tentacles[i].state_at(step.verdicts[i].checked_length);
+      const double d_g = std::hypot(end.pose.x - destination.x, end.pose.y - destination.y);
+      const double t_path = (travelled + step.verdicts[i].checked_length) / planner.speed_set().speed();
+      const double h = 4.0 * d_g + 1.0 * t_path;
+      if (h < best_cost) best_cost = h, best = static_cast<int>(i);
+    }
+    EXPECT_EQ(step.feasible(), feasible);
+    EXPECT_EQ(step.counts[0] + step.counts[1] + step.counts[2] + step.counts[3], 81);
+    EXPECT_EQ(step.chosen, best) << trial;
+  }
+}
+
+TEST(Planner, AlwaysEndsEvenWhenTheGreedyHeuristicIsTrapped) {
+  // A U-shaped trap opening away from the destination: straight-line d_g pulls the robot into it.
+  const World world = with_shapes(empty_world(100.0, 100.0, 0.1), {Rectangle{{60.0, 50.0}, 2.0, 40.0, 0.0},
+                                                                   Rectangle{{45.0, 70.0}, 30.0, 2.0, 0.0},
+                                                                   Rectangle{{45.0, 30.0}, 30.0, 2.0, 0.0}});
+  for (bool dead_end_check : {true, false}) {
+    PlannerConfig config = thesis_config(0);
+    config.dead_end_check = dead_end_check;
+    config.max_iterations = 300;
+    const Planner planner(prepare(world), point_robot(), config);
+    const PlanResult plan = planner.plan({{40.0, 50.0, 0.0}, 0.0}, {90.0, 50.0});
+    EXPECT_NE(plan.status, PlanStatus::arrived);
+    EXPECT_LE(plan.segments.size(), 300u);
+    EXPECT_FALSE(plan.message.empty());
+  }
+}
+
+TEST(Planner, IterationCapStopsTheLoop) {
+  PlannerConfig config = thesis_config(0);
+  config.max_iterations = 2;
+  const Planner planner(prepare(empty_world(300.0, 300.0, 0.25)), point_robot(), config);
+  const PlanResult plan = planner.plan({{10.0, 10.0, 0.7}, 0.0}, {290.0, 290.0});
+  EXPECT_EQ(plan.status, PlanStatus::iteration_limit);
+  EXPECT_EQ(plan.segments.size(), 2u);
+}
+
+// Brute force: the footprint along every chosen segment, every 5 cm, against the exact obstacle shapes.
+double closest_approach(const Segment& segment, const Robot& robot, const std::vector<Shape>& shapes) {
+  double closest = INFINITY;
+  for (const auto& s : segment.tentacle.sample(0.05)) {
+    if (s.arc_length > segment.length) break;
+    closest = std::min(closest, test::footprint_distance(robot.footprint.at(s.state.pose), shapes));
+  }
+  return closest;
+}
+
+TEST(Planner, NoChosenTentacleCollidesOnAThousandRandomMaps) {
+  std::mt19937_64 rng(2017);
+  int arrived = 0, segments = 0;
+  for (int map_index = 0; map_index < 1000; ++map_index) {
+    RandomMapParams params;
+    params.resolution = 0.25;
+    params.rotate_rectangles = map_index % 2 == 1;
+    params.seed = rng();
+    const Vec2 start{20.0, 25.0}, destination{65.0, 55.0};
+    const World world = random_obstacle_world(params, {start, destination});
+    PlannerConfig config = thesis_config(static_cast<int>(map_index % 3) * 4);
+    config.method = map_index % 4 < 2 ? Method::modified : Method::classic;
+    config.max_iterations = 12;
+    const Robot robot = map_index % 5 == 0 ? point_robot() : norma();
+    const Planner planner(prepare(world), robot, config);
+    const PlanResult plan = planner.plan({{start.x, start.y, std::atan2(30.0, 45.0)}, 0.0}, destination);
+    arrived += plan.status == PlanStatus::arrived;
+    for (const Segment& segment : plan.segments) {
+      ++segments;
+      ASSERT_GT(closest_approach(segment, robot, world.obstacles), 0.0)
+          << "map " << map_index << " segment through tentacle " << segment.tentacle.index();
+    }
+  }
+  EXPECT_GT(arrived, 500);
+  EXPECT_GT(segments, 2000);
+}
+
+TEST(Planner, FastAndReferenceChecksPlanTheSamePath) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 12; ++trial) {
+    RandomMapParams params;
+    params.resolution = 0.1;
+    params.seed = rng();
+    const World world = random_obstacle_world(params, {{20.0, 25.0}, {65.0, 55.0}});
+    auto map = prepare(world);
+    PlannerConfig fast = thesis_config(static_cast<int>(trial % 3) * 4), reference = fast;
+    reference.check_mode = CheckMode::reference;
+    const MotionState start{{20.0, 25.0, 0.6}, 0.0};
+    const PlanResult a = Planner(map, norma(), fast).plan(start, {65.0, 55.0});
+    const PlanResult b = Planner(map, norma(), reference).plan(start, {65.0, 55.0});
+    ASSERT_EQ(a.status, b.status);
+    ASSERT_EQ(a.segments.size(), b.segments.size());
+    for (std::size_t i = 0; i < a.segments.size(); ++i) {
+      EXPECT_EQ(a.segments[i].tentacle.index(), b.segments[i].tentacle.index());
+      EXPECT_EQ(a.steps[a.segments[i].step].counts, b.steps[b.segments[i].step].counts);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tentacles
