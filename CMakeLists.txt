@@ -38,13 +38,17 @@ add_library(tentacles
   src/collision.cpp
   src/critics.cpp
   src/planner.cpp
+  src/simulator.cpp
+  src/execution.cpp
+  src/experiment.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(tentacles PUBLIC cxx_std_20)
-target_link_libraries(tentacles PRIVATE fmt::fmt)
+find_package(Threads REQUIRED)
+target_link_libraries(tentacles PRIVATE fmt::fmt PUBLIC Threads::Threads)
 target_compile_options(tentacles PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 set_target_properties(tentacles PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME tentacles)
 

@@ -5,6 +5,7 @@ add_library(tentacles_io
   io/src/pattern_io.cpp
   io/src/scenario.cpp
   io/src/plan_io.cpp
+  io/src/run_io.cpp
   io/src/map_server.cpp
 )
 add_library(tentacles::io ALIAS tentacles_io)
@@ -17,6 +18,7 @@ add_library(tentacles_plot
   plot/src/figure.cpp
   plot/src/pattern_plot.cpp
   plot/src/plan_plot.cpp
+  plot/src/simulation_plot.cpp
 )
 add_library(tentacles::plot ALIAS tentacles_plot)
 target_include_directories(tentacles_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)

@@ -3,6 +3,10 @@ add_executable(tentacles_cli
   cli_common.cpp
   pattern_command.cpp
   plan_command.cpp
+  model_options.cpp
+  simulate_command.cpp
+  demo_command.cpp
+  sweep_command.cpp
 )
 set_target_properties(tentacles_cli PROPERTIES OUTPUT_NAME tentacles)
 target_link_libraries(tentacles_cli PRIVATE tentacles::tentacles tentacles::io tentacles::plot CLI11::CLI11 fmt::fmt)

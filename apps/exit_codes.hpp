@@ -9,5 +9,7 @@ inline constexpr int kExitBadInput = 2;            // bad option, file or value
 inline constexpr int kExitDestinationInvalid = 3;  // destination off the map or not free for the robot
 inline constexpr int kExitAllBlocked = 4;          // every tentacle eliminated
 inline constexpr int kExitNotArrived = 5;          // iteration cap or no progress
+inline constexpr int kExitTruePathCollided = 6;    // simulate: arrived, but the driven path collides
+inline constexpr int kExitInterrupted = 130;       // stopped by a signal; nothing written
 
 }  // namespace tentacles::cli

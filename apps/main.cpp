@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   int exit_code = kExitOk;
   add_pattern_command(app, exit_code);
   add_plan_command(app, exit_code);
+  add_simulate_command(app, exit_code);
+  add_demo_command(app, exit_code);
+  add_sweep_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -26,9 +26,12 @@ CollisionMap::CollisionMap(std::shared_ptr<const World> world) : world_(std::mov
   if (!world_) throw InvalidArgument("world: must not be null");
   const OccupancyGrid& g = world_->grid;
   mask_.resize(static_cast<std::size_t>(g.width()) * g.height());
-  for (int y = 0; y < g.height(); ++y)
-    for (int x = 0; x < g.width(); ++x)
-      mask_[static_cast<std::size_t>(y) * g.width() + x] = is_obstacle(*world_, x, y) ? 1 : 0;
+  const std::int8_t threshold = static_cast<std::int8_t>(std::clamp(world_->occupied_threshold, 0, 100));
+  const bool unknown_blocks = !world_->unknown_is_free;
+  const std::vector<std::int8_t>& cells = g.data();
+  // The same rule as is_obstacle(), over the whole grid at once.
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    mask_[i] = static_cast<std::uint8_t>(cells[i] < 0 ? unknown_blocks : cells[i] >= threshold);
   distance_ = DistanceField(mask_, g.width(), g.height());
 }
 

@@ -8,21 +8,25 @@ namespace tentacles {
 
 DistanceField::DistanceField(const std::vector<std::uint8_t>& obstacle, int width, int height)
     : width_(width), height_(height), cells_(static_cast<std::size_t>(width) * height) {
-  // Pass 1, per column: the distance to the nearest obstacle in the same column, in cells. Stored in cells_
-  // for now.
+  // Pass 1, per column: the distance to the nearest obstacle in the same column, in cells. Swept a row at a
+  // time (all columns together) so that memory is read in order.
   const std::uint16_t far = kFar;
-  for (int x = 0; x < width; ++x) {
-    std::uint32_t run = far;
-    for (int y = 0; y < height; ++y) {
-      const std::size_t i = static_cast<std::size_t>(y) * width + x;
-      run = obstacle[i] ? 0 : std::min<std::uint32_t>(run + 1, far);
-      cells_[i] = static_cast<std::uint16_t>(run);
+  std::vector<std::uint32_t> run(width, far);
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* obstacle_row = &obstacle[static_cast<std::size_t>(y) * width];
+    std::uint16_t* row = &cells_[static_cast<std::size_t>(y) * width];
+    for (int x = 0; x < width; ++x) {
+      run[x] = obstacle_row[x] ? 0u : std::min<std::uint32_t>(run[x] + 1u, far);
+      row[x] = static_cast<std::uint16_t>(run[x]);
     }
-    run = far;
-    for (int y = height - 1; y >= 0; --y) {
-      const std::size_t i = static_cast<std::size_t>(y) * width + x;
-      run = obstacle[i] ? 0 : std::min<std::uint32_t>(run + 1, far);
-      cells_[i] = static_cast<std::uint16_t>(std::min<std::uint32_t>(cells_[i], run));
+  }
+  std::fill(run.begin(), run.end(), far);
+  for (int y = height - 1; y >= 0; --y) {
+    const std::uint8_t* obstacle_row = &obstacle[static_cast<std::size_t>(y) * width];
+    std::uint16_t* row = &cells_[static_cast<std::size_t>(y) * width];
+    for (int x = 0; x < width; ++x) {
+      run[x] = obstacle_row[x] ? 0u : std::min<std::uint32_t>(run[x] + 1u, far);
+      row[x] = static_cast<std::uint16_t>(std::min<std::uint32_t>(row[x], run[x]));
     }
   }
   // Pass 2, per row: the lower envelope of the parabolas (x - q)^2 + g(q)^2.

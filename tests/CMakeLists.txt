@@ -7,6 +7,7 @@ add_executable(tentacles_tests
   test_tentacle.cpp
   test_collision.cpp
   test_planner.cpp
+  test_simulator.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
@@ -15,6 +16,7 @@ if(TENTACLES_BUILD_APPS)
   add_executable(tentacles_cli_tests
     test_cli_pattern.cpp
     test_cli_plan.cpp
+    test_cli_simulate.cpp
   )
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io nlohmann_json::nlohmann_json
                         GTest::gtest GTest::gtest_main)

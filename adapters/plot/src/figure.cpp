@@ -164,6 +164,7 @@ void Figure::title(const std::string& text) {
 Panel Figure::add_panel(double left, double top, double width, double height, const Bounds& data,
                         const Axes& axes) {
   cairo_t* cr = canvas_->cr;
+  cairo_set_dash(cr, nullptr, 0, 0.0);
   // Room for the title above, tick labels and axis labels to the left and below.
   const double title_room = axes.title.empty() ? 8.0 : 30.0;
   const double plot_left = left + 64.0;
@@ -195,7 +196,7 @@ Panel Figure::add_panel(double left, double top, double width, double height, co
     cairo_line_to(cr, px, plot_top + plot_height);
     cairo_stroke(cr);
     set_color(cr, colors::black);
-    anchored_text(cr, tick_label(x, step_x), px, plot_top + plot_height + 5.0, 0.5, 0.0);
+    if (axes.x_ticks) anchored_text(cr, tick_label(x, step_x), px, plot_top + plot_height + 5.0, 0.5, 0.0);
   }
   for (double y = std::ceil(b.min_y / step_y) * step_y; y <= b.max_y + 1e-9 * step_y; y += step_y) {
     const auto [unused, py] = panel.to_pixels({b.min_x, y});

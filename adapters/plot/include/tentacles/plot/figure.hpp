@@ -96,7 +96,8 @@ struct Axes {
   std::string title;
   std::string x_label = "x [m]";
   std::string y_label = "y [m]";
-  bool equal = true;  // one unit is as long on both axes
+  bool equal = true;    // one unit is as long on both axes
+  bool x_ticks = true;  // numbers along the x axis
 };
 
 /// A drawing of one or more panels, recorded and then written as PNG or SVG.

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tentacles/experiment.hpp"
+
+namespace tentacles::io {
+
+nlohmann::json robot_model_to_json(const RobotModelParams& model);
+
+/// The metrics of a run: max_deviation and rms_deviation (time-aligned), max_cross_track, rms_cross_track,
+/// collided, and where the true path first collided.
+nlohmann::json metrics_to_json(const Run& run);
+
+/// `simulate`'s run.json: the plan (as plan.json has it), the planned and the true path at the control rate
+/// as rows [t, x, y, theta] and [t, x, y, theta, v, yaw_rate], the metrics and the status.
+nlohmann::json run_to_json(const Run& run, const Planner& planner, const MotionState& start, Vec2 destination,
+                           const RobotModelParams& model, const ExecutionParams& execution);
+
+/// Sweep rows as CSV with a header line.
+std::string sweep_to_csv(const std::vector<SweepRow>& rows);
+
+/// Per method and speed set: runs, shares arrived / blocked / collided, and the deviation's median, p95 and
+/// max.
+struct SweepSummary {
+  int speed_set = 0;
+  Method method = Method::modified;
+  int runs = 0;
+  double arrived = 0.0, blocked = 0.0, collided = 0.0;  // shares in [0, 1]
+  Spread deviation;                                     // of max_deviation [m]
+  Spread cross_track;                                   // of max_cross_track [m]
+};
+std::vector<SweepSummary> summarize(const std::vector<SweepRow>& rows, const std::vector<int>& speed_sets);
+nlohmann::json summary_to_json(const std::vector<SweepSummary>& summary);
+std::string summary_to_markdown(const std::vector<SweepSummary>& summary);
+
+}  // namespace tentacles::io

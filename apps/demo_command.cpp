@@ -1,0 +1,171 @@
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "tentacles/io/files.hpp"
+#include "tentacles/io/run_io.hpp"
+#include "tentacles/plot/plan_plot.hpp"
+#include "tentacles/plot/simulation_plot.hpp"
+
+namespace tentacles::cli {
+
+namespace {
+
+// The thesis's biggest deviations (spec §9), one random map per speed set.
+const std::map<std::pair<int, Method>, std::string> kThesis = {
+    {{0, Method::modified}, "~0.1"}, {{0, Method::classic}, "~0.9"}, {{4, Method::modified}, "~0.4"},
+    {{4, Method::classic}, "~0.9"},  {{8, Method::modified}, "0.3"}, {{8, Method::classic}, "4"}};
+
+struct DemoOptions {
+  std::string out = "demo-out";
+  std::uint64_t seed = 22;
+  std::vector<int> speed_sets = {0, 4, 8};
+};
+
+struct DemoRow {
+  int speed_set;
+  Method method;
+  Run thesis_model;
+  Run realistic_model;
+};
+
+void run_demo(const DemoOptions& o, int& exit_code) {
+  const auto started = std::chrono::steady_clock::now();
+  PlannerConfig base;
+  for (int k : o.speed_sets) validate_speed_set(base.pattern, k);
+  const std::filesystem::path out = prepare_output_directory(o.out);
+
+  // The chapter 6 setting: one seeded random map, 100 x 100 m at 50 cells/m, start (20, 25), destination (65,
+  // 55).
+  RandomMapParams map_params;
+  map_params.seed = o.seed;
+  const MotionState start{{20.0, 25.0, 0.0}, 0.0};
+  const Vec2 destination{65.0, 55.0};
+  const auto world =
+      std::make_shared<const World>(random_obstacle_world(map_params, {{20.0, 25.0}, destination}));
+  const auto map = std::make_shared<const CollisionMap>(world);
+  const Robot robot = norma();
+  std::cout << fmt::format(
+      "demo: map seed {}, 100 x 100 m at 50 cells/m, {} obstacles, Norma, start (20, 25), "
+      "destination (65, 55)\n",
+      o.seed, world->obstacles.size());
+
+  RobotModelParams thesis_model;
+  thesis_model.track_width = robot.track_width;
+  RobotModelParams realistic = thesis_model;
+  realistic.kind = RobotModelKind::realistic;
+  realistic.command_latency = 0.05;
+  realistic.motor_time_constant = 0.1;
+  realistic.wheel_acceleration_limit = 1.0;
+  realistic.wheel_speed_noise = 0.005;
+  realistic.seed = o.seed;
+
+  std::vector<DemoRow> rows;
+  nlohmann::json json_rows = nlohmann::json::array();
+  for (int k : o.speed_sets)
+    for (Method method : {Method::modified, Method::classic}) {
+      PlannerConfig config = base;
+      config.speed_set = k;
+      config.method = method;
+      config.control_period = 1.0 / 30.0;
+      const Planner planner(map, robot, config);
+      ExecutionParams execution;
+      execution.substeps =
+          std::max(1, static_cast<int>(std::ceil(planner.speed_set().speed() / 30.0 / 0.01)));
+      DemoRow row{k, method, plan_and_drive(planner, start, destination, thesis_model, execution),
+                  plan_and_drive(planner, start, destination, realistic, execution)};
+      const std::string stem = fmt::format("set{}-{}", k, to_string(method));
+      plot::SimulationPicture picture;
+      picture.title = fmt::format(
+          "{} tentacles, speed set {} (v = {:.3f} m/s): planned once, driven by the thesis's "
+          "robot model",
+          to_string(method), k, planner.speed_set().speed());
+      picture.world = world.get();
+      picture.run = &row.thesis_model;
+      picture.start = start;
+      picture.destination = destination;
+      picture.arrival_tolerance = config.arrival_tolerance;
+      plot::draw_simulation(picture, out / (stem + ".png"), plot::ImageFormat::png);
+      plot::draw_simulation(picture, out / (stem + ".svg"), plot::ImageFormat::svg);
+      picture.title = fmt::format(
+          "{} tentacles, speed set {}: driven by the realistic model (latency 0.05 s, lag 0.1 s, "
+          "noise 0.005 m/s)",
+          to_string(method), k);
+      picture.run = &row.realistic_model;
+      plot::draw_simulation(picture, out / (stem + "-realistic.png"), plot::ImageFormat::png);
+      const auto& d = row.thesis_model.deviation;
+      std::cout << fmt::format(
+          "demo: set {} {:8}: {}, {} tentacles, biggest deviation {:.3g} m ({:.3g} m realistic)\n", k,
+          to_string(method), to_string(row.thesis_model.plan.status), row.thesis_model.plan.segments.size(),
+          d.max_time_aligned, row.realistic_model.deviation.max_time_aligned);
+      auto run_json = io::run_to_json(row.thesis_model, planner, start, destination, thesis_model, execution);
+      io::write_file_atomically(out / (stem + ".json"), run_json.dump() + "\n");
+      const auto thesis = kThesis.find({k, method});
+      json_rows.push_back({{"speed_set", k},
+                           {"speed", planner.speed_set().speed()},
+                           {"method", std::string(to_string(method))},
+                           {"status", std::string(to_string(row.thesis_model.plan.status))},
+                           {"max_deviation", d.max_time_aligned},
+                           {"rms_deviation", d.rms_time_aligned},
+                           {"max_cross_track", d.max_cross_track},
+                           {"collided", row.thesis_model.collision.has_value()},
+                           {"realistic_max_deviation", row.realistic_model.deviation.max_time_aligned},
+                           {"realistic_collided", row.realistic_model.collision.has_value()},
+                           {"thesis_max_deviation", thesis == kThesis.end() ? "" : thesis->second}});
+      rows.push_back(std::move(row));
+    }
+
+  std::string table =
+      "| set | method | status | biggest deviation [m] | rms [m] | cross-track [m] | collided | realistic "
+      "model: "
+      "biggest deviation [m] | collided | thesis [m] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : json_rows)
+    table += fmt::format(
+        "| {} | {} | {} | {:.3g} | {:.3g} | {:.3g} | {} | {:.3g} | {} | {} |\n", r["speed_set"].get<int>(),
+        r["method"].get<std::string>(), r["status"].get<std::string>(), r["max_deviation"].get<double>(),
+        r["rms_deviation"].get<double>(), r["max_cross_track"].get<double>(),
+        r["collided"].get<bool>() ? "yes" : "no", r["realistic_max_deviation"].get<double>(),
+        r["realistic_collided"].get<bool>() ? "yes" : "no", r["thesis_max_deviation"].get<std::string>());
+  const std::string markdown = fmt::format(
+      "# Modified against classic tentacles (thesis ch. 6)\n\nOne random map (seed {}), start (20, 25), "
+      "destination (65, 55), Norma, α = 0.2 rad/s², 30 Hz. Each chain is planned once and driven without "
+      "re-planning; the biggest deviation is the largest distance between the planned and the true "
+      "position at the same time. The thesis's robot model slews the yaw rate at α; the realistic one "
+      "adds 0.05 s latency, a 0.1 s motor lag, a 1 m/s² wheel acceleration limit and 0.005 m/s wheel "
+      "speed noise (seeded). Open loop, those errors are never corrected, so they grow with the path.\n\n{}",
+      o.seed, table);
+  io::write_file_atomically(out / "summary.md", markdown);
+  nlohmann::json summary = {{"map_seed", o.seed}, {"rows", json_rows}};
+  io::write_file_atomically(out / "summary.json", summary.dump(1) + "\n");
+  std::cout << "\n" << table;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  std::cout << fmt::format(
+      "\ndemo: done in {:.1f} s. Figures (set<K>-<method>.png/.svg: map, paths, X(t), Y(t)), "
+      "runs (.json) and the summary (summary.md, summary.json) are in {}/\n",
+      seconds, out.string());
+  exit_code = kExitOk;
+}
+
+}  // namespace
+
+void add_demo_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<DemoOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("demo",
+                         "The thesis's chapter 6 experiment on a built-in map: both methods, sets "
+                         "0, 4 and 8, planned once and driven");
+  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the random map")->capture_default_str();
+  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated")->delimiter(',');
+  cmd->callback([o, &exit_code] { run_demo(*o, exit_code); });
+}
+
+}  // namespace tentacles::cli

@@ -1,0 +1,66 @@
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "tentacles/collision.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/simulator.hpp"
+
+namespace tentacles {
+
+/// How the chosen tentacles are driven (thesis ch. 6: no re-planning).
+struct ExecutionParams {
+  double control_rate = 30.0;  // commands per second [Hz]
+  int substeps = 8;            // poses recorded per tick for the collision check of the true path
+};
+
+void validate(const ExecutionParams& params);
+
+struct TrajectoryPoint {
+  double time = 0.0;  // [s]
+  Pose pose;
+  double speed = 0.0;     // [m/s]
+  double yaw_rate = 0.0;  // [rad/s]
+};
+
+/// The true path: what the robot drove.
+struct Execution {
+  std::vector<TrajectoryPoint> ticks;     // at the control rate, t = 0 .. the last command's end
+  std::vector<Pose> fine;                 // `substeps` poses per tick, for the collision check
+  std::vector<VelocityCommand> commands;  // one per tick
+};
+
+/// Sends each chosen tentacle's command (v_k, ω_j) for round(duration · rate) ticks (at least one), one
+/// tentacle after another, and records the true path. When the planner rounded its lengths to whole control
+/// periods (PlannerConfig::control_period = 1 / rate), every switch falls on a tick and nothing is lost to
+/// rounding.
+Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
+                            DifferentialDriveSimulator& simulator, const ExecutionParams& params);
+
+/// The planned state at time t along the chain of segments; t is clamped to [0, plan duration].
+MotionState planned_state_at(const PlanResult& plan, const MotionState& start, double time);
+
+/// How far the true path strays from the planned one (spec §9).
+struct Deviation {
+  std::vector<double> time_aligned;  // |p_planned(t) − p_true(t)| at each tick up to the plan's end [m]
+  std::vector<double>
+      cross_track;  // distance of each such true point to the nearest point of the planned path [m]
+  double max_time_aligned = 0.0;  // the thesis's "biggest deviation" [m]
+  double rms_time_aligned = 0.0;
+  double max_cross_track = 0.0;
+  double rms_cross_track = 0.0;
+};
+
+Deviation measure_deviation(const PlanResult& plan, const MotionState& start, const Execution& execution);
+
+/// Where the footprint, swept along the true path, first collides; empty when it never does.
+struct TruePathCollision {
+  Elimination reason = Elimination::none;
+  double time = 0.0;  // [s]
+  Pose pose;
+};
+std::optional<TruePathCollision> find_collision(const Execution& execution, const CollisionChecker& checker,
+                                                const ExecutionParams& params);
+
+}  // namespace tentacles

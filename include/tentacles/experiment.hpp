@@ -1,0 +1,72 @@
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "tentacles/execution.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+/// One run of the thesis's chapter 6 experiment: plan the chain once, then drive it without re-planning.
+struct Run {
+  PlanResult plan;
+  Execution execution;
+  Deviation deviation;
+  std::optional<TruePathCollision> collision;  // of the true path, swept by the footprint
+};
+
+Run plan_and_drive(const Planner& planner, const MotionState& start, Vec2 destination,
+                   const RobotModelParams& model, const ExecutionParams& execution);
+
+/// Median, 95th percentile and maximum of a sample (nearest-rank percentiles); zeros when empty.
+struct Spread {
+  double median = 0.0, p95 = 0.0, max = 0.0;
+  std::size_t count = 0;
+};
+Spread spread(std::vector<double> values);
+
+/// A Monte-Carlo sweep over random maps (thesis §5.1.2 maps, chapter 6 setting), both methods on the same
+/// maps.
+struct SweepParams {
+  int maps = 100;
+  std::uint64_t seed = 1;
+  std::vector<int> speed_sets = {0, 4, 8};
+  int jobs = 2;         // worker threads
+  RandomMapParams map;  // per map, its seed is derived from `seed` and the map's number
+  MotionState start{{20.0, 25.0, 0.6}, 0.0};
+  Vec2 destination{65.0, 55.0};
+  Robot robot;            // default: Norma
+  PlannerConfig planner;  // method and speed set are overwritten per run
+  RobotModelParams model;
+  ExecutionParams execution;
+};
+
+struct SweepRow {
+  int map = 0;
+  std::uint64_t map_seed = 0;
+  int speed_set = 0;
+  Method method = Method::modified;
+  PlanStatus status = PlanStatus::iteration_limit;
+  int segments = 0;
+  double length = 0.0;           // [m]
+  double max_deviation = 0.0;    // time-aligned [m]
+  double rms_deviation = 0.0;    // [m]
+  double max_cross_track = 0.0;  // [m]
+  bool collided = false;
+};
+
+/// The seed of map number `index` in a sweep seeded with `seed` (splitmix64, so neighbouring maps are
+/// unrelated).
+std::uint64_t sweep_map_seed(std::uint64_t seed, int index);
+
+/// Runs the sweep; rows come back sorted by map, speed set and method. `progress` (may be empty) is called
+/// from the workers, serialised, with the number of maps done. `cancel`, when set, stops the workers early.
+std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<void(int done)>& progress = {},
+                                const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace tentacles

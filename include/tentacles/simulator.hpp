@@ -1,0 +1,84 @@
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <random>
+#include <string_view>
+
+#include "tentacles/state.hpp"
+
+namespace tentacles {
+
+/// A velocity command, as a controller sends it each tick.
+struct VelocityCommand {
+  double speed = 0.0;     // v [m/s]
+  double yaw_rate = 0.0;  // ω [rad/s]
+};
+
+enum class RobotModelKind {
+  thesis,  // the yaw rate moves toward the command at no more than α; the speed follows at once (spec §8)
+  realistic,  // the thesis model, then latency, motor lag, wheel acceleration limits and wheel speed noise
+};
+std::string_view to_string(RobotModelKind kind);
+RobotModelKind parse_robot_model(std::string_view text);
+
+/// The differential-drive robot's dynamics. Every realistic effect is off (0) by default.
+struct RobotModelParams {
+  RobotModelKind kind = RobotModelKind::thesis;
+  double track_width = 0.54;              // ℓ [m]
+  double rotational_acceleration = 0.2;   // α, the yaw-rate slew limit [rad/s^2]
+  double command_latency = 0.0;           // a command takes effect this much later [s]
+  double motor_time_constant = 0.0;       // first-order lag of each wheel's speed [s]
+  double wheel_acceleration_limit = 0.0;  // largest |dV/dt| of a wheel, 0 = none [m/s^2]
+  double wheel_speed_noise = 0.0;         // standard deviation of Gaussian noise on each wheel's speed [m/s]
+  std::uint64_t seed = 1;                 // of the noise
+};
+
+/// Throws InvalidArgument naming the field.
+void validate(const RobotModelParams& params);
+
+/// What the simulator knows about the robot at an instant.
+struct RobotState {
+  double time = 0.0;  // [s]
+  Pose pose;
+  double speed = 0.0;               // v = (V_r + V_l) / 2 [m/s]
+  double yaw_rate = 0.0;            // ω = (V_r − V_l) / ℓ [rad/s]
+  double reference_yaw_rate = 0.0;  // the slew-limited yaw rate the wheels are asked for [rad/s]
+  double left_wheel = 0.0;          // V_l [m/s]
+  double right_wheel = 0.0;         // V_r [m/s]
+};
+
+/// A differential-drive robot with wheel ground speeds V_l, V_r (spec §8, [3.1]-[3.9]).
+///
+/// The thesis model is integrated in closed form: within an interval the yaw rate ramps linearly, then holds,
+/// at a constant speed, so the pose follows the same clothoid-then-arc formulas as a modified tentacle. The
+/// realistic model is integrated with 1 ms RK4 steps; its noise is drawn once per command.
+class DifferentialDriveSimulator {
+ public:
+  explicit DifferentialDriveSimulator(RobotModelParams params);
+
+  /// Puts the robot at a state, moving at `speed` with yaw rate state.yaw_rate, as if it had been for a
+  /// while.
+  void reset(const MotionState& state, double speed);
+  /// The command that takes effect now (or after the latency), until the next one.
+  void command(const VelocityCommand& command);
+  /// Advances time by `duration` seconds under the current command.
+  void advance(double duration);
+
+  const RobotState& state() const { return state_; }
+  const RobotModelParams& params() const { return params_; }
+
+ private:
+  void advance_thesis(double duration);
+  void advance_realistic(double duration);
+  void apply_due_commands();
+
+  RobotModelParams params_;
+  RobotState state_;
+  VelocityCommand active_;
+  std::deque<std::pair<double, VelocityCommand>> pending_;  // (time it takes effect, command)
+  std::mt19937_64 rng_;
+  double left_noise_ = 0.0, right_noise_ = 0.0;
+};
+
+}  // namespace tentacles

@@ -1,0 +1,149 @@
+#include "tentacles/execution.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include "check.hpp"
+
+namespace tentacles {
+
+void validate(const ExecutionParams& p) {
+  detail::require_positive("control_rate", p.control_rate);
+  if (p.substeps < 1) detail::fail("substeps", p.substeps, ">= 1");
+}
+
+Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
+                            DifferentialDriveSimulator& simulator, const ExecutionParams& params) {
+  validate(params);
+  Execution execution;
+  const double dt = 1.0 / params.control_rate;
+  const double initial_speed = plan.segments.empty() ? 0.0 : plan.segments.front().tentacle.speed();
+  simulator.reset(start, initial_speed);
+  auto record = [&] {
+    const RobotState& s = simulator.state();
+    execution.ticks.push_back({s.time, s.pose, s.speed, s.yaw_rate});
+  };
+  record();
+  execution.fine.push_back(simulator.state().pose);
+  long tick = 0;
+  for (const Segment& segment : plan.segments) {
+    const double duration = segment.length / segment.tentacle.speed();
+    const long ticks = std::max(1L, std::lround(duration / dt));
+    const VelocityCommand command{segment.tentacle.speed(), segment.tentacle.yaw_rate()};
+    for (long n = 0; n < ticks; ++n, ++tick) {
+      simulator.command(command);
+      execution.commands.push_back(command);
+      for (int k = 0; k < params.substeps; ++k) {
+        // Tick times from the tick count, so that they do not drift by round-off.
+        const double target = (static_cast<double>(tick) + static_cast<double>(k + 1) / params.substeps) * dt;
+        simulator.advance(std::max(0.0, target - simulator.state().time));
+        execution.fine.push_back(simulator.state().pose);
+      }
+      record();
+    }
+  }
+  return execution;
+}
+
+MotionState planned_state_at(const PlanResult& plan, const MotionState& start, double time) {
+  if (plan.segments.empty()) return start;
+  double t0 = 0.0;
+  for (std::size_t i = 0; i < plan.segments.size(); ++i) {
+    const Segment& segment = plan.segments[i];
+    const double duration = segment.length / segment.tentacle.speed();
+    if (time <= t0 + duration || i + 1 == plan.segments.size()) {
+      const double s = std::clamp((time - t0) * segment.tentacle.speed(), 0.0, segment.length);
+      return segment.tentacle.state_at(s);
+    }
+    t0 += duration;
+  }
+  return start;
+}
+
+namespace {
+
+// The planned path as short chords in a uniform hash grid, for nearest-point queries.
+class PolylineIndex {
+ public:
+  PolylineIndex(std::vector<Vec2> points, double cell) : points_(std::move(points)), cell_(cell) {
+    for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
+      const Vec2 a = points_[i], b = points_[i + 1];
+      const long x0 = key(std::min(a.x, b.x)), x1 = key(std::max(a.x, b.x));
+      const long y0 = key(std::min(a.y, b.y)), y1 = key(std::max(a.y, b.y));
+      for (long y = y0; y <= y1; ++y)
+        for (long x = x0; x <= x1; ++x) cells_[pack(x, y)].push_back(i);
+    }
+  }
+
+  /// The exact distance to the polyline, searching rings of cells outward until no nearer chord can exist.
+  double distance(Vec2 p) const {
+    if (points_.size() == 1) return norm(p - points_[0]);
+    const long cx = key(p.x), cy = key(p.y);
+    double best = INFINITY;
+    for (long ring = 0;; ++ring) {
+      for (long y = cy - ring; y <= cy + ring; ++y)
+        for (long x = cx - ring; x <= cx + ring; ++x) {
+          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring) continue;
+          const auto it = cells_.find(pack(x, y));
+          if (it == cells_.end()) continue;
+          for (std::size_t i : it->second)
+            best = std::min(best, distance_to_segment(p, points_[i], points_[i + 1]));
+        }
+      // Every chord not yet seen lies at least `ring` whole cells away.
+      if (best <= static_cast<double>(ring) * cell_ || ring > 100000) return best;
+    }
+  }
+
+ private:
+  long key(double v) const { return static_cast<long>(std::floor(v / cell_)); }
+  static std::int64_t pack(long x, long y) {
+    return (static_cast<std::int64_t>(x) << 32) ^ (y & 0xffffffffL);
+  }
+
+  std::vector<Vec2> points_;
+  double cell_;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
+};
+
+}  // namespace
+
+Deviation measure_deviation(const PlanResult& plan, const MotionState& start, const Execution& execution) {
+  Deviation d;
+  std::vector<Vec2> planned;
+  for (const PathPoint& p : path_points(plan, start, 0.02)) planned.push_back({p.x, p.y});
+  const PolylineIndex index(planned, 1.0);
+  const double end = plan.duration();
+  double sum_aligned = 0.0, sum_cross = 0.0;
+  for (const TrajectoryPoint& point : execution.ticks) {
+    if (point.time > end + 1e-9) break;
+    const MotionState planned_now = planned_state_at(plan, start, point.time);
+    const double aligned = std::hypot(planned_now.pose.x - point.pose.x, planned_now.pose.y - point.pose.y);
+    const double cross = index.distance({point.pose.x, point.pose.y});
+    d.time_aligned.push_back(aligned);
+    d.cross_track.push_back(cross);
+    d.max_time_aligned = std::max(d.max_time_aligned, aligned);
+    d.max_cross_track = std::max(d.max_cross_track, cross);
+    sum_aligned += aligned * aligned;
+    sum_cross += cross * cross;
+  }
+  if (!d.time_aligned.empty()) {
+    d.rms_time_aligned = std::sqrt(sum_aligned / static_cast<double>(d.time_aligned.size()));
+    d.rms_cross_track = std::sqrt(sum_cross / static_cast<double>(d.cross_track.size()));
+  }
+  return d;
+}
+
+std::optional<TruePathCollision> find_collision(const Execution& execution, const CollisionChecker& checker,
+                                                const ExecutionParams& params) {
+  const double dt = 1.0 / params.control_rate / params.substeps;
+  for (std::size_t i = 0; i < execution.fine.size(); ++i) {
+    const Pose& pose = execution.fine[i];
+    if (checker.free_radius(pose) > 0.0) continue;
+    const Elimination reason = checker.check_pose(pose);
+    if (reason != Elimination::none) return TruePathCollision{reason, static_cast<double>(i) * dt, pose};
+  }
+  return std::nullopt;
+}
+
+}  // namespace tentacles
