@@ -4,3 +4,10 @@ add_executable(tentacles_bench
   bench_pattern.cpp
 )
 target_link_libraries(tentacles_bench PRIVATE tentacles::tentacles benchmark::benchmark benchmark::benchmark_main)
+
+if(TENTACLES_BUILD_APPS)
+  # The planning step needs the map_server loader for the BARN and MRPB worlds.
+  target_sources(tentacles_bench PRIVATE bench_planning.cpp)
+  target_link_libraries(tentacles_bench PRIVATE tentacles::io)
+  target_compile_definitions(tentacles_bench PRIVATE TENTACLES_BENCHMARKS_DIR="${CMAKE_SOURCE_DIR}/../shared/benchmarks")
+endif()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what tentacles needs to build and test, from Debian 12 packages only. Runs apt as root or through sudo.
-# With --ros it also installs ROS 1 (ros-core-dev and the message packages) for the ROS node.
+# It includes ROS 1 as Debian packages it (ros-core-dev and the message packages), for the ROS node and its
+# integration test; --no-ros leaves ROS out.
 set -euo pipefail
 
 packages=(
@@ -9,8 +10,9 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtbb-dev
   libcairo2-dev libpng-dev fonts-dejavu-core
 )
-if [[ "${1:-}" == "--ros" ]]; then
-  packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev python3)
+if [[ "${1:-}" != "--no-ros" ]]; then
+  packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev python3
+             python3-rospy python3-rostopic)
 fi
 
 missing=()

@@ -1,7 +1,9 @@
 #include "tentacles/collision.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 
 #include "check.hpp"
 #include "grid_geometry.hpp"
@@ -52,6 +54,24 @@ double distance_to_forbidden_strip(const Boundary& boundary, std::size_t i, Vec2
   return std::hypot(du, dw);
 }
 
+// A pose in grid cells: body points map to cells with one rotation and no trigonometry per point.
+struct GridFrame {
+  double x, y, c, s, inverse_resolution;
+  GridFrame(const OccupancyGrid& grid, const Pose& pose) {
+    const GridPoint g = grid.to_grid(pose.x, pose.y);
+    x = g.x;
+    y = g.y;
+    const double theta = pose.theta - grid.info().origin.theta;
+    c = std::cos(theta);
+    s = std::sin(theta);
+    inverse_resolution = 1.0 / grid.resolution();
+  }
+  GridPoint cell(Vec2 body) const {
+    return {x + (c * body.x - s * body.y) * inverse_resolution,
+            y + (s * body.x + c * body.y) * inverse_resolution};
+  }
+};
+
 }  // namespace
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode)
@@ -59,9 +79,44 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
   if (!map_) throw InvalidArgument("collision map: must not be null");
   validate(robot_);
   circumscribed_radius_ = robot_.footprint.circumscribed_radius();
+  // Cover the footprint's body-frame bounding box with a row of discs, one per near-square piece along its
+  // long side: for Norma, three discs of 0.35 m instead of one of 0.56 m, so the certificate fails only close
+  // to contact.
+  if (robot_.footprint.is_point()) {
+    discs_.push_back({{0.0, 0.0}, 0.0});
+  } else {
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (const Vec2& v : robot_.footprint.vertices) {
+      x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
+      y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    }
+    const bool along_x = x1 - x0 >= y1 - y0;
+    const double long_side = along_x ? x1 - x0 : y1 - y0, short_side = along_x ? y1 - y0 : x1 - x0;
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil(long_side / std::max(short_side, 1e-9) - 1e-9)));
+    const double piece = long_side / pieces;
+    const double radius = 0.5 * std::hypot(piece, short_side);
+    for (int i = 0; i < pieces; ++i) {
+      const double along = (along_x ? x0 : y0) + (i + 0.5) * piece;
+      const double across = along_x ? 0.5 * (y0 + y1) : 0.5 * (x0 + x1);
+      discs_.push_back({along_x ? Vec2{along, across} : Vec2{across, along}, radius});
+    }
+    // Points along the outline, at most 5 cm (and 2 cells) apart.
+    outline_spacing_ = std::min(0.05, 2.0 * map_->grid().resolution());
+    const auto& vertices = robot_.footprint.vertices;
+    double spacing = 0.0;
+    for (std::size_t k = 0; k < vertices.size(); ++k) {
+      const Vec2 a = vertices[k], b = vertices[(k + 1) % vertices.size()];
+      const int steps = std::max(1, static_cast<int>(std::ceil(norm(b - a) / outline_spacing_)));
+      spacing = std::max(spacing, norm(b - a) / steps);
+      for (int i = 0; i < steps; ++i)
+        outline_points_.push_back(a + (static_cast<double>(i) / steps) * (b - a));
+    }
+    outline_spacing_ = spacing;
+  }
 }
 
-bool CollisionChecker::footprint_hits_obstacle(const Pose& pose) const {
+bool CollisionChecker::footprint_hits_obstacle_by_cells(const Pose& pose) const {
   const OccupancyGrid& grid = map_->grid();
   if (robot_.footprint.is_point()) {
     const GridPoint g = grid.to_grid(pose.x, pose.y);
@@ -87,6 +142,74 @@ bool CollisionChecker::footprint_hits_obstacle(const Pose& pose) const {
   return false;
 }
 
+bool CollisionChecker::footprint_hits_obstacle(const Pose& pose) const {
+  const OccupancyGrid& grid = map_->grid();
+  if (robot_.footprint.is_point()) {
+    const GridPoint g = grid.to_grid(pose.x, pose.y);
+    return map_->obstacle(static_cast<int>(std::floor(g.x)), static_cast<int>(std::floor(g.y)));
+  }
+  std::array<Vec2, 16> stack_polygon;
+  std::vector<Vec2> heap_polygon;
+  const std::size_t n = robot_.footprint.vertices.size();
+  Vec2* polygon = stack_polygon.data();
+  if (n > stack_polygon.size()) {
+    heap_polygon.resize(n);
+    polygon = heap_polygon.data();
+  }
+  double min_y = INFINITY, max_y = -INFINITY;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 v = to_world(pose, robot_.footprint.vertices[k]);
+    const GridPoint g = grid.to_grid(v.x, v.y);
+    polygon[k] = {g.x, g.y};
+    min_y = std::min(min_y, g.y), max_y = std::max(max_y, g.y);
+  }
+  // Row by row: a cell's open square meets the convex polygon exactly when the cell's x-interval meets the
+  // x-extent of the polygon's part inside the cell's row, because the square spans the whole row. That extent
+  // is reached at the row's two edges or at a vertex inside it, so one pass over the edges, stepping through
+  // the integer levels each one crosses, gives every row's extent.
+  const int y0 = std::max(0, static_cast<int>(std::floor(min_y)));
+  const int y1 = std::min(grid.height() - 1, static_cast<int>(std::ceil(max_y)) - 1);
+  if (y1 < y0) return false;
+  const int rows = y1 - y0 + 1;
+  std::array<double, 512> stack_extent;
+  std::vector<double> heap_extent;
+  double* extent = stack_extent.data();  // [2 * rows]: low, high per row
+  if (2 * rows > static_cast<int>(stack_extent.size())) {
+    heap_extent.resize(2 * static_cast<std::size_t>(rows));
+    extent = heap_extent.data();
+  }
+  for (int r = 0; r < rows; ++r) extent[2 * r] = INFINITY, extent[2 * r + 1] = -INFINITY;
+  auto widen = [&](int row, double x) {
+    if (row < y0 || row > y1) return;
+    double* e = extent + 2 * (row - y0);
+    e[0] = std::min(e[0], x);
+    e[1] = std::max(e[1], x);
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 p = polygon[k], q = polygon[(k + 1) % n];
+    // A vertex strictly inside a row counts for that row; one on a level counts for neither (open squares).
+    if (p.y != std::floor(p.y)) widen(static_cast<int>(std::floor(p.y)), p.x);
+    const double lo = std::min(p.y, q.y), hi = std::max(p.y, q.y);
+    const double slope = (q.x - p.x) / (q.y - p.y);
+    for (double level = std::floor(lo) + 1.0; level < hi; level += 1.0) {
+      const double x = p.x + (level - p.y) * slope;
+      const int above = static_cast<int>(level);
+      widen(above - 1, x);
+      widen(above, x);
+    }
+  }
+  for (int r = 0; r < rows; ++r) {
+    const double a = extent[2 * r], b = extent[2 * r + 1];
+    if (!(a < b)) continue;
+    const int x0 = std::max(0, static_cast<int>(std::floor(a)));
+    const int x1 = std::min(grid.width() - 1, static_cast<int>(std::ceil(b)) - 1);
+    if (x1 < x0) continue;
+    const std::uint8_t* cells = map_->obstacle_row(y0 + r);
+    if (std::memchr(cells + x0, 1, static_cast<std::size_t>(x1 - x0 + 1)) != nullptr) return true;
+  }
+  return false;
+}
+
 Elimination CollisionChecker::check_pose(const Pose& pose) const {
   const OccupancyGrid& grid = map_->grid();
   const std::vector<Vec2> outline = robot_.footprint.at(pose);
@@ -96,25 +219,67 @@ Elimination CollisionChecker::check_pose(const Pose& pose) const {
   }
   for (const Boundary& boundary : map_->world().boundaries)
     if (violates(boundary, outline)) return Elimination::boundary;
-  return footprint_hits_obstacle(pose) ? Elimination::obstacle : Elimination::none;
+  const bool hit =
+      mode_ == CheckMode::reference ? footprint_hits_obstacle_by_cells(pose) : footprint_hits_obstacle(pose);
+  return hit ? Elimination::obstacle : Elimination::none;
 }
 
-double CollisionChecker::free_radius(const Pose& pose) const {
+double CollisionChecker::outline_clearance(const Pose& pose) const {
   const OccupancyGrid& grid = map_->grid();
-  const GridPoint g = grid.to_grid(pose.x, pose.y);
-  if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return 0.0;
   const double resolution = grid.resolution();
-  // The map's edge.
-  double radius = resolution * std::min({g.x, g.y, grid.width() - g.x, grid.height() - g.y});
-  // Obstacles: the nearest obstacle centre is at least (d - √2/2) cells from the reference point, and its
-  // square reaches √2/2 cells nearer still.
-  const std::uint16_t cells = map_->distance_field().at(static_cast<int>(g.x), static_cast<int>(g.y));
-  if (cells != DistanceField::kFar) radius = std::min(radius, (cells - std::sqrt(2.0)) * resolution);
-  const Vec2 p{pose.x, pose.y};
-  for (const Boundary& boundary : map_->world().boundaries)
-    for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i)
-      radius = std::min(radius, distance_to_forbidden_strip(boundary, i, p));
-  return std::max(0.0, radius - circumscribed_radius_);
+  const DistanceField& field = map_->distance_field();
+  const auto& boundaries = map_->world().boundaries;
+  const GridFrame frame(grid, pose);
+  const double width = grid.width(), height = grid.height();
+  // In cells until the end: the least room found, and where it stops being worth looking.
+  double clearance = INFINITY;
+  const double enough = 0.5 * outline_spacing_ / resolution;
+  for (const Vec2& body : outline_points_) {
+    const GridPoint g = frame.cell(body);
+    if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < width && g.y < height)) return 0.0;
+    double room = std::min({g.x, g.y, width - g.x, height - g.y});
+    const std::uint16_t cells = field.at(static_cast<int>(g.x), static_cast<int>(g.y));
+    if (cells != DistanceField::kFar) room = std::min(room, cells - std::sqrt(2.0));
+    if (!boundaries.empty()) {
+      const Vec2 p = to_world(pose, body);
+      for (const Boundary& boundary : boundaries)
+        for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i)
+          room = std::min(room, distance_to_forbidden_strip(boundary, i, p) / resolution);
+    }
+    clearance = std::min(clearance, room);
+    if (clearance <= enough) return 0.0;
+  }
+  // Every point of the outline lies within half a spacing of one of the points checked.
+  return clearance * resolution - 0.5 * outline_spacing_;
+}
+
+double CollisionChecker::free_arc_length(const Pose& pose, double max_curvature) const {
+  const OccupancyGrid& grid = map_->grid();
+  const double resolution = grid.resolution();
+  const DistanceField& field = map_->distance_field();
+  const auto& boundaries = map_->world().boundaries;
+  const GridFrame frame(grid, pose);
+  double free = INFINITY;
+  for (const Disc& disc : discs_) {
+    const GridPoint g = frame.cell(disc.centre);
+    if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return 0.0;
+    // The map's edge.
+    double room = resolution * std::min({g.x, g.y, grid.width() - g.x, grid.height() - g.y});
+    // Obstacles: the nearest obstacle centre is at least (d - √2/2) cells from the disc's centre, and its
+    // square reaches √2/2 cells nearer still.
+    const std::uint16_t cells = field.at(static_cast<int>(g.x), static_cast<int>(g.y));
+    if (cells != DistanceField::kFar) room = std::min(room, (cells - std::sqrt(2.0)) * resolution);
+    if (!boundaries.empty()) {
+      const Vec2 centre = to_world(pose, disc.centre);
+      for (const Boundary& boundary : boundaries)
+        for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i)
+          room = std::min(room, distance_to_forbidden_strip(boundary, i, centre));
+    }
+    // Driving Δs along a curve of curvature at most κ moves this centre by at most Δs (1 + |c| κ).
+    free = std::min(free, (room - disc.radius) / (1.0 + norm(disc.centre) * max_curvature));
+    if (free <= 0.0) return 0.0;
+  }
+  return free;
 }
 
 double CollisionChecker::sample_spacing(const Tentacle& tentacle) const {
@@ -130,6 +295,8 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
   if (!(up_to >= 0.0)) detail::fail("up_to", up_to, ">= 0");
   const double end = std::min(up_to, tentacle.length());
   const double spacing = sample_spacing(tentacle);
+  const double max_curvature = std::max({std::abs(tentacle.curvature_at(0.0)), std::abs(tentacle.curvature()),
+                                         std::abs(tentacle.curvature_at(tentacle.length()))});
   const auto last = static_cast<long>(std::ceil(end / spacing - 1e-9));
   auto arc_at = [&](long n) { return n >= last ? end : static_cast<double>(n) * spacing; };
 
@@ -141,11 +308,17 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
     const double s = arc_at(n);
     cursor = tentacle.step(cursor, s);
     if (mode_ == CheckMode::fast) {
-      const double radius = free_radius(cursor.state.pose);
+      // Far from everything, discs that hold the footprint prove it free; closer in, points along its outline
+      // do, given that the previous sample was free: an obstacle square cannot get inside the footprint
+      // between two samples less than a cell apart without touching the outline.
+      double radius = free_arc_length(cursor.state.pose, max_curvature);
+      if (radius <= 0.0 && n > 0 && !robot_.footprint.is_point())
+        radius = outline_clearance(cursor.state.pose) / (1.0 + circumscribed_radius_ * max_curvature);
       if (radius > 0.0) {
-        // Every lattice sample closer than `radius` along the curve is closer than that in the plane too.
-        long next = n + 1;
-        while (next <= last && arc_at(next) - s < radius) ++next;
+        // Every lattice sample closer than `radius` along the curve is proven free the same way: those before
+        // floor((s + radius) / spacing) certainly are.
+        long next = std::max(n + 1, static_cast<long>(std::min(1e15, std::floor((s + radius) / spacing))));
+        if (next >= last) next = end - s < radius ? last + 1 : last;
         n = next;
         continue;
       }

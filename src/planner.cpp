@@ -151,7 +151,7 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   for (int i : order) {
     CandidateVerdict& verdict = result.verdicts[i];
     if (config_.dead_end_check && !verdict.arrives &&
-        !has_way_on(result.tentacles[i].state_at(verdict.checked_length), destination, zoom)) {
+        !has_way_on(result.tentacles[i].state_at(verdict.checked_length), destination, zoom, verdict.index)) {
       verdict.dead_end = true;
       ++result.dead_ends;
       continue;
@@ -162,10 +162,17 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   return result;
 }
 
-bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom) const {
-  for (const Tentacle& next : generate(state, zoom)) {
-    const auto arrival = first_arrival(next, destination, config_.arrival_tolerance);
-    if (checker_.sweep(next, arrival.value_or(next.length())).reason == Elimination::none) return true;
+bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom, int index) const {
+  // Try the tentacle that keeps the current turn first, then its neighbours outward: in the common case the
+  // first one is free and the check costs one sweep.
+  const std::vector<Tentacle> next = generate(state, zoom);
+  std::vector<int> order(next.size());
+  for (std::size_t j = 0; j < next.size(); ++j) order[j] = static_cast<int>(j);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return std::abs(a - index) < std::abs(b - index); });
+  for (int j : order) {
+    const auto arrival = first_arrival(next[j], destination, config_.arrival_tolerance);
+    if (checker_.sweep(next[j], arrival.value_or(next[j].length())).reason == Elimination::none) return true;
   }
   return false;
 }

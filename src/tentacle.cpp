@@ -36,6 +36,13 @@ constexpr std::array<double, 8> kWeights = {0.1012285362903763, 0.22238103445337
 // The integrand e^{iφ(s)} has derivatives of order m bounded by about (max|φ'| + sqrt|φ''|)^m. Keeping that
 // product below this per panel makes the 8-point rule's error far below 1e-12 of the panel's length.
 constexpr double kPhasePerPanel = 0.5;
+// Below this phase a single 4-point panel is as good (its error is about p^8 / 8! of the length, under
+// 1e-15).
+constexpr double kSmallPhase = 0.05;
+constexpr std::array<double, 4> kNodes4 = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                           0.8611363115940526};
+constexpr std::array<double, 4> kWeights4 = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                             0.3478548451374538};
 
 }  // namespace
 
@@ -51,6 +58,19 @@ Pose advance(const Pose& pose, double curvature, double curvature_rate, double l
     const double end_curvature = curvature + curvature_rate * length;
     const double max_curvature = std::max(std::abs(curvature), std::abs(end_curvature));
     const double phase_scale = (max_curvature + std::sqrt(std::abs(curvature_rate))) * length;
+    if (phase_scale <= kSmallPhase) {
+      double sum_x = 0.0, sum_y = 0.0;
+      for (std::size_t i = 0; i < kNodes4.size(); ++i) {
+        const double s = 0.5 * length * (1.0 + kNodes4[i]);
+        const double heading = pose.theta + s * (curvature + 0.5 * curvature_rate * s);
+        sum_x += kWeights4[i] * std::cos(heading);
+        sum_y += kWeights4[i] * std::sin(heading);
+      }
+      out.x += 0.5 * length * sum_x;
+      out.y += 0.5 * length * sum_y;
+      out.theta = detail::wrap_angle(pose.theta + length * (curvature + 0.5 * curvature_rate * length));
+      return out;
+    }
     const int panels = std::max(1, static_cast<int>(std::ceil(phase_scale / kPhasePerPanel)));
     const double panel_length = length / panels;
     double sum_x = 0.0;

@@ -30,6 +30,10 @@ class CollisionMap {
   const World& world() const { return *world_; }
   const OccupancyGrid& grid() const { return world_->grid; }
   bool obstacle(int x, int y) const { return mask_[static_cast<std::size_t>(y) * grid().width() + x] != 0; }
+  /// Row y of the obstacle mask: 1 for obstacle cells, 0 for free ones.
+  const std::uint8_t* obstacle_row(int y) const {
+    return &mask_[static_cast<std::size_t>(y) * grid().width()];
+  }
   const DistanceField& distance_field() const { return distance_; }
   std::size_t memory_bytes() const { return mask_.size() + distance_.memory_bytes(); }
 
@@ -70,16 +74,33 @@ class CollisionChecker {
   SweepResult sweep(const Tentacle& tentacle, double up_to) const;
   /// The lattice spacing used for this tentacle [m].
   double sample_spacing(const Tentacle& tentacle) const;
-  /// A radius about the pose's reference point within which nothing fails [m]; 0 when unknown or none.
-  double free_radius(const Pose& pose) const;
+  /// How far the robot may drive from this pose, along any curve whose |curvature| stays at most
+  /// `max_curvature`, before any check could fail [m]; 0 when that is not proven. Positive means the pose is
+  /// free.
+  double free_arc_length(const Pose& pose, double max_curvature) const;
 
  private:
-  bool footprint_hits_obstacle(const Pose& pose) const;
+  /// Discs whose union holds the footprint: the fast path's certificate that a pose is free.
+  struct Disc {
+    Vec2 centre;    // in the body frame [m]
+    double radius;  // [m]
+  };
+
+  bool footprint_hits_obstacle(const Pose& pose) const;  // row by row (fast)
+  bool footprint_hits_obstacle_by_cells(
+      const Pose& pose) const;  // every cell of the bounding box (reference)
+  /// A lower bound on the distance from the footprint's outline to anything that can fail [m], from the
+  /// distance field at points along the outline. Proves a pose free only when the previous sample was free
+  /// (see sweep()).
+  double outline_clearance(const Pose& pose) const;
 
   std::shared_ptr<const CollisionMap> map_;
   Robot robot_;
   CheckMode mode_;
   double circumscribed_radius_;
+  std::vector<Disc> discs_;
+  std::vector<Vec2> outline_points_;  // along the footprint's edges, body frame
+  double outline_spacing_ = 0.0;      // [m]
 };
 
 }  // namespace tentacles

@@ -116,7 +116,7 @@ class Planner {
   PlannerConfig config_;
   SpeedSet set_;
   CollisionChecker checker_;
-  bool has_way_on(const MotionState& state, Vec2 destination, double zoom) const;
+  bool has_way_on(const MotionState& state, Vec2 destination, double zoom, int index) const;
 
   std::vector<WeightedCritic> critics_;
 };

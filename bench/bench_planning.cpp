@@ -1,0 +1,120 @@
+// The planning step on three worlds, the fast path against the straightforward reference in the same binary,
+// and the preparation of a map for collision checks. Name pairs: BM_PlanningStep/<scenario> and
+// BM_PlanningStepReference/<scenario>.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "tentacles/io/map_server.hpp"
+#include "tentacles/planner.hpp"
+
+namespace {
+
+using namespace tentacles;
+
+struct BenchScenario {
+  std::shared_ptr<const CollisionMap> map;
+  MotionState start;
+  Vec2 destination;
+  PlannerConfig config;
+};
+
+const std::filesystem::path kBenchmarks = TENTACLES_BENCHMARKS_DIR;
+
+// Thesis Fig. 6.2: 100 x 100 m at 50 cells/m, ten obstacles, start (20, 25), destination (65, 55), set 0.
+const BenchScenario& fig6_2() {
+  static const BenchScenario scenario = [] {
+    RandomMapParams params;
+    params.seed = 62;
+    auto world = std::make_shared<const World>(random_obstacle_world(params, {{20.0, 25.0}, {65.0, 55.0}}));
+    return BenchScenario{
+        std::make_shared<const CollisionMap>(world), {{20.0, 25.0, 0.6}, 0.0}, {65.0, 55.0}, {}};
+  }();
+  return scenario;
+}
+
+// The wheelchair-scale pattern (a tenth of the car-sized lengths) on map_server maps.
+BenchScenario from_map(const std::filesystem::path& yaml, MotionState start, Vec2 destination) {
+  auto world = std::make_shared<World>();
+  world->grid = io::load_map_server(yaml);
+  PlannerConfig config;
+  config.pattern.length_scale = 0.1;
+  config.arrival_tolerance = 0.5;
+  return {std::make_shared<const CollisionMap>(world), start, destination, config};
+}
+
+// BARN world 150 (of 0..299, easy to hard): its task starts at (-2.25, 3.0) heading north, goal 10 m ahead.
+const BenchScenario& barn() {
+  static const BenchScenario scenario =
+      from_map(kBenchmarks / "barn/maps/world_150.yaml", {{-2.25, 3.0, 1.5708}, 0.0}, {-2.25, 13.0});
+  return scenario;
+}
+
+// MRPB office02, its first task.
+const BenchScenario& mrpb_office() {
+  static const BenchScenario scenario =
+      from_map(kBenchmarks / "mrpb/office02/map.yaml", {{-12.547, 8.542, 0.0}, 0.0}, {13.059, 1.702});
+  return scenario;
+}
+
+void planning_step(benchmark::State& state, const BenchScenario& (*make)(), CheckMode mode) {
+  const BenchScenario* scenario = nullptr;
+  try {
+    scenario = &make();
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  PlannerConfig config = scenario->config;
+  config.check_mode = mode;
+  if (std::getenv("NO_DEAD_END")) config.dead_end_check = false;
+  const Planner planner(scenario->map, norma(), config);
+  int chosen = -1, feasible = 0;
+  for (auto _ : state) {
+    const StepResult step = planner.step(scenario->start, scenario->destination, 1.0, 0.0);
+    chosen = step.chosen.value_or(-1);
+    feasible = step.feasible();
+    benchmark::DoNotOptimize(chosen);
+  }
+  state.counters["chosen"] = chosen;
+  state.counters["feasible"] = feasible;
+}
+
+BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::fast)
+    ->Name("BM_PlanningStep/fig6_2")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::reference)
+    ->Name("BM_PlanningStepReference/fig6_2")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::fast)
+    ->Name("BM_PlanningStep/barn")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::reference)
+    ->Name("BM_PlanningStepReference/barn")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::fast)
+    ->Name("BM_PlanningStep/mrpb_office")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::reference)
+    ->Name("BM_PlanningStepReference/mrpb_office")
+    ->Unit(benchmark::kMicrosecond);
+
+// Preparing a 5000 x 5000-cell grid (the Fig. 6.2 map) for collision checks: obstacle mask and distance
+// field.
+void BM_PrepareCollisionMap(benchmark::State& state) {
+  RandomMapParams params;
+  params.seed = 62;
+  auto world = std::make_shared<const World>(random_obstacle_world(params, {{20.0, 25.0}, {65.0, 55.0}}));
+  for (auto _ : state) {
+    CollisionMap map(world);
+    benchmark::DoNotOptimize(map.distance_field().at(0, 0));
+  }
+  state.counters["cells"] = static_cast<double>(world->grid.width()) * world->grid.height();
+}
+BENCHMARK(BM_PrepareCollisionMap)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
