@@ -7,6 +7,7 @@ add_executable(tentacles_cli
   simulate_command.cpp
   demo_command.cpp
   sweep_command.cpp
+  corridor_command.cpp
 )
 set_target_properties(tentacles_cli PROPERTIES OUTPUT_NAME tentacles)
 target_link_libraries(tentacles_cli PRIVATE tentacles::tentacles tentacles::io tentacles::plot CLI11::CLI11 fmt::fmt)

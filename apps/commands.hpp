@@ -11,5 +11,6 @@ void add_plan_command(CLI::App& app, int& exit_code);
 void add_simulate_command(CLI::App& app, int& exit_code);
 void add_demo_command(CLI::App& app, int& exit_code);
 void add_sweep_command(CLI::App& app, int& exit_code);
+void add_corridor_command(CLI::App& app, int& exit_code);
 
 }  // namespace tentacles::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_simulate_command(app, exit_code);
   add_demo_command(app, exit_code);
   add_sweep_command(app, exit_code);
+  add_corridor_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

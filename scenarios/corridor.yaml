@@ -13,7 +13,7 @@ map:
     - rectangle: {x: 11, y: 5, length: 2, width: 10}       # outside the second leg
     - rectangle: {x: 9, y: 9.5, length: 2, width: 1}       # the hallway's far end
 start: {x: 1.0, y: 2.0, theta: 0, yaw_rate: 0}
-destination: {x: 9.0, y: 8.0}
+destination: {x: 9.0, y: 7.0}
 robot: norma
 planner:
   method: modified

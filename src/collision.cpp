@@ -78,15 +78,16 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
     : map_(std::move(map)), robot_(std::move(robot)), mode_(mode) {
   if (!map_) throw InvalidArgument("collision map: must not be null");
   validate(robot_);
-  circumscribed_radius_ = robot_.footprint.circumscribed_radius();
+  // Samples at most 0.9 cells apart (see sample_spacing), so every point of the footprint is, between two
+  // samples, within 0.45 cells of where it is at one of them.
+  swept_ = inflate(robot_.footprint, 0.45 * map_->grid().resolution());
+  circumscribed_radius_ = swept_.circumscribed_radius();
   // Cover the footprint's body-frame bounding box with a row of discs, one per near-square piece along its
   // long side: for Norma, three discs of 0.35 m instead of one of 0.56 m, so the certificate fails only close
   // to contact.
-  if (robot_.footprint.is_point()) {
-    discs_.push_back({{0.0, 0.0}, 0.0});
-  } else {
+  {
     double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (const Vec2& v : robot_.footprint.vertices) {
+    for (const Vec2& v : swept_.vertices) {
       x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
       y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
     }
@@ -103,7 +104,7 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
     }
     // Points along the outline, at most 5 cm (and 2 cells) apart.
     outline_spacing_ = std::min(0.05, 2.0 * map_->grid().resolution());
-    const auto& vertices = robot_.footprint.vertices;
+    const auto& vertices = swept_.vertices;
     double spacing = 0.0;
     for (std::size_t k = 0; k < vertices.size(); ++k) {
       const Vec2 a = vertices[k], b = vertices[(k + 1) % vertices.size()];
@@ -116,16 +117,16 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
   }
 }
 
-bool CollisionChecker::footprint_hits_obstacle_by_cells(const Pose& pose) const {
+bool CollisionChecker::footprint_hits_obstacle_by_cells(const Pose& pose, const Footprint& footprint) const {
   const OccupancyGrid& grid = map_->grid();
-  if (robot_.footprint.is_point()) {
+  if (footprint.is_point()) {
     const GridPoint g = grid.to_grid(pose.x, pose.y);
     return map_->obstacle(static_cast<int>(std::floor(g.x)), static_cast<int>(std::floor(g.y)));
   }
   std::vector<Vec2> polygon;
-  polygon.reserve(robot_.footprint.vertices.size());
+  polygon.reserve(footprint.vertices.size());
   double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
-  for (const Vec2& v : robot_.footprint.at(pose)) {
+  for (const Vec2& v : footprint.at(pose)) {
     const GridPoint g = grid.to_grid(v.x, v.y);
     polygon.push_back({g.x, g.y});
     min_x = std::min(min_x, g.x), max_x = std::max(max_x, g.x);
@@ -142,15 +143,15 @@ bool CollisionChecker::footprint_hits_obstacle_by_cells(const Pose& pose) const 
   return false;
 }
 
-bool CollisionChecker::footprint_hits_obstacle(const Pose& pose) const {
+bool CollisionChecker::footprint_hits_obstacle(const Pose& pose, const Footprint& footprint) const {
   const OccupancyGrid& grid = map_->grid();
-  if (robot_.footprint.is_point()) {
+  if (footprint.is_point()) {
     const GridPoint g = grid.to_grid(pose.x, pose.y);
     return map_->obstacle(static_cast<int>(std::floor(g.x)), static_cast<int>(std::floor(g.y)));
   }
   std::array<Vec2, 16> stack_polygon;
   std::vector<Vec2> heap_polygon;
-  const std::size_t n = robot_.footprint.vertices.size();
+  const std::size_t n = footprint.vertices.size();
   Vec2* polygon = stack_polygon.data();
   if (n > stack_polygon.size()) {
     heap_polygon.resize(n);
@@ -158,7 +159,7 @@ bool CollisionChecker::footprint_hits_obstacle(const Pose& pose) const {
   }
   double min_y = INFINITY, max_y = -INFINITY;
   for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 v = to_world(pose, robot_.footprint.vertices[k]);
+    const Vec2 v = to_world(pose, footprint.vertices[k]);
     const GridPoint g = grid.to_grid(v.x, v.y);
     polygon[k] = {g.x, g.y};
     min_y = std::min(min_y, g.y), max_y = std::max(max_y, g.y);
@@ -211,16 +212,20 @@ bool CollisionChecker::footprint_hits_obstacle(const Pose& pose) const {
 }
 
 Elimination CollisionChecker::check_pose(const Pose& pose) const {
+  return verdict(pose, robot_.footprint);
+}
+
+Elimination CollisionChecker::verdict(const Pose& pose, const Footprint& footprint) const {
   const OccupancyGrid& grid = map_->grid();
-  const std::vector<Vec2> outline = robot_.footprint.at(pose);
+  const std::vector<Vec2> outline = footprint.at(pose);
   for (const Vec2& v : outline) {
     const GridPoint g = grid.to_grid(v.x, v.y);
     if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return Elimination::off_map;
   }
   for (const Boundary& boundary : map_->world().boundaries)
     if (violates(boundary, outline)) return Elimination::boundary;
-  const bool hit =
-      mode_ == CheckMode::reference ? footprint_hits_obstacle_by_cells(pose) : footprint_hits_obstacle(pose);
+  const bool hit = mode_ == CheckMode::reference ? footprint_hits_obstacle_by_cells(pose, footprint)
+                                                 : footprint_hits_obstacle(pose, footprint);
   return hit ? Elimination::obstacle : Elimination::none;
 }
 
@@ -312,7 +317,7 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
       // do, given that the previous sample was free: an obstacle square cannot get inside the footprint
       // between two samples less than a cell apart without touching the outline.
       double radius = free_arc_length(cursor.state.pose, max_curvature);
-      if (radius <= 0.0 && n > 0 && !robot_.footprint.is_point())
+      if (radius <= 0.0 && n > 0)
         radius = outline_clearance(cursor.state.pose) / (1.0 + circumscribed_radius_ * max_curvature);
       if (radius > 0.0) {
         // Every lattice sample closer than `radius` along the curve is proven free the same way: those before
@@ -324,7 +329,7 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
       }
     }
     ++result.exact_checks;
-    const Elimination reason = check_pose(cursor.state.pose);
+    const Elimination reason = verdict(cursor.state.pose, swept_);
     if (reason != Elimination::none) {
       result.reason = reason;
       result.arc_length = s;

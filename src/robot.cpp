@@ -40,6 +40,28 @@ Footprint rectangle_footprint(double length, double width, double axle_from_cent
   return {{{back, -side}, {front, -side}, {front, side}, {back, side}}};
 }
 
+Footprint inflate(const Footprint& footprint, double margin) {
+  detail::require_non_negative("margin", margin);
+  if (footprint.is_point()) return rectangle_footprint(2.0 * margin, 2.0 * margin);
+  if (margin == 0.0) return footprint;
+  const auto& v = footprint.vertices;
+  const std::size_t n = v.size();
+  std::vector<Vec2> normals(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 e = v[(k + 1) % n] - v[k];
+    normals[k] = (1.0 / norm(e)) * Vec2{e.y, -e.x};  // outward for counter-clockwise vertices
+  }
+  Footprint grown;
+  for (std::size_t k = 0; k < n; ++k) {
+    // Vertex k where the offset lines of edges k-1 and k meet: n_a·p = n_a·v_k + m and n_b·p = n_b·v_k + m.
+    const Vec2 a = normals[(k + n - 1) % n], b = normals[k];
+    const double det = a.x * b.y - a.y * b.x;
+    const double ra = dot(a, v[k]) + margin, rb = dot(b, v[k]) + margin;
+    grown.vertices.push_back({(ra * b.y - rb * a.y) / det, (a.x * rb - b.x * ra) / det});
+  }
+  return grown;
+}
+
 Robot norma() {
   return {"norma", rectangle_footprint(0.915, 0.635), 0.54};
 }

@@ -86,9 +86,10 @@ class CollisionChecker {
     double radius;  // [m]
   };
 
-  bool footprint_hits_obstacle(const Pose& pose) const;  // row by row (fast)
-  bool footprint_hits_obstacle_by_cells(
-      const Pose& pose) const;  // every cell of the bounding box (reference)
+  Elimination verdict(const Pose& pose, const Footprint& footprint) const;
+  bool footprint_hits_obstacle(const Pose& pose, const Footprint& footprint) const;  // row by row (fast)
+  bool footprint_hits_obstacle_by_cells(const Pose& pose,
+                                        const Footprint& footprint) const;  // every cell (reference)
   /// A lower bound on the distance from the footprint's outline to anything that can fail [m], from the
   /// distance field at points along the outline. Proves a pose free only when the previous sample was free
   /// (see sweep()).
@@ -97,7 +98,10 @@ class CollisionChecker {
   std::shared_ptr<const CollisionMap> map_;
   Robot robot_;
   CheckMode mode_;
-  double circumscribed_radius_;
+  // The footprint that sweeps check at each sample: grown by half the most that a footprint point moves
+  // between samples, so that every pose between two samples lies inside the grown footprints at its two ends.
+  Footprint swept_;
+  double circumscribed_radius_;  // of swept_
   std::vector<Disc> discs_;
   std::vector<Vec2> outline_points_;  // along the footprint's edges, body frame
   double outline_spacing_ = 0.0;      // [m]

@@ -33,6 +33,10 @@ void validate(const Robot& robot);
 /// centre.
 Footprint rectangle_footprint(double length, double width, double axle_from_centre = 0.0);
 
+/// The footprint grown by `margin` metres on every side: a polygon holding every point within `margin` of the
+/// original (edges pushed out, corners mitred). A point robot becomes a square of half-side `margin`.
+Footprint inflate(const Footprint& footprint, double margin);
+
 /// Norma, the thesis's Permobil C300 (spec §8): 0.915 x 0.635 m, centred on the axle midpoint. The track
 /// width is the chair's 0.54 m wheel spacing as we assume it; set yours for your chair.
 Robot norma();

@@ -1,0 +1,142 @@
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "tentacles/io/files.hpp"
+#include "tentacles/io/run_io.hpp"
+#include "tentacles/io/scenario.hpp"
+#include "tentacles/plot/simulation_plot.hpp"
+
+namespace tentacles::cli {
+
+namespace {
+
+// Thesis Table 7.1: biggest deviations [m] on Norma in a LIDAR-mapped corridor at 0.25 m/s.
+constexpr double kThesisClassic[4] = {0.35, 0.40, 0.37, 0.42};
+constexpr double kThesisModified[4] = {0.20, 0.18, 0.22, 0.24};
+
+struct CorridorOptions {
+  std::string scenario;
+  int runs = 4;
+  double latency = 0.05;
+  double motor_lag = 0.1;
+  double wheel_noise = 0.01;
+  std::uint64_t seed = 1;
+  std::string out;
+};
+
+void run_corridor(const CorridorOptions& o, int& exit_code) {
+  if (o.runs < 1 || o.runs > 100) throw UsageError(fmt::format("--runs = {}: must be in 1..100", o.runs));
+  io::Scenario scenario = io::read_scenario(o.scenario);
+  scenario.planner.control_period = 1.0 / 30.0;
+  RobotModelParams model;
+  model.kind = RobotModelKind::realistic;
+  model.track_width = scenario.robot.track_width;
+  model.rotational_acceleration = scenario.planner.pattern.rotational_acceleration;
+  model.command_latency = o.latency;
+  model.motor_time_constant = o.motor_lag;
+  model.wheel_speed_noise = o.wheel_noise;
+  validate(model);
+  const std::filesystem::path out = prepare_output_directory(o.out);
+  const auto world = io::build_world(scenario);
+  const auto map = std::make_shared<const CollisionMap>(world);
+
+  std::vector<std::vector<double>> deviations(2);
+  nlohmann::json runs = nlohmann::json::array();
+  int collisions = 0;
+  for (Method method : {Method::modified, Method::classic}) {
+    PlannerConfig config = scenario.planner;
+    config.method = method;
+    const Planner planner(map, scenario.robot, config);
+    ExecutionParams execution;
+    execution.substeps = std::max(1, static_cast<int>(std::ceil(planner.speed_set().speed() / 30.0 /
+                                                                (0.5 * world->grid.resolution()))));
+    for (int test = 1; test <= o.runs; ++test) {
+      model.seed = o.seed + static_cast<std::uint64_t>(test) - 1;
+      const Run run = plan_and_drive(planner, scenario.start, scenario.destination, model, execution);
+      if (run.plan.status != PlanStatus::arrived)
+        throw std::runtime_error(fmt::format("{}: the {} plan did not arrive: {}", o.scenario,
+                                             to_string(method), run.plan.message));
+      collisions += run.collision.has_value();
+      deviations[method == Method::classic].push_back(run.deviation.max_time_aligned);
+      plot::SimulationPicture picture;
+      picture.title =
+          fmt::format("{}: {} tentacles, test {} (realistic model, seed {}): X(t), Y(t) planned against true",
+                      scenario.name, to_string(method), test, model.seed);
+      picture.world = world.get();
+      picture.run = &run;
+      picture.start = scenario.start;
+      picture.destination = scenario.destination;
+      picture.arrival_tolerance = config.arrival_tolerance;
+      const std::string stem = fmt::format("{}-test{}", to_string(method), test);
+      plot::draw_simulation(picture, out / (stem + ".png"), plot::ImageFormat::png);
+      runs.push_back({{"method", std::string(to_string(method))},
+                      {"test", test},
+                      {"seed", model.seed},
+                      {"metrics", io::metrics_to_json(run)}});
+      std::cerr << fmt::format("corridor: {} test {}: biggest deviation {:.3f} m{}\n", to_string(method),
+                               test, run.deviation.max_time_aligned,
+                               run.collision ? " (the true path collides)" : "");
+    }
+  }
+  std::string header = "| biggest deviation [m] |", rule = "|---|";
+  for (int test = 1; test <= o.runs; ++test) header += fmt::format(" test {} |", test), rule += "---|";
+  std::string table = header + "\n" + rule + "\n";
+  for (int m = 1; m >= 0; --m) {
+    table += fmt::format("| {} (here) |", m == 1 ? "classic" : "modified");
+    for (double d : deviations[m]) table += fmt::format(" {:.3f} |", d);
+    table += "\n";
+  }
+  for (int m = 1; m >= 0; --m) {
+    table += fmt::format("| {} (thesis, Table 7.1) |", m == 1 ? "classic" : "modified");
+    for (int test = 0; test < o.runs; ++test)
+      table +=
+          test < 4 ? fmt::format(" {:.2f} |", m == 1 ? kThesisClassic[test] : kThesisModified[test]) : " |";
+    table += "\n";
+  }
+  const std::string markdown = fmt::format(
+      "# The corridor experiment (thesis Table 7.1)\n\n{}: {} runs per method between the same start and "
+      "goal at "
+      "{:.2f} m/s, planned once and driven open loop by the realistic model (latency {} s, motor lag {} s, "
+      "wheel "
+      "speed noise {} m/s, seeds {}..{}).\n\n{}",
+      scenario.name, o.runs, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
+      o.latency, o.motor_lag, o.wheel_noise, o.seed, o.seed + o.runs - 1, table);
+  io::write_file_atomically(out / "corridor.md", markdown);
+  io::write_file_atomically(out / "corridor.json", nlohmann::json{{"runs", runs}}.dump(1) + "\n");
+  std::cout << table;
+  std::cout << fmt::format(
+      "corridor: figures (<method>-test<N>.png), corridor.md and corridor.json are in {}/\n", out.string());
+  exit_code = collisions > 0 ? kExitTruePathCollided : kExitOk;
+}
+
+}  // namespace
+
+void add_corridor_command(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<CorridorOptions>();
+  CLI::App* cmd = app.add_subcommand("corridor",
+                                     "The thesis's corridor experiment (Table 7.1): 4 runs per method with "
+                                     "the realistic robot model");
+  cmd->add_option("--scenario", o->scenario, "The corridor scenario (scenarios/corridor.yaml)")->required();
+  cmd->add_option("--runs", o->runs, "Runs per method")->capture_default_str();
+  cmd->add_option("--latency", o->latency, "Command latency [s]")
+      ->check(finite_number())
+      ->capture_default_str();
+  cmd->add_option("--motor-lag", o->motor_lag, "Wheel time constant [s]")
+      ->check(finite_number())
+      ->capture_default_str();
+  cmd->add_option("--wheel-noise", o->wheel_noise, "Wheel speed noise [m/s]")
+      ->check(finite_number())
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the first run; run N uses seed + N - 1")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output directory (created if missing)")->required();
+  cmd->callback([o, &exit_code] { run_corridor(*o, exit_code); });
+}
+
+}  // namespace tentacles::cli

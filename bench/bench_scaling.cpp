@@ -1,0 +1,96 @@
+// How the planning step's cost grows: with the map's resolution, the tentacles per set, the tentacles' length
+// (the speed set) and the footprint's size. All on the Fig. 6.2 world (seed 62), fast path, Norma unless
+// scaled.
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+
+#include "tentacles/planner.hpp"
+
+namespace {
+
+using namespace tentacles;
+
+std::shared_ptr<const CollisionMap> fig6_2_at(double cells_per_metre) {
+  static std::mutex mutex;
+  static std::map<double, std::shared_ptr<const CollisionMap>> cache;
+  std::lock_guard lock(mutex);
+  auto& map = cache[cells_per_metre];
+  if (!map) {
+    RandomMapParams params;
+    params.seed = 62;
+    params.resolution = 1.0 / cells_per_metre;
+    map = std::make_shared<const CollisionMap>(
+        std::make_shared<const World>(random_obstacle_world(params, {{20.0, 25.0}, {65.0, 55.0}})));
+  }
+  return map;
+}
+
+void run_step(benchmark::State& state, const Planner& planner) {
+  int feasible = 0;
+  for (auto _ : state) {
+    const StepResult step = planner.step({{20.0, 25.0, 0.6}, 0.0}, {65.0, 55.0}, 1.0, 0.0);
+    feasible = step.feasible();
+    benchmark::DoNotOptimize(feasible);
+  }
+  state.counters["feasible"] = feasible;
+}
+
+void BM_StepByResolution(benchmark::State& state) {
+  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), norma(), PlannerConfig{});
+  run_step(state, planner);
+}
+BENCHMARK(BM_StepByResolution)
+    ->ArgName("cells_per_m")
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->Arg(100)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_StepByTentacleCount(benchmark::State& state) {
+  PlannerConfig config;
+  const int count = static_cast<int>(state.range(0));
+  config.pattern.tentacles_per_set = count;
+  // Keep the pattern's span: the widest tentacle stays ρ^40 R_k wide whatever the count.
+  config.pattern.radius_growth = std::pow(1.15, 40.0 / ((count - 1) / 2));
+  const Planner planner(fig6_2_at(50.0), norma(), config);
+  run_step(state, planner);
+}
+BENCHMARK(BM_StepByTentacleCount)
+    ->ArgName("tentacles")
+    ->Arg(21)
+    ->Arg(41)
+    ->Arg(81)
+    ->Arg(161)
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_StepBySpeedSet(benchmark::State& state) {
+  PlannerConfig config;
+  config.speed_set = static_cast<int>(state.range(0));
+  const Planner planner(fig6_2_at(50.0), norma(), config);
+  run_step(state, planner);
+}
+BENCHMARK(BM_StepBySpeedSet)->ArgName("set")->Arg(0)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMicrosecond);
+
+void BM_StepByFootprint(benchmark::State& state) {
+  const double scale = static_cast<double>(state.range(0)) / 100.0;
+  Robot robot = scale == 0.0 ? point_robot() : norma();
+  if (scale > 0.0) robot.footprint = rectangle_footprint(0.915 * scale, 0.635 * scale);
+  const Planner planner(fig6_2_at(50.0), robot, PlannerConfig{});
+  run_step(state, planner);
+}
+BENCHMARK(BM_StepByFootprint)
+    ->ArgName("percent_of_norma")
+    ->Arg(0)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
