@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what tentacles needs to build and test, from Debian 12 packages only. Runs apt as root or through sudo.
-# It includes ROS 1 as Debian packages it (ros-core-dev and the message packages), for the ROS node and its
-# integration test; --no-ros leaves ROS out.
+# That includes Debian's ROS 1 packages (ros-core-dev and the message packages) for the ROS node and its
+# integration test; --no-ros leaves them out.
 set -euo pipefail
 
 packages=(

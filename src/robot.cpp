@@ -42,8 +42,8 @@ Footprint rectangle_footprint(double length, double width, double axle_from_cent
 
 Footprint inflate(const Footprint& footprint, double margin) {
   detail::require_non_negative("margin", margin);
-  if (footprint.is_point()) return rectangle_footprint(2.0 * margin, 2.0 * margin);
   if (margin == 0.0) return footprint;
+  if (footprint.is_point()) return rectangle_footprint(2.0 * margin, 2.0 * margin);
   const auto& v = footprint.vertices;
   const std::size_t n = v.size();
   std::vector<Vec2> normals(n);

@@ -1,0 +1,69 @@
+#pragma once
+
+// Messages <-> core.hpp's plain types (C++17, like the message headers). Pure functions and one small marker
+// book-keeper, tested without a ROS master in ros/test/test_convert.cpp.
+
+#include <geometry_msgs/PolygonStamped.h>
+#include <geometry_msgs/Pose.h>
+#include <geometry_msgs/Quaternion.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
+#include <ros/time.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tentacles_ros/core.hpp"
+
+namespace tentacles_ros {
+
+/// The yaw of a quaternion (its rotation about z), in (-pi, pi]; scale-invariant. Throws core::Error for a
+/// quaternion that is not finite or has zero length.
+double yaw_of(const geometry_msgs::Quaternion& q);
+geometry_msgs::Quaternion quaternion_of(double yaw);
+
+core::Pose pose_of(const geometry_msgs::Pose& pose);
+geometry_msgs::Pose pose_msg(const core::Pose& pose);
+
+/// The grid's cells, resolution and origin (yaw included); core::Map::from_grid checks the rest. Throws
+/// core::Error for an origin whose orientation is no rotation.
+core::Grid grid_of(const nav_msgs::OccupancyGrid& message);
+nav_msgs::OccupancyGrid grid_msg(const core::Grid& grid, const std::string& frame, const ros::Time& stamp);
+
+geometry_msgs::Twist twist_of(const core::Command& command);
+core::Command command_of(const geometry_msgs::Twist& twist);
+
+/// Odometry of the simulated robot: the pose in `odom_frame`, the twist in `base_frame` (v along x, the yaw
+/// rate about z).
+nav_msgs::Odometry odometry_msg(const core::SimState& state, const std::string& odom_frame,
+                                const std::string& base_frame, const ros::Time& stamp);
+
+nav_msgs::Path path_msg(const std::vector<core::Pose>& poses, const std::string& frame,
+                        const ros::Time& stamp);
+
+geometry_msgs::PolygonStamped polygon_msg(const std::vector<core::Point>& points, const std::string& frame,
+                                          const ros::Time& stamp);
+
+/// The candidates of one planning step as LINE_STRIP markers in the namespace "tentacles", as the thesis's
+/// Fig. 7.2 shows them: eliminated red, feasible green, the chosen one purple and wider. It remembers the ids
+/// it published last, so that each update deletes the markers that did not come again.
+class TentacleMarkers {
+ public:
+  static constexpr const char* kNamespace = "tentacles";
+  double line_width = 0.01;         // [m]
+  double chosen_line_width = 0.04;  // [m]
+
+  visualization_msgs::MarkerArray update(const std::vector<core::Candidate>& candidates,
+                                         const std::string& frame, const ros::Time& stamp);
+  /// Deletes every marker published so far.
+  visualization_msgs::MarkerArray clear(const std::string& frame, const ros::Time& stamp);
+
+ private:
+  std::set<int> published_;
+};
+
+}  // namespace tentacles_ros

@@ -1,0 +1,81 @@
+#pragma once
+
+// The nodes' private (~) parameters, read into core.hpp's settings with the library's names, defaults and
+// units (C++17). Every error is a ParamError with one line that names the parameter and the value, e.g.
+// "~speed_set = 16: must be in 0..15".
+
+#include <ros/node_handle.h>
+
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tentacles_ros/core.hpp"
+
+namespace tentacles_ros {
+
+class ParamError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Typed access to one node's private parameters; integers are accepted where a real number is expected. It
+/// remembers every name it was asked for, so that check_no_others() can reject a misspelt parameter instead
+/// of letting it fall back to a default silently.
+class ParamReader {
+ public:
+  explicit ParamReader(const ros::NodeHandle& private_handle);
+
+  double real(const std::string& name, double fallback);
+  int integer(const std::string& name, int fallback);
+  bool boolean(const std::string& name, bool fallback);
+  std::string text(const std::string& name, const std::string& fallback);
+  /// The raw value, for lists; false when the parameter is not set.
+  bool raw(const std::string& name, XmlRpc::XmlRpcValue& value);
+
+  /// Throws ParamError naming the first private parameter that nothing asked for.
+  void check_no_others() const;
+
+  [[noreturn]] void fail(const std::string& name, const std::string& what) const;
+
+ private:
+  bool fetch(const std::string& name, XmlRpc::XmlRpcValue& value);
+
+  ros::NodeHandle handle_;
+  std::set<std::string> asked_;
+};
+
+/// ~method, ~speed_set, ~rotational_acceleration, ~speed_scale, ~length_scale, ~sigma, ~goal_weight,
+/// ~time_weight, ~arrival_tolerance, ~max_iterations, ~progress_window, ~min_progress, ~dead_end_check and
+/// ~check (fast | reference), defaulting to the library's PlannerConfig. Validated.
+core::PlannerSettings read_planner_settings(ParamReader& params);
+
+/// ~robot (norma | point, default norma as in a scenario file), then ~footprint ([[x, y], ...] about the
+/// drive-axle midpoint, convex, counter-clockwise) and ~track_width [m] override its outline and track.
+/// Validated.
+core::Robot read_robot(ParamReader& params);
+
+/// The simulated robot's dynamics, with the CLI's names: ~robot_model (thesis | realistic), ~latency [s],
+/// ~motor_lag [s], ~wheel_accel [m/s^2], ~wheel_noise [m/s], ~noise_seed, ~rotational_acceleration [rad/s^2].
+/// Validated.
+core::ModelSettings read_model_settings(ParamReader& params, double track_width);
+
+/// A number as the error messages print it (shortest form, like %g).
+std::string number(double value);
+
+/// A footprint given as text, as roslaunch's <param> and the command line pass a list: "[[x, y], ...]".
+/// Throws ParamError naming ~footprint.
+std::vector<core::Point> parse_footprint(const std::string& text);
+
+/// Runs a validation, turning its core::Error into a ParamError about "~<field>".
+template <class F>
+void validated(F&& check) {
+  try {
+    check();
+  } catch (const core::Error& e) {
+    throw ParamError(std::string("~") + e.what());
+  }
+}
+
+}  // namespace tentacles_ros

@@ -1,0 +1,51 @@
+<?xml version="1.0"?>
+<!-- The corridor of scenarios/corridor.yaml, simulated: tentacles_sim plays Norma on the map_server map
+     ros/maps/corridor.yaml and tentacles_planner drives it. roslaunch starts a master when none runs.
+
+       source build/ros/devel/setup.sh
+       roslaunch tentacles_ros corridor.launch                      # mode:=thesis to plan once and follow
+       rostopic pub -1 /move_base_simple/goal geometry_msgs/PoseStamped \
+         '{header: {frame_id: map}, pose: {position: {x: 9.0, y: 7.0}, orientation: {w: 1.0}}}'
+
+     Rviz (not installed here): rviz -d $(rospack find tentacles_ros)/rviz/tentacles.rviz -->
+<launch>
+  <arg name="mode" default="receding_horizon"/>          <!-- receding_horizon | thesis -->
+  <arg name="map_file" default="$(find tentacles_ros)/maps/corridor.yaml"/>
+  <arg name="config" default="$(find tentacles_ros)/config/norma_corridor.yaml"/>
+  <arg name="robot_model" default="thesis"/>             <!-- thesis | realistic -->
+  <arg name="latency" default="0.0"/>                    <!-- realistic only [s] -->
+  <arg name="motor_lag" default="0.0"/>                  <!-- realistic only [s] -->
+  <arg name="wheel_accel" default="0.0"/>                <!-- realistic only [m/s^2], 0: none -->
+  <arg name="wheel_noise" default="0.0"/>                <!-- realistic only [m/s] -->
+  <arg name="noise_seed" default="1"/>
+  <arg name="start_x" default="1.0"/>
+  <arg name="start_y" default="2.0"/>
+  <arg name="start_theta" default="0.0"/>
+  <arg name="odom_timeout" default="0.5"/>
+  <arg name="output" default="screen"/>
+
+  <node pkg="tentacles_ros" type="tentacles_sim" name="tentacles_sim" output="$(arg output)" required="true">
+    <param name="map_file" value="$(arg map_file)"/>
+    <param name="robot" value="norma"/>
+    <param name="robot_model" value="$(arg robot_model)"/>
+    <param name="rotational_acceleration" value="0.2"/>
+    <param name="latency" value="$(arg latency)"/>
+    <param name="motor_lag" value="$(arg motor_lag)"/>
+    <param name="wheel_accel" value="$(arg wheel_accel)"/>
+    <param name="wheel_noise" value="$(arg wheel_noise)"/>
+    <param name="noise_seed" value="$(arg noise_seed)"/>
+    <param name="start_x" value="$(arg start_x)"/>
+    <param name="start_y" value="$(arg start_y)"/>
+    <param name="start_theta" value="$(arg start_theta)"/>
+    <param name="rate" value="50.0"/>
+  </node>
+
+  <node pkg="tentacles_ros" type="tentacles_planner" name="tentacles_planner" output="$(arg output)"
+        required="true">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="mode" value="$(arg mode)"/>
+    <param name="control_rate" value="30.0"/>
+    <param name="replan_rate" value="10.0"/>
+    <param name="odom_timeout" value="$(arg odom_timeout)"/>
+  </node>
+</launch>

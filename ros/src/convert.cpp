@@ -1,0 +1,200 @@
+#include "tentacles_ros/convert.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace tentacles_ros {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap(double angle) {
+  double wrapped = std::remainder(angle, 2.0 * kPi);
+  if (wrapped <= -kPi) wrapped += 2.0 * kPi;
+  return wrapped;
+}
+
+std::string number(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+geometry_msgs::Point point(double x, double y, double z = 0.0) {
+  geometry_msgs::Point p;
+  p.x = x;
+  p.y = y;
+  p.z = z;
+  return p;
+}
+
+std_msgs::ColorRGBA colour(float r, float g, float b, float a) {
+  std_msgs::ColorRGBA c;
+  c.r = r;
+  c.g = g;
+  c.b = b;
+  c.a = a;
+  return c;
+}
+
+visualization_msgs::Marker deletion(int id, const std::string& frame, const ros::Time& stamp) {
+  visualization_msgs::Marker m;
+  m.header.frame_id = frame;
+  m.header.stamp = stamp;
+  m.ns = TentacleMarkers::kNamespace;
+  m.id = id;
+  m.action = visualization_msgs::Marker::DELETE;
+  m.pose.orientation.w = 1.0;
+  return m;
+}
+
+}  // namespace
+
+double yaw_of(const geometry_msgs::Quaternion& q) {
+  const double n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
+  if (!std::isfinite(n) || n < 1e-12)
+    throw core::Error("quaternion (" + number(q.x) + ", " + number(q.y) + ", " + number(q.z) + ", " +
+                      number(q.w) + ") is not a rotation");
+  return wrap(std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z));
+}
+
+geometry_msgs::Quaternion quaternion_of(double yaw) {
+  geometry_msgs::Quaternion q;
+  q.x = 0.0;
+  q.y = 0.0;
+  q.z = std::sin(yaw / 2.0);
+  q.w = std::cos(yaw / 2.0);
+  return q;
+}
+
+core::Pose pose_of(const geometry_msgs::Pose& pose) {
+  return {pose.position.x, pose.position.y, yaw_of(pose.orientation)};
+}
+
+geometry_msgs::Pose pose_msg(const core::Pose& pose) {
+  geometry_msgs::Pose p;
+  p.position = point(pose.x, pose.y);
+  p.orientation = quaternion_of(pose.theta);
+  return p;
+}
+
+core::Grid grid_of(const nav_msgs::OccupancyGrid& message) {
+  core::Grid grid;
+  grid.width = static_cast<int>(message.info.width);
+  grid.height = static_cast<int>(message.info.height);
+  grid.resolution = message.info.resolution;
+  try {
+    grid.origin = pose_of(message.info.origin);
+  } catch (const core::Error& e) {
+    throw core::Error(std::string("map origin: ") + e.what());
+  }
+  grid.data = message.data;
+  return grid;
+}
+
+nav_msgs::OccupancyGrid grid_msg(const core::Grid& grid, const std::string& frame, const ros::Time& stamp) {
+  nav_msgs::OccupancyGrid m;
+  m.header.frame_id = frame;
+  m.header.stamp = stamp;
+  m.info.map_load_time = stamp;
+  m.info.resolution = static_cast<float>(grid.resolution);
+  m.info.width = static_cast<std::uint32_t>(grid.width);
+  m.info.height = static_cast<std::uint32_t>(grid.height);
+  m.info.origin = pose_msg(grid.origin);
+  m.data = grid.data;
+  return m;
+}
+
+geometry_msgs::Twist twist_of(const core::Command& command) {
+  geometry_msgs::Twist t;
+  t.linear.x = command.speed;
+  t.angular.z = command.yaw_rate;
+  return t;
+}
+
+core::Command command_of(const geometry_msgs::Twist& twist) {
+  return {twist.linear.x, twist.angular.z};
+}
+
+nav_msgs::Odometry odometry_msg(const core::SimState& state, const std::string& odom_frame,
+                                const std::string& base_frame, const ros::Time& stamp) {
+  nav_msgs::Odometry o;
+  o.header.frame_id = odom_frame;
+  o.header.stamp = stamp;
+  o.child_frame_id = base_frame;
+  o.pose.pose = pose_msg(state.pose);
+  o.twist.twist.linear.x = state.speed;
+  o.twist.twist.angular.z = state.yaw_rate;
+  return o;
+}
+
+nav_msgs::Path path_msg(const std::vector<core::Pose>& poses, const std::string& frame,
+                        const ros::Time& stamp) {
+  nav_msgs::Path path;
+  path.header.frame_id = frame;
+  path.header.stamp = stamp;
+  path.poses.reserve(poses.size());
+  for (const core::Pose& p : poses) {
+    geometry_msgs::PoseStamped pose;
+    pose.header = path.header;
+    pose.pose = pose_msg(p);
+    path.poses.push_back(pose);
+  }
+  return path;
+}
+
+geometry_msgs::PolygonStamped polygon_msg(const std::vector<core::Point>& points, const std::string& frame,
+                                          const ros::Time& stamp) {
+  geometry_msgs::PolygonStamped polygon;
+  polygon.header.frame_id = frame;
+  polygon.header.stamp = stamp;
+  for (const core::Point& v : points) {
+    geometry_msgs::Point32 p;
+    p.x = static_cast<float>(v.x);
+    p.y = static_cast<float>(v.y);
+    p.z = 0.0f;
+    polygon.polygon.points.push_back(p);
+  }
+  return polygon;
+}
+
+visualization_msgs::MarkerArray TentacleMarkers::update(const std::vector<core::Candidate>& candidates,
+                                                        const std::string& frame, const ros::Time& stamp) {
+  visualization_msgs::MarkerArray array;
+  std::set<int> now;
+  for (const core::Candidate& c : candidates) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = frame;
+    m.header.stamp = stamp;
+    m.ns = kNamespace;
+    m.id = c.index;
+    m.type = visualization_msgs::Marker::LINE_STRIP;
+    m.action = visualization_msgs::Marker::ADD;
+    m.pose.orientation.w = 1.0;
+    m.scale.x = c.chosen ? chosen_line_width : line_width;
+    if (c.chosen)
+      m.color = colour(0.58f, 0.0f, 0.83f, 1.0f);  // purple
+    else if (c.verdict != core::Verdict::feasible)
+      m.color = colour(0.9f, 0.1f, 0.1f, 0.6f);  // red
+    else
+      m.color = colour(0.1f, 0.75f, 0.2f, 0.8f);  // green
+    const double z = c.chosen ? 0.02 : 0.01;      // the chosen one on top
+    for (const core::Point& p : c.points) m.points.push_back(point(p.x, p.y, z));
+    now.insert(m.id);
+    array.markers.push_back(std::move(m));
+  }
+  for (int id : published_)
+    if (!now.count(id)) array.markers.push_back(deletion(id, frame, stamp));
+  published_ = std::move(now);
+  return array;
+}
+
+visualization_msgs::MarkerArray TentacleMarkers::clear(const std::string& frame, const ros::Time& stamp) {
+  visualization_msgs::MarkerArray array;
+  for (int id : published_) array.markers.push_back(deletion(id, frame, stamp));
+  published_.clear();
+  return array;
+}
+
+}  // namespace tentacles_ros

@@ -1,0 +1,247 @@
+// tentacles_sim: the library's DifferentialDriveSimulator acting as the robot, in real time (ros::Time). It
+// obeys cmd_vel, publishes odom and the tf odom -> base_link (with a static identity map -> odom), serves a
+// map_server map as a latched OccupancyGrid, and checks the true footprint against that map at every step.
+
+#include <geometry_msgs/TransformStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <std_msgs/Bool.h>
+#include <std_msgs/Float64.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include "tentacles_ros/convert.hpp"
+#include "tentacles_ros/core.hpp"
+#include "tentacles_ros/params.hpp"
+
+namespace tentacles_ros {
+
+namespace {
+
+struct SimSettings {
+  std::string map_file;
+  bool unknown_is_free = false;
+  core::Robot robot;
+  core::ModelSettings model;
+  core::State start;
+  double rate = 50.0;        // steps and odometry messages per second [Hz]
+  double cmd_timeout = 0.5;  // a command older than this is replaced by a stop, as a base's watchdog does [s]
+  double clearance_limit = 1.0;  // clearances are searched up to this distance [m]
+  std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
+};
+
+SimSettings read_sim_settings(ParamReader& p) {
+  SimSettings s;
+  s.map_file = p.text("map_file", "");
+  if (s.map_file.empty()) p.fail("map_file", "is required: the map_server YAML to serve on map");
+  s.unknown_is_free = p.boolean("unknown_is_free", s.unknown_is_free);
+  s.robot = read_robot(p);
+  s.model = read_model_settings(p, s.robot.track_width);
+  s.start.pose.x = p.real("start_x", 0.0);
+  s.start.pose.y = p.real("start_y", 0.0);
+  s.start.pose.theta = p.real("start_theta", 0.0);
+  s.start.yaw_rate = p.real("start_yaw_rate", 0.0);
+  s.rate = p.real("rate", s.rate);
+  if (!(s.rate > 0.0 && s.rate <= 1000.0))
+    p.fail("rate", "= " + number(s.rate) + ": must be in (0, 1000] Hz");
+  s.cmd_timeout = p.real("cmd_timeout", s.cmd_timeout);
+  if (!(s.cmd_timeout >= 0.0))
+    p.fail("cmd_timeout", "= " + number(s.cmd_timeout) + ": must be >= 0 s (0: none)");
+  s.clearance_limit = p.real("clearance_limit", s.clearance_limit);
+  if (!(s.clearance_limit > 0.0))
+    p.fail("clearance_limit", "= " + number(s.clearance_limit) + ": must be > 0 m");
+  s.map_frame = p.text("map_frame", s.map_frame);
+  s.odom_frame = p.text("odom_frame", s.odom_frame);
+  s.base_frame = p.text("base_frame", s.base_frame);
+  if (s.map_frame.empty() || s.odom_frame.empty() || s.base_frame.empty())
+    throw ParamError("~map_frame, ~odom_frame and ~base_frame must name frames");
+  p.check_no_others();
+  return s;
+}
+
+class SimNode {
+ public:
+  SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, SimSettings settings)
+      : s_(std::move(settings)), simulator_(s_.model), map_(load(s_.map_file, s_.unknown_is_free)) {
+    grid_ = map_.grid();
+    for (const core::Point& v : s_.robot.footprint) reach_ = std::max(reach_, std::hypot(v.x, v.y));
+    const std::string at_start = map_.collision(s_.robot, s_.start.pose);
+    if (!at_start.empty())
+      throw ParamError("~start_x, ~start_y, ~start_theta = (" + number(s_.start.pose.x) + ", " +
+                       number(s_.start.pose.y) + ", " + number(s_.start.pose.theta) +
+                       "): the footprint collides there (" + at_start + ")");
+    simulator_.reset(s_.start, 0.0);
+
+    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 10);
+    collided_pub_ = pnh.advertise<std_msgs::Bool>("collided", 1, true);
+    clearance_pub_ = pnh.advertise<std_msgs::Float64>("clearance", 1, true);
+    cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimNode::on_cmd_vel, this);
+    pause_sub_ = pnh.subscribe("pause_odometry", 1, &SimNode::on_pause, this);
+
+    const ros::Time now = ros::Time::now();
+    map_pub_.publish(grid_msg(grid_, s_.map_frame, now));
+    if (s_.map_frame != s_.odom_frame) {
+      geometry_msgs::TransformStamped identity;
+      identity.header.stamp = now;
+      identity.header.frame_id = s_.map_frame;
+      identity.child_frame_id = s_.odom_frame;
+      identity.transform.rotation.w = 1.0;
+      static_broadcaster_.sendTransform(identity);
+    }
+    publish_collided();
+    last_step_ = last_command_ = now;
+    clearance_ = map_.clearance(s_.robot, s_.start.pose, s_.clearance_limit);
+    publish_clearance();
+    timer_ = nh.createTimer(ros::Duration(1.0 / s_.rate), &SimNode::on_timer, this);
+    ROS_INFO(
+        "tentacles_sim: %s model, map %s (%d x %d cells at %g m/cell), robot %s at (%.3f, %.3f, %.3f), %g Hz",
+        s_.model.kind.c_str(), s_.map_file.c_str(), grid_.width, grid_.height, grid_.resolution,
+        s_.robot.name.c_str(), s_.start.pose.x, s_.start.pose.y, s_.start.pose.theta, s_.rate);
+  }
+
+  ~SimNode() {
+    ROS_INFO("tentacles_sim: least footprint clearance %.3f m%s", clearance_,
+             collided_ ? ", and the footprint COLLIDED" : ", no collision");
+  }
+
+ private:
+  static core::Map load(const std::string& file, bool unknown_is_free) {
+    try {
+      return core::Map::load(file, unknown_is_free);
+    } catch (const core::Error& e) {
+      throw ParamError(std::string("~map_file: ") + e.what());
+    }
+  }
+
+  /// Advances the robot to `now`, checking the footprint along the way.
+  void advance_to(const ros::Time& now) {
+    double remaining = std::clamp((now - last_step_).toSec(), 0.0, 0.5);
+    last_step_ = now;
+    // Steps short enough that no point of the footprint moves more than a quarter cell, so that the check
+    // cannot step over one.
+    const core::SimState state = simulator_.state();
+    const double speed = std::max(std::abs(state.speed) + std::abs(state.yaw_rate) * reach_, 0.05);
+    const double max_step = std::max(0.25 * grid_.resolution / speed, 1e-3);
+    while (remaining > 0.0) {
+      const double step = std::min(remaining, max_step);
+      simulator_.advance(step);
+      remaining -= step;
+      check_pose();
+    }
+  }
+
+  void check_pose() {
+    const core::SimState state = simulator_.state();
+    const std::string reason = map_.collision(s_.robot, state.pose);
+    if (!reason.empty() && !collided_) {
+      collided_ = true;
+      ROS_ERROR("tentacles_sim: the footprint collides (%s) at (%.3f, %.3f, %.3f), t = %.2f s",
+                reason.c_str(), state.pose.x, state.pose.y, state.pose.theta, state.time);
+      publish_collided();
+    }
+  }
+
+  void on_cmd_vel(const geometry_msgs::Twist::ConstPtr& message) {
+    const core::Command command = command_of(*message);
+    if (!std::isfinite(command.speed) || !std::isfinite(command.yaw_rate)) {
+      ROS_WARN_THROTTLE(1.0, "tentacles_sim: cmd_vel ignored: not finite");
+      return;
+    }
+    const ros::Time now = ros::Time::now();
+    advance_to(now);  // the old command holds until now, the new one from now on
+    simulator_.command(command);
+    last_command_ = now;
+    stopped_by_watchdog_ = false;
+  }
+
+  void on_pause(const std_msgs::Bool::ConstPtr& message) {
+    if (message->data == paused_) return;
+    paused_ = message->data;
+    ROS_WARN("tentacles_sim: odometry %s on request",
+             paused_ ? "PAUSED (no odom, no tf odom -> base_link)" : "resumed");
+  }
+
+  void on_timer(const ros::TimerEvent&) {
+    const ros::Time now = ros::Time::now();
+    advance_to(now);
+    if (s_.cmd_timeout > 0.0 && !stopped_by_watchdog_ && (now - last_command_).toSec() > s_.cmd_timeout) {
+      stopped_by_watchdog_ = true;
+      simulator_.command({0.0, 0.0});
+      if (std::abs(simulator_.state().speed) > 1e-9)
+        ROS_WARN("tentacles_sim: no cmd_vel for %.2f s (~cmd_timeout): stopping",
+                 (now - last_command_).toSec());
+    }
+    const core::SimState state = simulator_.state();
+    const double clearance = map_.clearance(s_.robot, state.pose, s_.clearance_limit);  // sampled at ~rate
+    if (clearance < clearance_ - 1e-4) {
+      clearance_ = clearance;
+      publish_clearance();
+    }
+    if (paused_) return;
+    odom_pub_.publish(odometry_msg(state, s_.odom_frame, s_.base_frame, now));
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = now;
+    t.header.frame_id = s_.odom_frame;
+    t.child_frame_id = s_.base_frame;
+    t.transform.translation.x = state.pose.x;
+    t.transform.translation.y = state.pose.y;
+    t.transform.rotation = quaternion_of(state.pose.theta);
+    broadcaster_.sendTransform(t);
+  }
+
+  void publish_collided() {
+    std_msgs::Bool message;
+    message.data = collided_;
+    collided_pub_.publish(message);
+  }
+
+  void publish_clearance() {
+    std_msgs::Float64 message;
+    message.data = clearance_;
+    clearance_pub_.publish(message);
+  }
+
+  SimSettings s_;
+  core::Simulator simulator_;
+  core::Map map_;
+  core::Grid grid_;
+  ros::Publisher map_pub_, odom_pub_, collided_pub_, clearance_pub_;
+  ros::Subscriber cmd_sub_, pause_sub_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+  tf2_ros::StaticTransformBroadcaster static_broadcaster_;
+  ros::Timer timer_;
+  ros::Time last_step_, last_command_;
+  bool paused_ = false, collided_ = false, stopped_by_watchdog_ = false;
+  double clearance_ = INFINITY;
+  double reach_ = 0.0;  // the footprint's farthest point from the axle midpoint [m]
+};
+
+}  // namespace
+
+}  // namespace tentacles_ros
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "tentacles_sim");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    tentacles_ros::ParamReader params(pnh);
+    tentacles_ros::SimNode node(nh, pnh, tentacles_ros::read_sim_settings(params));
+    ros::spin();
+  } catch (const tentacles_ros::ParamError& e) {
+    ROS_FATAL("tentacles_sim: error: %s", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    ROS_FATAL("tentacles_sim: internal error: %s", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,380 @@
+// The nodes' boundary to the library (core.hpp) and the thesis mode's follower, against the library itself
+// (C++20, no ROS): the corridor map files, maps and clearances, planning through core, and the follower
+// driving the library's simulator.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "follower.hpp"
+#include "tentacles/collision.hpp"
+#include "tentacles/io/map_server.hpp"
+#include "tentacles/io/scenario.hpp"
+#include "tentacles/pattern.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/simulator.hpp"
+#include "tentacles_ros/core.hpp"
+
+namespace tentacles_ros {
+namespace {
+
+const std::string kSource = TENTACLES_SOURCE_DIR;
+const std::string kCorridorMap = kSource + "/ros/maps/corridor.yaml";
+
+TEST(RosCore, CorridorMapFilesMatchTheGeometryScenario) {
+  const tentacles::OccupancyGrid file = tentacles::io::load_map_server(kCorridorMap);
+  EXPECT_EQ(file.width(), 600);
+  EXPECT_EQ(file.height(), 500);
+  EXPECT_DOUBLE_EQ(file.resolution(), 0.02);
+  const auto scenario = tentacles::io::read_scenario(kSource + "/scenarios/corridor.yaml");
+  const auto geometry = tentacles::io::build_world(scenario);
+  tentacles::World loaded;
+  loaded.grid = file;
+  // The same cells: two points inside every cell, a quarter cell from its edges, get the same verdict.
+  int compared = 0, free = 0;
+  for (int j = 0; j < file.height(); ++j) {
+    for (int i = 0; i < file.width(); ++i) {
+      for (double f : {0.25, 0.75}) {
+        const double x = (i + f) * 0.02, y = (j + f) * 0.02;
+        const tentacles::GridPoint a = file.to_grid(x, y), b = geometry->grid.to_grid(x, y);
+        const bool in_file = tentacles::is_obstacle(loaded, int(a.x), int(a.y));
+        const bool in_geometry = tentacles::is_obstacle(*geometry, int(b.x), int(b.y));
+        ASSERT_EQ(in_file, in_geometry) << "at (" << x << ", " << y << ")";
+        ++compared;
+        free += !in_file;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 600 * 500);
+  EXPECT_EQ(free, 2 * (500 * 100 + 100 * 300));  // 10 x 2 m plus 2 x 6 m of hallway, in 0.02 m cells
+}
+
+TEST(RosCore, TheMapScenarioPlansAsTheGeometryOne) {
+  auto plan = [](const std::string& name) {
+    const auto scenario = tentacles::io::read_scenario(kSource + "/scenarios/" + name);
+    const tentacles::Planner planner(
+        std::make_shared<const tentacles::CollisionMap>(tentacles::io::build_world(scenario)), scenario.robot,
+        scenario.planner);
+    return planner.plan(scenario.start, scenario.destination);
+  };
+  const tentacles::PlanResult geometry = plan("corridor.yaml"), file = plan("corridor_map.yaml");
+  ASSERT_EQ(file.status, tentacles::PlanStatus::arrived) << file.message;
+  ASSERT_EQ(geometry.status, tentacles::PlanStatus::arrived) << geometry.message;
+  ASSERT_EQ(file.segments.size(), geometry.segments.size());
+  for (std::size_t i = 0; i < file.segments.size(); ++i)
+    EXPECT_EQ(file.segments[i].tentacle.index(), geometry.segments[i].tentacle.index()) << i;
+  EXPECT_NEAR(file.length(), geometry.length(), 1e-9);
+}
+
+TEST(RosCore, DefaultsAreTheLibrarys) {
+  const tentacles::PlannerConfig c;
+  const core::PlannerSettings s = core::default_planner_settings();
+  EXPECT_EQ(s.method, "modified");
+  EXPECT_EQ(s.speed_set, c.speed_set);
+  EXPECT_EQ(s.rotational_acceleration, c.pattern.rotational_acceleration);
+  EXPECT_EQ(s.arrival_tolerance, c.arrival_tolerance);
+  EXPECT_EQ(s.time_weight, c.time_weight);
+  EXPECT_EQ(s.length_scale, c.pattern.length_scale);
+  EXPECT_EQ(s.max_iterations, c.max_iterations);
+  EXPECT_EQ(s.check, "fast");
+  EXPECT_NO_THROW(core::validate(s));
+  EXPECT_DOUBLE_EQ(core::set_speed(s), 0.25);
+  const core::Robot norma = core::named_robot("norma");
+  EXPECT_EQ(norma.footprint.size(), 4u);
+  EXPECT_DOUBLE_EQ(norma.track_width, tentacles::norma().track_width);
+  EXPECT_TRUE(core::named_robot("point").footprint.empty());
+  EXPECT_EQ(core::default_model_settings().kind, "thesis");
+}
+
+TEST(RosCore, BadSettingsAreOneLineErrorsThatNameTheField) {
+  core::PlannerSettings s = core::default_planner_settings();
+  s.speed_set = 16;
+  try {
+    core::validate(s);
+    FAIL() << "no exception";
+  } catch (const core::Error& e) {
+    EXPECT_STREQ(e.what(), "speed_set = 16: must be in 0..15");
+  }
+  s = core::default_planner_settings();
+  s.method = "fancy";
+  EXPECT_THROW(core::validate(s), core::Error);
+  s = core::default_planner_settings();
+  s.check = "sometimes";
+  EXPECT_THROW(core::validate(s), core::Error);
+  EXPECT_THROW(core::named_robot("wheelchair"), core::Error);
+  core::Robot clockwise = core::named_robot("norma");
+  std::reverse(clockwise.footprint.begin(), clockwise.footprint.end());
+  EXPECT_THROW(core::validate(clockwise), core::Error);
+  core::ModelSettings m = core::default_model_settings();
+  m.latency = 0.1;  // only the realistic model has latency
+  EXPECT_THROW(core::validate(m), core::Error);
+  m.kind = "realistic";
+  EXPECT_NO_THROW(core::validate(m));
+  EXPECT_THROW(core::Map::load(kSource + "/ros/maps/missing.yaml", false), core::Error);
+}
+
+TEST(RosCore, GridsAreCheckedAndUnknownCellsBlockUnlessFree) {
+  core::Grid g;
+  g.width = 3;
+  g.height = 2;
+  g.resolution = 0.5;
+  g.origin = {1.0, -2.0, std::numbers::pi / 2};
+  g.data = {0, 100, -1, 0, 0, 50};
+  const core::Map blocked = core::Map::from_grid(g, false);
+  EXPECT_TRUE(blocked.obstacle(1, 0));
+  EXPECT_TRUE(blocked.obstacle(2, 0));  // unknown
+  EXPECT_TRUE(blocked.obstacle(2, 1));  // 50: at the threshold
+  EXPECT_FALSE(blocked.obstacle(0, 0));
+  EXPECT_FALSE(blocked.obstacle(5, 5));  // off the grid
+  EXPECT_FALSE(core::Map::from_grid(g, true).obstacle(2, 0));
+  const core::Grid back = blocked.grid();
+  EXPECT_EQ(back.data, g.data);
+  EXPECT_DOUBLE_EQ(back.origin.theta, std::numbers::pi / 2);
+  core::Grid bad = g;
+  bad.data.pop_back();
+  try {
+    core::Map::from_grid(bad, false);
+    FAIL() << "no exception";
+  } catch (const core::Error& e) {
+    EXPECT_STREQ(e.what(), "map data has 5 cells, width x height = 3 x 2");
+  }
+  bad = g;
+  bad.resolution = 0.0;
+  EXPECT_THROW(core::Map::from_grid(bad, false), core::Error);
+  bad = g;
+  bad.width = 0;
+  EXPECT_THROW(core::Map::from_grid(bad, false), core::Error);
+}
+
+TEST(RosCore, ClearanceIsTheGapToTheNearestWall) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Robot norma = core::named_robot("norma");
+  // Centred in the 2 m hallway, heading along it: 1 - 0.635 / 2 to either wall.
+  EXPECT_NEAR(map.clearance(norma, {5.0, 2.0, 0.0}, 1.0), 1.0 - 0.3175, 1e-9);
+  EXPECT_NEAR(map.clearance(norma, {5.0, 1.5, 0.0}, 1.0), 0.5 - 0.3175, 1e-9);
+  EXPECT_NEAR(map.clearance(norma, {5.0, 2.0, 0.0}, 0.3), 0.3, 1e-12);  // capped at the limit
+  EXPECT_EQ(map.clearance(norma, {5.0, 1.2, 0.0}, 1.0), 0.0);           // overlaps the wall
+  // Turned across the hallway: the half-length 0.4575 counts instead.
+  EXPECT_NEAR(map.clearance(norma, {5.0, 2.0, std::numbers::pi / 2}, 1.0), 1.0 - 0.4575, 1e-9);
+  // A point robot: the distance of the point. In the corner the nearest wall is diagonal.
+  EXPECT_NEAR(map.clearance(core::named_robot("point"), {5.0, 2.25, 0.0}, 1.0), 0.75, 1e-9);
+  EXPECT_NEAR(map.clearance(core::named_robot("point"), {8.3, 2.6, 0.0}, 1.0), std::hypot(0.3, 0.4), 1e-9);
+  EXPECT_EQ(map.collision(norma, {5.0, 2.0, 0.0}), "");
+  EXPECT_EQ(map.collision(norma, {5.0, 1.2, 0.0}), "obstacle");
+  EXPECT_EQ(map.collision(norma, {0.2, 2.0, 0.0}), "off_map");
+}
+
+TEST(RosCore, PaddingGrowsTheFootprintOnEverySide) {
+  const core::Robot norma = core::named_robot("norma");
+  const core::Robot grown = core::padded(norma, 0.05);
+  ASSERT_EQ(grown.footprint.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(std::abs(grown.footprint[i].x), 0.4575 + 0.05, 1e-12) << i;
+    EXPECT_NEAR(std::abs(grown.footprint[i].y), 0.3175 + 0.05, 1e-12) << i;
+    EXPECT_EQ(std::signbit(grown.footprint[i].x), std::signbit(norma.footprint[i].x));
+  }
+  EXPECT_NO_THROW(core::validate(grown));
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  EXPECT_NEAR(map.clearance(grown, {5.0, 1.8, 0.0}, 1.0) + 0.05, map.clearance(norma, {5.0, 1.8, 0.0}, 1.0),
+              1e-9);
+  // A triangle: every vertex moves out so that each edge lies `padding` farther from the old one.
+  core::Robot triangle{"t", {{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}}, 0.5};
+  const core::Robot t2 = core::padded(triangle, 0.1);
+  EXPECT_NEAR(t2.footprint[0].x, -0.1, 1e-12);
+  EXPECT_NEAR(t2.footprint[0].y, -0.1, 1e-12);
+  EXPECT_NEAR(t2.footprint[1].y, -0.1, 1e-12);
+  EXPECT_NEAR((t2.footprint[1].x + t2.footprint[1].y - 1.0) / std::sqrt(2.0), 0.1, 1e-12);
+  EXPECT_EQ(core::padded(core::named_robot("point"), 0.1).footprint.size(), 4u);
+  EXPECT_EQ(core::padded(norma, 0.0).footprint[2].x, norma.footprint[2].x);
+  EXPECT_THROW(core::padded(norma, -0.1), core::Error);
+}
+
+core::PlannerSettings corridor_settings() {
+  core::PlannerSettings s = core::default_planner_settings();
+  s.length_scale = 0.1;
+  s.time_weight = 0.25;
+  s.arrival_tolerance = 0.5;
+  s.max_iterations = 300;
+  return s;
+}
+
+TEST(RosCore, StepIsThePlannersStep) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Robot norma = core::named_robot("norma");
+  const core::Planner planner(map, norma, corridor_settings());
+  const core::State state{{7.0, 2.0, 0.6}, 0.05};  // heading for the corner: some are blocked
+  const core::Step step = planner.step(state, {9.0, 8.0}, 0.9, 3.0, 40, 0.05);
+
+  // The library's own step on the same map.
+  const auto scenario = tentacles::io::read_scenario(kSource + "/scenarios/corridor_map.yaml");
+  const tentacles::Planner reference(
+      std::make_shared<const tentacles::CollisionMap>(tentacles::io::build_world(scenario)),
+      tentacles::norma(), scenario.planner);
+  const tentacles::StepResult expected = reference.step({{7.0, 2.0, 0.6}, 0.05}, {9.0, 8.0}, 0.9, 3.0);
+  ASSERT_TRUE(expected.chosen);
+  ASSERT_EQ(step.chosen, expected.chosen);
+  ASSERT_EQ(step.candidates.size(), expected.tentacles.size());
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(step.counts[i], expected.counts[i]) << i;
+  EXPECT_GT(step.counts[1], 0);
+  const tentacles::Tentacle& chosen = expected.tentacles[*expected.chosen];
+  EXPECT_DOUBLE_EQ(step.command.speed, chosen.speed());
+  EXPECT_DOUBLE_EQ(step.command.yaw_rate, chosen.yaw_rate());
+  EXPECT_TRUE(step.candidates[*step.chosen].chosen);
+  EXPECT_EQ(step.candidates[*step.chosen].points.size(), 40u);
+  const auto end = chosen.state_at(expected.verdicts[*expected.chosen].checked_length);
+  EXPECT_NEAR(step.chosen_path.back().x, end.pose.x, 1e-9);
+  EXPECT_NEAR(step.chosen_path.back().y, end.pose.y, 1e-9);
+  EXPECT_NEAR(step.chosen_path.front().x, 7.0, 1e-12);
+  EXPECT_TRUE(step.message.empty());
+  EXPECT_TRUE(planner.step(state, {9.0, 8.0}, 0.9, 3.0, 0, 0.05).candidates[0].points.empty());
+  EXPECT_DOUBLE_EQ(planner.zoom(3.0, 6.0), tentacles::zoom_in_rate(3.0, 6.0, 0.4));
+}
+
+TEST(RosCore, EveryTentacleBlockedIsCountedAsTheLibraryWordsIt) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Planner planner(map, core::named_robot("norma"), corridor_settings());
+  // Facing the wall at the hallway's far end, 0.12 m from it: nothing is drivable.
+  const core::Step step =
+      planner.step({{9.0, 8.4, std::numbers::pi / 2}, 0.0}, {1.0, 2.0}, 1.0, 0.0, 0, 0.05);
+  ASSERT_FALSE(step.chosen);
+  EXPECT_EQ(step.counts[0], 0);
+  EXPECT_EQ(step.message,
+            "every one of the 81 tentacles is blocked (81 by obstacles, 0 by boundaries, 0 off the "
+            "map): stopping");
+}
+
+TEST(RosCore, DestinationsAreChecked) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Planner planner(map, core::named_robot("norma"), corridor_settings());
+  EXPECT_FALSE(planner.check_destination({9.0, 8.0}));
+  const auto inside = planner.check_destination({4.0, 6.0});
+  ASSERT_TRUE(inside);
+  EXPECT_NE(inside->find("inside an obstacle"), std::string::npos) << *inside;
+  EXPECT_TRUE(planner.check_destination({20.0, 2.0}));  // off the map
+}
+
+struct Drive {
+  double planned_duration = 0.0;
+  double min_clearance = INFINITY;
+  bool arrived = false;
+  double max_path_error = 0.0;
+  double final_distance = INFINITY;
+  double time = 0.0;
+};
+
+// The corridor's plan driven with the follower in the loop at 30 Hz, as the thesis mode does; optionally
+// standing still for a while in the middle (what a stop for stale odometry does to it).
+Drive drive_corridor(const core::ModelSettings& model, double pause_at, double pause_for,
+                     double padding = 0.0) {
+  core::PlannerSettings settings = corridor_settings();
+  settings.control_period = 1.0 / 30.0;
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Robot norma = core::named_robot("norma");
+  const core::Planner planner(map, core::padded(norma, padding), settings);
+  const core::State start{{1.0, 2.0, 0.0}, 0.0};
+  const core::Point goal{9.0, 7.0};  // scenarios/corridor.yaml's destination
+  const auto run = planner.plan(start, goal, core::FollowerGains{});
+  EXPECT_TRUE(run->arrived()) << run->message();
+  EXPECT_EQ(run->status(), "arrived");
+  EXPECT_GT(run->segment_count(), 3);
+  EXPECT_EQ(run->candidates(0, 10).size(), 81u);
+  // path_points: the start, then every 0.05 m of each segment and its end.
+  const double points = static_cast<double>(run->path(0.05).size());
+  EXPECT_GE(points, 1.0 + run->length() / 0.05);
+  EXPECT_LE(points, 1.0 + run->length() / 0.05 + run->segment_count());
+  core::Simulator robot(model);
+  robot.reset(start, 0.0);
+  Drive d;
+  d.planned_duration = run->duration();
+  const double dt = 1.0 / 30.0;
+  for (int tick = 0; tick < 30 * 200; ++tick) {
+    const core::Pose pose = robot.state().pose;
+    d.time = tick * dt;
+    d.final_distance = std::hypot(goal.x - pose.x, goal.y - pose.y);
+    if (d.final_distance <= settings.arrival_tolerance) {
+      d.arrived = true;
+      break;
+    }
+    const core::FollowOutput out = run->follow(pose, dt);
+    d.max_path_error = std::max(d.max_path_error, out.path_error);
+    d.min_clearance = std::min(d.min_clearance, map.clearance(norma, pose, 1.0));
+    if (out.off_path || out.progress > run->length() + 0.25) break;
+    const bool paused = d.time >= pause_at && d.time < pause_at + pause_for;
+    robot.command(paused ? core::Command{} : out.command);
+    robot.advance(dt);
+  }
+  return d;
+}
+
+TEST(RosFollower, DrivesTheThesisModelAlongThePlan) {
+  const Drive d = drive_corridor(core::default_model_settings(), INFINITY, 0.0);
+  EXPECT_TRUE(d.arrived) << d.final_distance;
+  EXPECT_LT(d.max_path_error, 0.01);              // feedforward switched on ticks: the robot drives the plan
+  EXPECT_NEAR(d.time, d.planned_duration, 0.05);  // on time
+  EXPECT_GE(d.min_clearance, 0.0);
+  // Padded by 5 cm, the plan keeps that much clear, less the tracking error.
+  const Drive padded = drive_corridor(core::default_model_settings(), INFINITY, 0.0, 0.05);
+  EXPECT_TRUE(padded.arrived) << padded.final_distance;
+  EXPECT_GT(padded.min_clearance, 0.05 - 0.01);
+  std::cout << "thesis model: clearance " << d.min_clearance << " m unpadded, " << padded.min_clearance
+            << " m padded by 0.05 m\n";
+}
+
+TEST(RosFollower, ResumesAfterAStop) {
+  const Drive d = drive_corridor(core::default_model_settings(), 20.0, 2.0);
+  EXPECT_TRUE(d.arrived) << d.final_distance;
+  EXPECT_LT(d.max_path_error, 0.15);
+  EXPECT_GT(d.time, d.planned_duration + 1.5);  // it waited
+}
+
+TEST(RosFollower, CorrectsARealisticRobot) {
+  core::ModelSettings m = core::default_model_settings();
+  m.kind = "realistic";
+  m.latency = 0.05;
+  m.motor_lag = 0.1;
+  m.wheel_accel = 1.0;
+  m.wheel_noise = 0.005;
+  m.seed = 7;
+  const Drive d = drive_corridor(m, INFINITY, 0.0);
+  EXPECT_TRUE(d.arrived) << d.final_distance;
+  EXPECT_LT(d.max_path_error, 0.15);
+}
+
+TEST(RosFollower, WithoutCorrectionTheRealisticRobotDriftsMore) {
+  // The gains matter: the same robot open loop (gains 0) strays farther. Checks the correction has an effect.
+  core::PlannerSettings settings = corridor_settings();
+  settings.control_period = 1.0 / 30.0;
+  const core::Planner planner(core::Map::load(kCorridorMap, false), core::named_robot("norma"), settings);
+  core::ModelSettings m = core::default_model_settings();
+  m.kind = "realistic";
+  m.latency = 0.05;
+  m.motor_lag = 0.1;
+  m.wheel_noise = 0.01;
+  m.seed = 3;
+  double worst[2] = {0.0, 0.0};
+  for (int gains = 0; gains < 2; ++gains) {
+    core::FollowerGains g;
+    if (gains == 0) g.lateral = g.heading = 0.0;
+    g.max_path_error = 10.0;
+    const auto run = planner.plan({{1.0, 2.0, 0.0}, 0.0}, {9.0, 7.0}, g);
+    core::Simulator robot(m);
+    robot.reset({{1.0, 2.0, 0.0}, 0.0}, 0.0);
+    for (int tick = 0; tick < 30 * 60; ++tick) {
+      const core::FollowOutput out = run->follow(robot.state().pose, 1.0 / 30.0);
+      worst[gains] = std::max(worst[gains], out.path_error);
+      if (out.finished) break;
+      robot.command(out.command);
+      robot.advance(1.0 / 30.0);
+    }
+  }
+  EXPECT_LT(worst[1], worst[0]);
+}
+
+TEST(RosFollower, AnEmptyPlanIsRefused) {
+  EXPECT_THROW(PlanFollower(tentacles::PlanResult{}, tentacles::MotionState{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tentacles_ros
