@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "exit_codes.hpp"
 #include "tentacles/params.hpp"
 
 namespace tentacles::cli {
@@ -30,6 +31,21 @@ std::string resolve_format(const std::optional<std::string>& format, const std::
   for (const char* known : {"json", "csv", "svg", "png"})
     if (extension == std::string(".") + known) return known;
   return fallback;
+}
+
+int exit_code_for(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::arrived:
+      return kExitOk;
+    case PlanStatus::destination_invalid:
+      return kExitDestinationInvalid;
+    case PlanStatus::all_blocked:
+      return kExitAllBlocked;
+    case PlanStatus::iteration_limit:
+    case PlanStatus::no_progress:
+      return kExitNotArrived;
+  }
+  return kExitInternal;
 }
 
 std::filesystem::path prepare_output_directory(const std::string& directory) {

@@ -28,6 +28,9 @@ CLI::Validator finite_number();
 std::string resolve_format(const std::optional<std::string>& format, const std::string& output,
                            const std::string& fallback);
 
+/// The exit code that a plan's status stands for (see exit_codes.hpp).
+int exit_code_for(PlanStatus status);
+
 /// Creates the directory if needed and checks that it can be written; throws UsageError naming it otherwise.
 std::filesystem::path prepare_output_directory(const std::string& directory);
 

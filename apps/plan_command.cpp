@@ -28,21 +28,6 @@ struct PlanOptions {
   std::string out;
 };
 
-int exit_code_for(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::arrived:
-      return kExitOk;
-    case PlanStatus::destination_invalid:
-      return kExitDestinationInvalid;
-    case PlanStatus::all_blocked:
-      return kExitAllBlocked;
-    case PlanStatus::iteration_limit:
-    case PlanStatus::no_progress:
-      return kExitNotArrived;
-  }
-  return kExitInternal;
-}
-
 void run_plan(const PlanOptions& o, int& exit_code) {
   io::Scenario scenario = io::read_scenario(o.scenario);
   apply_overrides(scenario, o.method, o.speed_set, o.seed);

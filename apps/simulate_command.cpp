@@ -28,21 +28,6 @@ struct SimulateOptions {
   std::string out;
 };
 
-int exit_code_for(const Run& run) {
-  switch (run.plan.status) {
-    case PlanStatus::arrived:
-      return run.collision ? kExitTruePathCollided : kExitOk;
-    case PlanStatus::destination_invalid:
-      return kExitDestinationInvalid;
-    case PlanStatus::all_blocked:
-      return kExitAllBlocked;
-    case PlanStatus::iteration_limit:
-    case PlanStatus::no_progress:
-      return kExitNotArrived;
-  }
-  return kExitInternal;
-}
-
 void run_simulate(const SimulateOptions& o, int& exit_code) {
   io::Scenario scenario = io::read_scenario(o.scenario);
   apply_overrides(scenario, o.method, o.speed_set, o.seed);
@@ -81,7 +66,8 @@ void run_simulate(const SimulateOptions& o, int& exit_code) {
                     : std::string(", the true path is collision-free"));
   std::cerr << "tentacles simulate: wrote " << (out / "run.json").string()
             << ", simulation.png and simulation.svg\n";
-  exit_code = exit_code_for(run);
+  exit_code = run.plan.status == PlanStatus::arrived && run.collision ? kExitTruePathCollided
+                                                                      : exit_code_for(run.plan.status);
 }
 
 }  // namespace

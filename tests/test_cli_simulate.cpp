@@ -8,14 +8,10 @@
 namespace tentacles {
 namespace {
 
+using test::read_json;
 using test::run_tentacles;
 
 const std::string kScenarios = TENTACLES_SOURCE_DIR "/scenarios/";
-
-nlohmann::json read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
 
 TEST(CliSimulate, ModifiedIsDrivenExactlyAndClassicIsNot) {
   const auto dir = test::fresh_directory("simulate");
