@@ -43,8 +43,9 @@ void run_corridor(const CorridorOptions& o, int& exit_code) {
   model.motor_time_constant = o.motor_lag;
   model.wheel_speed_noise = o.wheel_noise;
   validate(model);
-  const std::filesystem::path out = prepare_output_directory(o.out);
   const auto world = io::build_world(scenario);
+  // Only once the inputs have loaded: a bad map must not leave an empty output directory behind.
+  const std::filesystem::path out = prepare_output_directory(o.out);
   const auto map = std::make_shared<const CollisionMap>(world);
 
   std::vector<std::vector<double>> deviations(2);

@@ -38,9 +38,10 @@ void run_plan(const PlanOptions& o, int& exit_code) {
   }
   scenario.planner.check_mode = o.check == "reference" ? CheckMode::reference : CheckMode::fast;
   if (!(o.spacing > 0.0)) throw UsageError(fmt::format("--spacing = {}: must be > 0", o.spacing));
-  const std::filesystem::path out = prepare_output_directory(o.out);
 
   const auto world = io::build_world(scenario);
+  // Only once the inputs have loaded: a bad map must not leave an empty output directory behind.
+  const std::filesystem::path out = prepare_output_directory(o.out);
   const auto map = std::make_shared<const CollisionMap>(world);
   const Planner planner(map, scenario.robot, scenario.planner);
   const PlanResult plan = planner.plan(scenario.start, scenario.destination);

@@ -35,9 +35,10 @@ void run_simulate(const SimulateOptions& o, int& exit_code) {
       robot_model(o.model, scenario.robot.track_width, scenario.planner.pattern.rotational_acceleration);
   // Whole control periods per tentacle, so that the controller's ticks can drive each one exactly (spec §8).
   if (!o.no_quantize) scenario.planner.control_period = 1.0 / o.model.control_rate;
-  const std::filesystem::path out = prepare_output_directory(o.out);
 
   const auto world = io::build_world(scenario);
+  // Only once the inputs have loaded: a bad map must not leave an empty output directory behind.
+  const std::filesystem::path out = prepare_output_directory(o.out);
   const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
   const ExecutionParams execution =
       execution_params(o.model, planner.speed_set().speed(), world->grid.resolution());

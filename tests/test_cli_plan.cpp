@@ -112,6 +112,20 @@ TEST(CliPlan, AllBlockedExitsWith4AndCountsReasons) {
 TEST(CliPlan, BadInputExitsWith2AndWritesNothing) {
   const auto dir = std::filesystem::temp_directory_path() / "tentacles-plan-never-created";
   std::filesystem::remove_all(dir);
+  // A scenario whose map_server picture is cut short.
+  const auto tmp = std::filesystem::temp_directory_path();
+  std::ofstream(tmp / "tentacles-truncated.pgm") << "P5\n4 4\n255\nab";
+  std::ofstream(tmp / "tentacles-truncated.yaml") << "image: tentacles-truncated.pgm\nresolution: 0.05\n"
+                                                     "origin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
+                                                     "free_thresh: 0.196\n";
+  std::ofstream(tmp / "tentacles-truncated-scenario.yaml")
+      << "map: {source: file, file: tentacles-truncated.yaml}\nstart: {x: 0.1, y: 0.1}\n"
+         "destination: {x: 0.15, y: 0.15}\n";
+  const auto truncated = run_tentacles(
+      {"plan", "--scenario", (tmp / "tentacles-truncated-scenario.yaml").string(), "--out", dir.string()});
+  EXPECT_EQ(truncated.exit_code, 2) << truncated.err;
+  EXPECT_NE(truncated.err.find("truncated"), std::string::npos) << truncated.err;
+  EXPECT_FALSE(std::filesystem::exists(dir));
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"plan", "--scenario", "/nonexistent.yaml", "--out", dir.string()},
         std::vector<std::string>{"plan", "--scenario", kScenarios + "fig6_2.yaml"},
