@@ -15,7 +15,7 @@
   <arg name="odom_frame" default="odom"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="odom_timeout" default="0.5"/>               <!-- [s]: older odometry stops the robot -->
-  <arg name="transform_timeout" default="0.5"/>          <!-- [s]: an older pose from tf stops it; 0: any age -->
+  <arg name="transform_timeout" default="1.0"/>          <!-- [s]: an older pose from tf stops it; 0: any age -->
   <arg name="unknown_is_free" default="false"/>
 
   <node pkg="tentacles_ros" type="tentacles_planner" name="tentacles_planner" output="screen" required="true">

@@ -64,7 +64,8 @@ struct Settings {
   double control_rate = 30.0;      // [Hz]
   double replan_rate = 10.0;       // receding_horizon [Hz]
   double odom_timeout = 0.5;       // [s]
-  double transform_timeout = 0.5;  // the pose from tf may be this old; 0: any age [s]
+  double transform_timeout = 1.0;  // the pose from tf may be this old; 0: any age [s]. Above odom_timeout, so
+                                   // that lost odometry (which also stops tf from a simulator) is reported as such
   double progress_timeout = 30.0;  // receding_horizon: give up after this long without progress [s]
   double path_spacing = 0.05;      // between the poses of the published path [m]
   int marker_points = 40;          // LINE_STRIP vertices per tentacle marker

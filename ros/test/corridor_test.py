@@ -313,10 +313,18 @@ def run(args, processes, tmp, failures, summary):
     check("tf cannot transform" in s, f"a goal in an unknown frame was rejected for another reason: {s}")
     check(rec.odom[4] == 0.0, "the robot moved after rejected goals")
 
-    # The goal.
-    n = send(*GOAL)
-    sent = time.monotonic()
-    next_status(n, ("driving",), 10.0)
+    # The goal. The planner's odometry subscription may connect after ours (slowly under the sanitizers): a goal
+    # rejected because no odometry has arrived yet is sent again, for up to 20 s.
+    deadline = time.monotonic() + 20.0
+    while True:
+        n = send(*GOAL)
+        sent = time.monotonic()
+        s = next_status(n, ("driving", "rejected"), 10.0)
+        if s.startswith("driving"):
+            break
+        if not check("no odometry" in s and time.monotonic() < deadline, f"the goal was rejected: {s}"):
+            raise Failed(f"the goal was rejected: {s}")
+        time.sleep(0.5)
 
     # Part way, the odometry goes stale.
     wait_for("the robot to pass x = 3 m", lambda: rec.odom[1] > 3.0, 40.0)
