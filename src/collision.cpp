@@ -287,11 +287,21 @@ double CollisionChecker::free_arc_length(const Pose& pose, double max_curvature)
   return free;
 }
 
+namespace {
+
+// Curvature is piecewise linear along a tentacle, so its largest magnitude is at the start, the end or on the
+// arc.
+double largest_curvature(const Tentacle& tentacle) {
+  return std::max({std::abs(tentacle.curvature_at(0.0)), std::abs(tentacle.curvature()),
+                   std::abs(tentacle.curvature_at(tentacle.length()))});
+}
+
+}  // namespace
+
 double CollisionChecker::sample_spacing(const Tentacle& tentacle) const {
   // Between samples a footprint point moves at most Δs (1 + r_c |κ|max); keep that under 0.9 cells, and never
   // coarser than 2 cm.
-  const double max_curvature = std::max({std::abs(tentacle.curvature_at(0.0)), std::abs(tentacle.curvature()),
-                                         std::abs(tentacle.curvature_at(tentacle.length()))});
+  const double max_curvature = largest_curvature(tentacle);
   const double spacing = 0.9 * map_->grid().resolution() / (1.0 + circumscribed_radius_ * max_curvature);
   return std::min(spacing, 0.02);
 }
@@ -300,8 +310,7 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
   if (!(up_to >= 0.0)) detail::fail("up_to", up_to, ">= 0");
   const double end = std::min(up_to, tentacle.length());
   const double spacing = sample_spacing(tentacle);
-  const double max_curvature = std::max({std::abs(tentacle.curvature_at(0.0)), std::abs(tentacle.curvature()),
-                                         std::abs(tentacle.curvature_at(tentacle.length()))});
+  const double max_curvature = largest_curvature(tentacle);
   const auto last = static_cast<long>(std::ceil(end / spacing - 1e-9));
   auto arc_at = [&](long n) { return n >= last ? end : static_cast<double>(n) * spacing; };
 
