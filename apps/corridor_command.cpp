@@ -54,6 +54,7 @@ void run_corridor(const CorridorOptions& o, int& exit_code) {
   for (Method method : {Method::modified, Method::classic}) {
     PlannerConfig config = scenario.planner;
     config.method = method;
+    config.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
     const Planner planner(map, scenario.robot, config);
     ExecutionParams execution;
     execution.substeps = std::max(1, static_cast<int>(std::ceil(planner.speed_set().speed() / 30.0 /

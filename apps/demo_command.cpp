@@ -40,6 +40,7 @@ struct DemoRow {
 void run_demo(const DemoOptions& o, int& exit_code) {
   const auto started = std::chrono::steady_clock::now();
   PlannerConfig base;
+  base.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
   for (int k : o.speed_sets) validate_speed_set(base.pattern, k);
   const std::filesystem::path out = prepare_output_directory(o.out);
 

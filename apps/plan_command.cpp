@@ -43,6 +43,7 @@ void run_plan(const PlanOptions& o, int& exit_code) {
   // Only once the inputs have loaded: a bad map must not leave an empty output directory behind.
   const std::filesystem::path out = prepare_output_directory(o.out);
   const auto map = std::make_shared<const CollisionMap>(world);
+  scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
   const Planner planner(map, scenario.robot, scenario.planner);
   const PlanResult plan = planner.plan(scenario.start, scenario.destination);
 

@@ -39,6 +39,7 @@ void run_simulate(const SimulateOptions& o, int& exit_code) {
   const auto world = io::build_world(scenario);
   // Only once the inputs have loaded: a bad map must not leave an empty output directory behind.
   const std::filesystem::path out = prepare_output_directory(o.out);
+  scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
   const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
   const ExecutionParams execution =
       execution_params(o.model, planner.speed_set().speed(), world->grid.resolution());

@@ -1,10 +1,14 @@
 // The planning step on three worlds, the fast path against the straightforward reference in the same binary,
-// and the preparation of a map for collision checks. Name pairs: BM_PlanningStep/<scenario> and
-// BM_PlanningStepReference/<scenario>.
+// and the preparation of a map for collision checks. For each <scenario>:
+// - BM_PlanningStep/<scenario>: the step as a control loop runs it (the library's defaults: fast checks, in
+//   order of cost, stopping at the chosen tentacle);
+// - BM_PlanningStepAllVerdicts/<scenario>: fast checks of every candidate (pictures, markers, counts);
+// - BM_PlanningStepReference/<scenario>: the straightforward step, the exact footprint against the grid at
+//   every sample of every candidate.
+// All three choose the same tentacle (the `chosen` counter).
 
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -61,7 +65,8 @@ const BenchScenario& mrpb_office() {
   return scenario;
 }
 
-void planning_step(benchmark::State& state, const BenchScenario& (*make)(), CheckMode mode) {
+void planning_step(benchmark::State& state, const BenchScenario& (*make)(), CheckMode mode,
+                   CandidateChecks checks) {
   const BenchScenario* scenario = nullptr;
   try {
     scenario = &make();
@@ -71,35 +76,46 @@ void planning_step(benchmark::State& state, const BenchScenario& (*make)(), Chec
   }
   PlannerConfig config = scenario->config;
   config.check_mode = mode;
-  if (std::getenv("NO_DEAD_END")) config.dead_end_check = false;
+  config.candidate_checks = checks;
   const Planner planner(scenario->map, norma(), config);
-  int chosen = -1, feasible = 0;
+  int chosen = -1, feasible = 0, checked = 0;
   for (auto _ : state) {
     const StepResult step = planner.step(scenario->start, scenario->destination, 1.0, 0.0);
     chosen = step.chosen.value_or(-1);
     feasible = step.feasible();
+    checked = static_cast<int>(step.tentacles.size()) - step.unchecked;
     benchmark::DoNotOptimize(chosen);
   }
   state.counters["chosen"] = chosen;
+  state.counters["checked"] = checked;
   state.counters["feasible"] = feasible;
 }
 
-BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::fast)
+BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::fast, CandidateChecks::until_chosen)
     ->Name("BM_PlanningStep/fig6_2")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::reference)
+BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::fast, CandidateChecks::all)
+    ->Name("BM_PlanningStepAllVerdicts/fig6_2")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, fig6_2, fig6_2, CheckMode::reference, CandidateChecks::all)
     ->Name("BM_PlanningStepReference/fig6_2")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::fast)
+BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::fast, CandidateChecks::until_chosen)
     ->Name("BM_PlanningStep/barn")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::reference)
+BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::fast, CandidateChecks::all)
+    ->Name("BM_PlanningStepAllVerdicts/barn")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, barn, barn, CheckMode::reference, CandidateChecks::all)
     ->Name("BM_PlanningStepReference/barn")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::fast)
+BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::fast, CandidateChecks::until_chosen)
     ->Name("BM_PlanningStep/mrpb_office")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::reference)
+BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::fast, CandidateChecks::all)
+    ->Name("BM_PlanningStepAllVerdicts/mrpb_office")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(planning_step, mrpb_office, mrpb_office, CheckMode::reference, CandidateChecks::all)
     ->Name("BM_PlanningStepReference/mrpb_office")
     ->Unit(benchmark::kMicrosecond);
 

@@ -1,6 +1,6 @@
 // How the planning step's cost grows: with the map's resolution, the tentacles per set, the tentacles' length
 // (the speed set) and the footprint's size. All on the Fig. 6.2 world (seed 62), fast path, Norma unless
-// scaled.
+// scaled, every candidate checked (CandidateChecks::all): the whole work of a step, not just the chosen one's.
 
 #include <benchmark/benchmark.h>
 
@@ -30,6 +30,12 @@ std::shared_ptr<const CollisionMap> fig6_2_at(double cells_per_metre) {
   return map;
 }
 
+PlannerConfig all_candidates() {
+  PlannerConfig config;
+  config.candidate_checks = CandidateChecks::all;
+  return config;
+}
+
 void run_step(benchmark::State& state, const Planner& planner) {
   int feasible = 0;
   for (auto _ : state) {
@@ -41,7 +47,7 @@ void run_step(benchmark::State& state, const Planner& planner) {
 }
 
 void BM_StepByResolution(benchmark::State& state) {
-  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), norma(), PlannerConfig{});
+  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), norma(), all_candidates());
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByResolution)
@@ -53,7 +59,7 @@ BENCHMARK(BM_StepByResolution)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_StepByTentacleCount(benchmark::State& state) {
-  PlannerConfig config;
+  PlannerConfig config = all_candidates();
   const int count = static_cast<int>(state.range(0));
   config.pattern.tentacles_per_set = count;
   // Keep the pattern's span: the widest tentacle stays ρ^40 R_k wide whatever the count.
@@ -70,7 +76,7 @@ BENCHMARK(BM_StepByTentacleCount)
     ->Unit(benchmark::kMicrosecond);
 
 void BM_StepBySpeedSet(benchmark::State& state) {
-  PlannerConfig config;
+  PlannerConfig config = all_candidates();
   config.speed_set = static_cast<int>(state.range(0));
   const Planner planner(fig6_2_at(50.0), norma(), config);
   run_step(state, planner);
@@ -81,7 +87,7 @@ void BM_StepByFootprint(benchmark::State& state) {
   const double scale = static_cast<double>(state.range(0)) / 100.0;
   Robot robot = scale == 0.0 ? point_robot() : norma();
   if (scale > 0.0) robot.footprint = rectangle_footprint(0.915 * scale, 0.635 * scale);
-  const Planner planner(fig6_2_at(50.0), robot, PlannerConfig{});
+  const Planner planner(fig6_2_at(50.0), robot, all_candidates());
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByFootprint)

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Prints a Markdown table of Google Benchmark results (--benchmark_format=json), with the speed-up of every
-BM_PlanningStep/<scenario> over BM_PlanningStepReference/<scenario> measured in the same run.
+BM_PlanningStep/<scenario> and BM_PlanningStepAllVerdicts/<scenario> over BM_PlanningStepReference/<scenario>
+measured in the same run.
 
     build/bench/tentacles_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \\
         --benchmark_format=json > bench.json
@@ -24,20 +25,26 @@ def main(path):
     for name, b in rows.items():
         print(f"| `{name}` | {b['real_time']:.4g} | {b['time_unit']} |")
     print()
-    print("| scenario | fast step | reference step | speed-up |")
-    print("|---|---|---|---|")
-    for name, b in rows.items():
+    scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
+
+    def microseconds(name):
+        b = rows.get(name)
+        return b["real_time"] * scale[b["time_unit"]] if b else None
+
+    print("| scenario | step (until chosen) | step (all verdicts) | reference step | speed-ups |")
+    print("|---|---|---|---|---|")
+    for name in rows:
         if not name.startswith("BM_PlanningStep/"):
             continue
         scenario = name.split("/", 1)[1]
-        reference = rows.get("BM_PlanningStepReference/" + scenario)
-        if not reference:
+        fast = microseconds(name)
+        every = microseconds("BM_PlanningStepAllVerdicts/" + scenario)
+        slow = microseconds("BM_PlanningStepReference/" + scenario)
+        if slow is None:
             continue
-        scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
-        fast = b["real_time"] * scale[b["time_unit"]]
-        slow = reference["real_time"] * scale[reference["time_unit"]]
-        print(f"| {scenario} | {fast:.4g} µs | {slow:.4g} µs | {slow / fast:.0f}x |")
-
+        every_text = f"{every:.4g} µs" if every else "-"
+        ratios = f"{slow / fast:.0f}x" + (f", {slow / every:.0f}x" if every else "")
+        print(f"| {scenario} | {fast:.4g} µs | {every_text} | {slow:.4g} µs | {ratios} |")
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:

@@ -8,6 +8,8 @@ namespace tentacles::detail {
 /// Wraps an angle to (−π, π].
 inline double wrap_angle(double angle) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
+  // What std::remainder returns for these, without its cost.
+  if (angle > -std::numbers::pi && angle <= std::numbers::pi) return angle;
   double wrapped = std::remainder(angle, two_pi);
   if (wrapped <= -std::numbers::pi) wrapped += two_pi;
   return wrapped;

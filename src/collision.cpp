@@ -54,6 +54,15 @@ double distance_to_forbidden_strip(const Boundary& boundary, std::size_t i, Vec2
   return std::hypot(du, dw);
 }
 
+// How near an obstacle square may come to a point, in cells: the field gives d from the centre of the point's
+// cell to the nearest obstacle cell's centre, the point lies |p - c| from its cell's centre, and the
+// obstacle's square reaches √2/2 nearer than its centre.
+double obstacle_room(const DistanceField& field, GridPoint p) {
+  const int x = static_cast<int>(p.x), y = static_cast<int>(p.y);
+  const double dx = p.x - x - 0.5, dy = p.y - y - 0.5;
+  return field.cells(x, y) - std::sqrt(dx * dx + dy * dy) - std::sqrt(0.5);
+}
+
 // A pose in grid cells: body points map to cells with one rotation and no trigonometry per point.
 struct GridFrame {
   double x, y, c, s, inverse_resolution;
@@ -243,8 +252,7 @@ double CollisionChecker::outline_clearance(const Pose& pose) const {
     const GridPoint g = frame.cell(body);
     if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < width && g.y < height)) return 0.0;
     double room = std::min({g.x, g.y, width - g.x, height - g.y});
-    const std::uint16_t cells = field.at(static_cast<int>(g.x), static_cast<int>(g.y));
-    if (cells != DistanceField::kFar) room = std::min(room, cells - std::sqrt(2.0));
+    room = std::min(room, obstacle_room(field, g));
     if (!boundaries.empty()) {
       const Vec2 p = to_world(pose, body);
       for (const Boundary& boundary : boundaries)
@@ -270,10 +278,7 @@ double CollisionChecker::free_arc_length(const Pose& pose, double max_curvature)
     if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return 0.0;
     // The map's edge.
     double room = resolution * std::min({g.x, g.y, grid.width() - g.x, grid.height() - g.y});
-    // Obstacles: the nearest obstacle centre is at least (d - √2/2) cells from the disc's centre, and its
-    // square reaches √2/2 cells nearer still.
-    const std::uint16_t cells = field.at(static_cast<int>(g.x), static_cast<int>(g.y));
-    if (cells != DistanceField::kFar) room = std::min(room, (cells - std::sqrt(2.0)) * resolution);
+    room = std::min(room, obstacle_room(field, g) * resolution);
     if (!boundaries.empty()) {
       const Vec2 centre = to_world(pose, disc.centre);
       for (const Boundary& boundary : boundaries)
@@ -304,6 +309,17 @@ double CollisionChecker::sample_spacing(const Tentacle& tentacle) const {
   const double max_curvature = largest_curvature(tentacle);
   const double spacing = 0.9 * map_->grid().resolution() / (1.0 + circumscribed_radius_ * max_curvature);
   return std::min(spacing, 0.02);
+}
+
+Elimination CollisionChecker::check_sample(const Tentacle& tentacle, double up_to,
+                                           double near_arc_length) const {
+  if (!(up_to >= 0.0)) detail::fail("up_to", up_to, ">= 0");
+  const double end = std::min(up_to, tentacle.length());
+  const double spacing = sample_spacing(tentacle);
+  const auto last = static_cast<long>(std::ceil(end / spacing - 1e-9));
+  const long n = std::clamp(std::lround(std::clamp(near_arc_length, 0.0, end) / spacing), 0L, last);
+  const double s = n >= last ? end : static_cast<double>(n) * spacing;
+  return verdict(tentacle.step({0.0, 0.0, tentacle.start()}, s).state.pose, swept_);
 }
 
 SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) const {

@@ -8,8 +8,8 @@ namespace tentacles {
 
 DistanceField::DistanceField(const std::vector<std::uint8_t>& obstacle, int width, int height)
     : width_(width), height_(height), cells_(static_cast<std::size_t>(width) * height) {
-  // Pass 1, per column: the distance to the nearest obstacle in the same column, in cells. Swept a row at a
-  // time (all columns together) so that memory is read in order.
+  // Pass 1, per column: the distance to the nearest obstacle in the same column, in whole cells (kFar for
+  // none). Swept a row at a time (all columns together) so that memory is read in order.
   const std::uint16_t far = kFar;
   std::vector<std::uint32_t> run(width, far);
   for (int y = 0; y < height; ++y) {
@@ -60,9 +60,9 @@ DistanceField::DistanceField(const std::vector<std::uint8_t>& obstacle, int widt
       while (z[k + 1] < q) ++k;
       const double dx = q - v[k];
       const double squared = dx * dx + f[v[k]];
-      row[q] = squared >= double(far) * far
-                   ? far
-                   : static_cast<std::uint16_t>(std::floor(std::sqrt(squared) + 1e-9));
+      // sqrt is correctly rounded and exact on perfect squares, so this never rounds up past a level.
+      const double sixteenths = std::floor(kSubdivisions * std::sqrt(squared));
+      row[q] = sixteenths >= far ? far : static_cast<std::uint16_t>(sixteenths);
     }
   }
 }

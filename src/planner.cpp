@@ -80,6 +80,10 @@ std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, 
   // Sphere tracing: the distance to the destination changes by at most Δs over Δs of arc, so stepping by the
   // excess distance can never step over the first entry.
   constexpr double kMinStep = 1e-4;  // [m]
+  const Pose& start = tentacle.start().pose;
+  // Out of reach: the whole tentacle stays farther than the tolerance (with a margin far above round-off).
+  if (std::hypot(start.x - destination.x, start.y - destination.y) - tolerance > tentacle.length() + 1e-6)
+    return std::nullopt;
   TentacleSample cursor{0.0, 0.0, tentacle.start()};
   cursor = tentacle.step(cursor, 0.0);
   while (true) {
@@ -99,18 +103,20 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
       critics_(critics.empty() ? thesis_critics(config.goal_weight, config.time_weight)
                                : std::move(critics)) {}
 
+Tentacle Planner::make_tentacle(const MotionState& state, int index, double zoom) const {
+  TentacleSpec spec = tentacle_spec(config_.pattern, set_, index, zoom);
+  if (config_.control_period > 0.0) {
+    // Whole control periods, so that a controller switching on its ticks drives exactly this length.
+    const double period_length = spec.speed * config_.control_period;
+    spec.length = std::max(1.0, std::round(spec.length / period_length)) * period_length;
+  }
+  return Tentacle(config_.method, state, spec);
+}
+
 std::vector<Tentacle> Planner::generate(const MotionState& state, double zoom) const {
   std::vector<Tentacle> tentacles;
   tentacles.reserve(set_.tentacle_count());
-  for (int j = 0; j < set_.tentacle_count(); ++j) {
-    TentacleSpec spec = tentacle_spec(config_.pattern, set_, j, zoom);
-    if (config_.control_period > 0.0) {
-      // Whole control periods, so that a controller switching on its ticks drives exactly this length.
-      const double period_length = spec.speed * config_.control_period;
-      spec.length = std::max(1.0, std::round(spec.length / period_length)) * period_length;
-    }
-    tentacles.emplace_back(config_.method, state, spec);
-  }
+  for (int j = 0; j < set_.tentacle_count(); ++j) tentacles.push_back(make_tentacle(state, j, zoom));
   return tentacles;
 }
 
@@ -121,6 +127,7 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   result.zoom = zoom;
   result.tentacles = generate(state, zoom);
   result.verdicts.resize(result.tentacles.size());
+  // The heuristic needs no collision check, so it comes first: then the sweeps can go in order of cost.
   const StepContext context{destination, travelled_length, set_.speed()};
   for (std::size_t i = 0; i < result.tentacles.size(); ++i) {
     const Tentacle& tentacle = result.tentacles[i];
@@ -129,27 +136,35 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     const auto arrival = first_arrival(tentacle, destination, config_.arrival_tolerance);
     verdict.arrives = arrival.has_value();
     verdict.checked_length = arrival.value_or(tentacle.length());
-    const SweepResult sweep = checker_.sweep(tentacle, verdict.checked_length);
-    verdict.reason = sweep.reason;
-    ++result.counts[static_cast<std::size_t>(sweep.reason)];
-    if (sweep.reason != Elimination::none) {
-      verdict.blocked_at = sweep.arc_length;
-      continue;
-    }
-    const CandidateView view{&tentacle, verdict.checked_length, tentacle.state_at(verdict.checked_length)};
+    const CandidateView view{&tentacle, verdict.checked_length,
+                             arrival ? tentacle.state_at(verdict.checked_length) : tentacle.end()};
     verdict.goal_distance = std::hypot(view.end.pose.x - destination.x, view.end.pose.y - destination.y);
     double cost = 0.0;
     for (const auto& term : critics_) cost += term.weight * term.critic->score(context, view);
     verdict.cost = cost;
   }
-  // Final selection: the lowest h wins (the lower index on a tie), unless it leads into a dead end.
-  std::vector<int> order;
-  for (std::size_t i = 0; i < result.verdicts.size(); ++i)
-    if (result.verdicts[i].reason == Elimination::none) order.push_back(static_cast<int>(i));
+  auto check = [&](int i) {
+    CandidateVerdict& verdict = result.verdicts[i];
+    const SweepResult sweep = checker_.sweep(result.tentacles[i], verdict.checked_length);
+    verdict.reason = sweep.reason;
+    if (sweep.reason != Elimination::none) verdict.blocked_at = sweep.arc_length;
+    ++result.counts[static_cast<std::size_t>(sweep.reason)];
+  };
+  const bool check_all = config_.candidate_checks == CandidateChecks::all;
+  std::vector<int> order(result.verdicts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    order[i] = static_cast<int>(i);
+    if (check_all) check(order[i]);
+  }
+  // Final selection: the lowest h among the feasible wins (the lower index on a tie), unless it leads into a
+  // dead end. Checking in this order and stopping at the winner chooses the same one.
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return result.verdicts[a].cost < result.verdicts[b].cost; });
-  for (int i : order) {
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int i = order[k];
     CandidateVerdict& verdict = result.verdicts[i];
+    if (!check_all) check(i);
+    if (verdict.reason != Elimination::none) continue;
     if (config_.dead_end_check && !verdict.arrives &&
         !has_way_on(result.tentacles[i].state_at(verdict.checked_length), destination, zoom, verdict.index)) {
       verdict.dead_end = true;
@@ -157,6 +172,10 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
       continue;
     }
     result.chosen = i;
+    if (!check_all) {
+      for (std::size_t rest = k + 1; rest < order.size(); ++rest) result.verdicts[order[rest]].checked = false;
+      result.unchecked = static_cast<int>(order.size() - k - 1);
+    }
     break;
   }
   return result;
@@ -164,15 +183,25 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
 
 bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom, int index) const {
   // Try the tentacle that keeps the current turn first, then its neighbours outward: in the common case the
-  // first one is free and the check costs one sweep.
-  const std::vector<Tentacle> next = generate(state, zoom);
-  std::vector<int> order(next.size());
-  for (std::size_t j = 0; j < next.size(); ++j) order[j] = static_cast<int>(j);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return std::abs(a - index) < std::abs(b - index); });
-  for (int j : order) {
-    const auto arrival = first_arrival(next[j], destination, config_.arrival_tolerance);
-    if (checker_.sweep(next[j], arrival.value_or(next[j].length())).reason == Elimination::none) return true;
+  // first one is free and the check costs one tentacle and one sweep. Proving a dead end needs every
+  // tentacle blocked, but not where first: neighbours tend to be blocked where the last one was, so one
+  // sample there usually proves it without a sweep.
+  std::optional<double> last_blocked_at;
+  auto free = [&](int j) {
+    const Tentacle next = make_tentacle(state, j, zoom);
+    const double up_to = first_arrival(next, destination, config_.arrival_tolerance).value_or(next.length());
+    if (last_blocked_at && checker_.check_sample(next, up_to, *last_blocked_at) != Elimination::none)
+      return false;
+    const SweepResult sweep = checker_.sweep(next, up_to);
+    if (sweep.reason == Elimination::none) return true;
+    last_blocked_at = sweep.arc_length;
+    return false;
+  };
+  const int count = set_.tentacle_count();
+  for (int offset = 0; offset < count; ++offset) {
+    const int below = index - offset, above = index + offset;
+    if (below >= 0 && free(below)) return true;
+    if (offset > 0 && above < count && free(above)) return true;
   }
   return false;
 }

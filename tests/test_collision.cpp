@@ -5,6 +5,7 @@
 #include <random>
 
 #include "exact_geometry.hpp"
+#include "random_worlds.hpp"
 #include "tentacles/collision.hpp"
 #include "tentacles/pattern.hpp"
 
@@ -13,23 +14,8 @@ namespace {
 
 using test::footprint_distance;
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-World random_small_world(std::mt19937_64& rng, double size, double resolution, int shapes) {
-  World world = empty_world(size, size, resolution);
-  for (int i = 0; i < shapes; ++i) {
-    const Vec2 centre{uniform(rng, 0.0, size), uniform(rng, 0.0, size)};
-    Shape shape = uniform(rng, 0.0, 1.0) < 0.5
-                      ? Shape{Circle{centre, uniform(rng, 0.05, 1.5)}}
-                      : Shape{Rectangle{centre, uniform(rng, 0.05, 2.0), uniform(rng, 0.05, 2.0),
-                                        uniform(rng, -3.0, 3.0)}};
-    world.obstacles.push_back(shape);
-    rasterize(world.grid, shape);
-  }
-  return world;
-}
+using test::random_small_world;
+using test::uniform;
 
 TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
   std::mt19937_64 rng(3);
@@ -47,7 +33,8 @@ TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
           for (int ox = 0; ox < w; ++ox)
             if (obstacle[oy * w + ox]) best = std::min(best, std::hypot(double(x - ox), double(y - oy)));
         const std::uint16_t expected =
-            std::isinf(best) ? DistanceField::kFar : static_cast<std::uint16_t>(std::floor(best + 1e-12));
+            std::isinf(best) ? DistanceField::kFar
+                             : static_cast<std::uint16_t>(std::min(65535.0, std::floor(16.0 * best + 1e-9)));
         ASSERT_EQ(field.at(x, y), expected) << "trial " << trial << " cell " << x << "," << y;
       }
   }

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "exact_geometry.hpp"
+#include "random_worlds.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
 
@@ -146,6 +147,7 @@ TEST(Planner, FinalSelectionPicksTheLowestHeuristic) {
     const Vec2 destination{65.0, 55.0};
     PlannerConfig config = thesis_config(std::uniform_int_distribution<int>(0, 8)(rng));
     config.dead_end_check = false;
+    config.candidate_checks = CandidateChecks::all;
     const Planner planner(prepare(random_obstacle_world(params, {{20.0, 25.0}, destination})), point_robot(),
                           config);
     const double travelled = std::uniform_real_distribution<double>(0.0, 30.0)(rng);
@@ -240,6 +242,7 @@ TEST(Planner, FastAndReferenceChecksPlanTheSamePath) {
     const World world = random_obstacle_world(params, {{20.0, 25.0}, {65.0, 55.0}});
     auto map = prepare(world);
     PlannerConfig fast = thesis_config(static_cast<int>(trial % 3) * 4), reference = fast;
+    fast.candidate_checks = reference.candidate_checks = CandidateChecks::all;
     reference.check_mode = CheckMode::reference;
     const MotionState start{{20.0, 25.0, 0.6}, 0.0};
     const PlanResult a = Planner(map, norma(), fast).plan(start, {65.0, 55.0});
@@ -251,6 +254,58 @@ TEST(Planner, FastAndReferenceChecksPlanTheSamePath) {
       EXPECT_EQ(a.steps[a.segments[i].step].counts, b.steps[b.segments[i].step].counts);
     }
   }
+}
+
+// The step a control loop runs (fast checks, in order of cost, stopping at the chosen one) against the
+// straightforward one (the reference check of every candidate), on seeded random maps, states and zooms.
+TEST(Planner, CheckingUntilChosenChoosesWhatTheReferenceChooses) {
+  std::mt19937_64 rng(53);
+  int chosen = 0, blocked_steps = 0, unchecked = 0, steps = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    auto world = std::make_shared<World>(test::random_small_world(rng, 40.0, 0.1, 30));
+    if (trial % 4 == 0)
+      world->boundaries.push_back(
+          {{{0.0, test::uniform(rng, 2, 10)}, {40.0, test::uniform(rng, 2, 10)}}, DrivableSide::left});
+    auto map = std::make_shared<const CollisionMap>(world);
+    const Robot robot = trial % 3 ? norma() : point_robot();
+    for (int state_trial = 0; state_trial < 6; ++state_trial) {
+      PlannerConfig fast = thesis_config(std::uniform_int_distribution<int>(0, 8)(rng)), reference = fast;
+      fast.pattern.length_scale = reference.pattern.length_scale = test::uniform(rng, 0.2, 1.0);
+      fast.dead_end_check = reference.dead_end_check = state_trial % 2 == 0;
+      reference.check_mode = CheckMode::reference;
+      reference.candidate_checks = CandidateChecks::all;
+      const MotionState start{
+          {test::uniform(rng, 5, 35), test::uniform(rng, 5, 35), test::uniform(rng, -3.2, 3.2)},
+          test::uniform(rng, -0.2, 0.2)};
+      const Vec2 destination{test::uniform(rng, 0, 40), test::uniform(rng, 0, 40)};
+      const double zoom = test::uniform(rng, 0.4, 1.0), travelled = test::uniform(rng, 0, 20);
+      const StepResult a = Planner(map, robot, fast).step(start, destination, zoom, travelled);
+      const StepResult b = Planner(map, robot, reference).step(start, destination, zoom, travelled);
+      ASSERT_EQ(a.chosen, b.chosen) << "trial " << trial << " state " << state_trial;
+      EXPECT_EQ(a.dead_ends, b.dead_ends);
+      int checked = 0;
+      for (std::size_t i = 0; i < a.verdicts.size(); ++i) {
+        EXPECT_DOUBLE_EQ(a.verdicts[i].cost, b.verdicts[i].cost);
+        if (!a.verdicts[i].checked) continue;
+        ++checked;
+        ASSERT_EQ(a.verdicts[i].reason, b.verdicts[i].reason) << "trial " << trial << " tentacle " << i;
+        EXPECT_DOUBLE_EQ(a.verdicts[i].blocked_at, b.verdicts[i].blocked_at);
+      }
+      EXPECT_EQ(checked + a.unchecked, 81);
+      for (std::size_t r = 0; r < kEliminationKinds; ++r) EXPECT_LE(a.counts[r], b.counts[r]);
+      if (!a.chosen) {
+        EXPECT_EQ(a.counts, b.counts) << "with nothing chosen, every candidate is checked";
+        ++blocked_steps;
+      }
+      chosen += a.chosen.has_value();
+      unchecked += a.unchecked;
+      ++steps;
+    }
+  }
+  // The sweep covers both outcomes, and stopping early does skip work.
+  EXPECT_GT(chosen, steps / 2);
+  EXPECT_GT(blocked_steps, 0);
+  EXPECT_GT(unchecked, 20 * steps);
 }
 
 }  // namespace

@@ -72,6 +72,9 @@ class CollisionChecker {
   Elimination check_pose(const Pose& pose) const;
   /// Sweeps the footprint along the tentacle from s = 0 to `up_to` (at most the tentacle's length).
   SweepResult sweep(const Tentacle& tentacle, double up_to) const;
+  /// The exact verdict at one sample of the lattice that sweep(tentacle, up_to) checks: the one nearest to
+  /// `near_arc_length`. When it fails, so does that sweep (though perhaps earlier, and for another reason).
+  Elimination check_sample(const Tentacle& tentacle, double up_to, double near_arc_length) const;
   /// The lattice spacing used for this tentacle [m].
   double sample_spacing(const Tentacle& tentacle) const;
   /// How far the robot may drive from this pose, along any curve whose |curvature| stays at most

@@ -5,12 +5,14 @@
 
 namespace tentacles {
 
-/// For every cell, the Euclidean distance from its centre to the nearest obstacle cell's centre, in cells,
-/// rounded down (so it is a lower bound), saturating at kFar. Exact (Felzenszwalb & Huttenlocher's lower
-/// envelope of parabolas), linear in the number of cells, 2 bytes a cell.
+/// For every cell, the Euclidean distance from its centre to the nearest obstacle cell's centre, in
+/// sixteenths of a cell, rounded down (so it is a lower bound), saturating at kFar (4095.94 cells, still a
+/// lower bound). Exact (Felzenszwalb & Huttenlocher's lower envelope of parabolas), linear in the number of
+/// cells, 2 bytes a cell.
 class DistanceField {
  public:
   static constexpr std::uint16_t kFar = 65535;
+  static constexpr int kSubdivisions = 16;  // per cell
 
   DistanceField() = default;
   /// `obstacle` is row-major, width x height, non-zero for obstacle cells.
@@ -18,7 +20,10 @@ class DistanceField {
 
   int width() const { return width_; }
   int height() const { return height_; }
+  /// In sixteenths of a cell.
   std::uint16_t at(int x, int y) const { return cells_[static_cast<std::size_t>(y) * width_ + x]; }
+  /// In cells: a lower bound on the distance from the cell's centre to the nearest obstacle cell's centre.
+  double cells(int x, int y) const { return at(x, y) * (1.0 / kSubdivisions); }
   std::size_t memory_bytes() const { return cells_.size() * sizeof(std::uint16_t); }
 
  private:

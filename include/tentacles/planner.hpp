@@ -13,6 +13,12 @@
 
 namespace tentacles {
 
+/// Which candidates a step sweeps for collisions. Both choose the same tentacle.
+enum class CandidateChecks {
+  until_chosen,  // in order of cost, stopping at the chosen one: what a control loop needs
+  all,           // every candidate, for pictures, markers and the per-reason counts of every step
+};
+
 /// The planner's settings (spec §5-§7), with the thesis's defaults.
 struct PlannerConfig {
   Method method = Method::modified;
@@ -29,6 +35,7 @@ struct PlannerConfig {
   bool dead_end_check = true;   // beyond the thesis: never choose a tentacle from whose end every tentacle is
                                 // blocked, when another candidate has a way on
   CheckMode check_mode = CheckMode::fast;
+  CandidateChecks candidate_checks = CandidateChecks::until_chosen;
 };
 
 /// Throws InvalidArgument naming the field and the value.
@@ -37,12 +44,13 @@ void validate(const PlannerConfig& config);
 /// What the prerequisite and final selection made of one candidate.
 struct CandidateVerdict {
   int index = 0;
+  bool checked = true;  // swept for collisions; false only when candidate_checks stopped before it
   Elimination reason = Elimination::none;
   double checked_length =
       0.0;  // how much of it counts: its length, or less where it enters the arrival circle [m]
   double blocked_at = 0.0;     // arc length of the first failing sample, when eliminated [m]
   bool arrives = false;        // enters the arrival circle
-  double cost = 0.0;           // h, for feasible candidates
+  double cost = 0.0;           // h, whether feasible or not
   double goal_distance = 0.0;  // d_g at checked_length [m]
   bool dead_end = false;  // feasible, but every tentacle from its end is blocked (checked only as needed)
 };
@@ -54,7 +62,9 @@ struct StepResult {
   std::vector<Tentacle> tentacles;
   std::vector<CandidateVerdict> verdicts;
   std::optional<int> chosen;   // index into tentacles
-  EliminationCounts counts{};  // per reason, counts[none] are the feasible ones
+  EliminationCounts counts{};  // per reason over the checked candidates, counts[none] the feasible ones;
+                               // every candidate is checked when nothing is chosen
+  int unchecked = 0;           // candidates left unchecked (candidate_checks = until_chosen)
   int dead_ends = 0;           // feasible candidates passed over because they lead into a dead end
   int feasible() const { return counts[0]; }
 };
@@ -116,6 +126,7 @@ class Planner {
   PlannerConfig config_;
   SpeedSet set_;
   CollisionChecker checker_;
+  Tentacle make_tentacle(const MotionState& state, int index, double zoom) const;
   bool has_way_on(const MotionState& state, Vec2 destination, double zoom, int index) const;
 
   std::vector<WeightedCritic> critics_;

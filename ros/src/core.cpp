@@ -67,6 +67,7 @@ t::PlannerConfig to_library(const PlannerSettings& s) {
   else
     throw Error("check = \"" + s.check + "\": must be fast or reference");
   c.speed_set = s.speed_set;
+  c.candidate_checks = t::CandidateChecks::all;  // the candidate markers show every verdict
   c.pattern.rotational_acceleration = s.rotational_acceleration;
   c.pattern.speed_scale = s.speed_scale;
   c.pattern.length_scale = s.length_scale;

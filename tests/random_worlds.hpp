@@ -1,0 +1,28 @@
+#pragma once
+
+#include <random>
+
+#include "tentacles/world.hpp"
+
+namespace tentacles::test {
+
+inline double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+/// A square world with `shapes` random circles and rotated rectangles, rasterised.
+inline World random_small_world(std::mt19937_64& rng, double size, double resolution, int shapes) {
+  World world = empty_world(size, size, resolution);
+  for (int i = 0; i < shapes; ++i) {
+    const Vec2 centre{uniform(rng, 0.0, size), uniform(rng, 0.0, size)};
+    Shape shape = uniform(rng, 0.0, 1.0) < 0.5
+                      ? Shape{Circle{centre, uniform(rng, 0.05, 1.5)}}
+                      : Shape{Rectangle{centre, uniform(rng, 0.05, 2.0), uniform(rng, 0.05, 2.0),
+                                        uniform(rng, -3.0, 3.0)}};
+    world.obstacles.push_back(shape);
+    rasterize(world.grid, shape);
+  }
+  return world;
+}
+
+}  // namespace tentacles::test
