@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 
 #include "check.hpp"
 #include "grid_geometry.hpp"
@@ -27,14 +26,34 @@ std::string_view to_string(Elimination reason) {
 CollisionMap::CollisionMap(std::shared_ptr<const World> world) : world_(std::move(world)) {
   if (!world_) throw InvalidArgument("world: must not be null");
   const OccupancyGrid& g = world_->grid;
-  mask_.resize(static_cast<std::size_t>(g.width()) * g.height());
   const std::int8_t threshold = static_cast<std::int8_t>(std::clamp(world_->occupied_threshold, 0, 100));
   const bool unknown_blocks = !world_->unknown_is_free;
   const std::vector<std::int8_t>& cells = g.data();
-  // The same rule as is_obstacle(), over the whole grid at once.
+  // The same rule as is_obstacle(), over the whole grid at once: a byte a cell for the distance field, then
+  // packed into bits, so that a row span is tested a word at a time.
+  std::vector<std::uint8_t> bytes(cells.size());
   for (std::size_t i = 0; i < cells.size(); ++i)
-    mask_[i] = static_cast<std::uint8_t>(cells[i] < 0 ? unknown_blocks : cells[i] >= threshold);
-  distance_ = DistanceField(mask_, g.width(), g.height());
+    bytes[i] = static_cast<std::uint8_t>(cells[i] < 0 ? unknown_blocks : cells[i] >= threshold);
+  distance_ = DistanceField(bytes, g.width(), g.height());
+  words_per_row_ = (static_cast<std::size_t>(g.width()) + 63) / 64;
+  mask_.assign(words_per_row_ * g.height(), 0);
+  for (int y = 0; y < g.height(); ++y) {
+    const std::uint8_t* row = &bytes[static_cast<std::size_t>(y) * g.width()];
+    std::uint64_t* words = &mask_[static_cast<std::size_t>(y) * words_per_row_];
+    for (int x = 0; x < g.width(); ++x) words[x >> 6] |= static_cast<std::uint64_t>(row[x]) << (x & 63);
+  }
+}
+
+bool CollisionMap::obstacle_in_row(int y, int x0, int x1) const {
+  const std::uint64_t* words = &mask_[static_cast<std::size_t>(y) * words_per_row_];
+  const int first = x0 >> 6, last = x1 >> 6;
+  const std::uint64_t head = ~std::uint64_t{0} << (x0 & 63);         // bits x0 % 64 and up
+  const std::uint64_t tail = ~std::uint64_t{0} >> (63 - (x1 & 63));  // bits up to x1 % 64
+  if (first == last) return (words[first] & head & tail) != 0;
+  if ((words[first] & head) != 0 || (words[last] & tail) != 0) return true;
+  for (int w = first + 1; w < last; ++w)
+    if (words[w] != 0) return true;
+  return false;
 }
 
 namespace {
@@ -81,6 +100,25 @@ struct GridFrame {
   }
 };
 
+// The room around one body point [cells]: to the map's edge, the nearest obstacle square and the boundaries'
+// forbidden strips; -infinity off the map.
+double room_in_cells(const CollisionMap& map, const Pose& pose, const GridFrame& frame, Vec2 body) {
+  const OccupancyGrid& grid = map.grid();
+  const GridPoint g = frame.cell(body);
+  if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return -INFINITY;
+  double room = std::min({g.x, g.y, grid.width() - g.x, grid.height() - g.y});
+  room = std::min(room, obstacle_room(map.distance_field(), g));
+  const auto& boundaries = map.world().boundaries;
+  if (!boundaries.empty()) {
+    const Vec2 p = to_world(pose, body);
+    const double inverse_resolution = 1.0 / grid.resolution();
+    for (const Boundary& boundary : boundaries)
+      for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i)
+        room = std::min(room, distance_to_forbidden_strip(boundary, i, p) * inverse_resolution);
+  }
+  return room;
+}
+
 }  // namespace
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode)
@@ -123,6 +161,17 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
         outline_points_.push_back(a + (static_cast<double>(i) / steps) * (b - a));
     }
     outline_spacing_ = spacing;
+    // Runs of neighbouring points, at most kMaxOutlineChunks of them, each with a disc that holds it.
+    const int count = static_cast<int>(outline_points_.size());
+    const int per_chunk = std::max(8, (count + kMaxOutlineChunks - 1) / kMaxOutlineChunks);
+    for (int begin = 0; begin < count; begin += per_chunk) {
+      OutlineChunk chunk{{0.0, 0.0}, 0.0, begin, std::min(count, begin + per_chunk)};
+      for (int i = chunk.begin; i < chunk.end; ++i) chunk.centre = chunk.centre + outline_points_[i];
+      chunk.centre = (1.0 / (chunk.end - chunk.begin)) * chunk.centre;
+      for (int i = chunk.begin; i < chunk.end; ++i)
+        chunk.radius = std::max(chunk.radius, norm(outline_points_[i] - chunk.centre));
+      outline_chunks_.push_back(chunk);
+    }
   }
 }
 
@@ -214,8 +263,7 @@ bool CollisionChecker::footprint_hits_obstacle(const Pose& pose, const Footprint
     const int x0 = std::max(0, static_cast<int>(std::floor(a)));
     const int x1 = std::min(grid.width() - 1, static_cast<int>(std::ceil(b)) - 1);
     if (x1 < x0) continue;
-    const std::uint8_t* cells = map_->obstacle_row(y0 + r);
-    if (std::memchr(cells + x0, 1, static_cast<std::size_t>(x1 - x0 + 1)) != nullptr) return true;
+    if (map_->obstacle_in_row(y0 + r, x0, x1)) return true;
   }
   return false;
 }
@@ -239,55 +287,41 @@ Elimination CollisionChecker::verdict(const Pose& pose, const Footprint& footpri
 }
 
 double CollisionChecker::outline_clearance(const Pose& pose) const {
-  const OccupancyGrid& grid = map_->grid();
-  const double resolution = grid.resolution();
-  const DistanceField& field = map_->distance_field();
-  const auto& boundaries = map_->world().boundaries;
-  const GridFrame frame(grid, pose);
-  const double width = grid.width(), height = grid.height();
+  const double resolution = map_->grid().resolution();
+  const GridFrame frame(map_->grid(), pose);
   // In cells until the end: the least room found, and where it stops being worth looking.
-  double clearance = INFINITY;
   const double enough = 0.5 * outline_spacing_ / resolution;
-  for (const Vec2& body : outline_points_) {
-    const GridPoint g = frame.cell(body);
-    if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < width && g.y < height)) return 0.0;
-    double room = std::min({g.x, g.y, width - g.x, height - g.y});
-    room = std::min(room, obstacle_room(field, g));
-    if (!boundaries.empty()) {
-      const Vec2 p = to_world(pose, body);
-      for (const Boundary& boundary : boundaries)
-        for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i)
-          room = std::min(room, distance_to_forbidden_strip(boundary, i, p) / resolution);
+  // Room is 1-Lipschitz, so a chunk's points have at least the room at its centre less its radius: visit the
+  // chunks from the least such bound up, and stop where the bound reaches the least room found. That gives
+  // the same least room as visiting every point, with fewer lookups.
+  std::array<std::pair<double, int>, kMaxOutlineChunks> bounds;
+  const int chunks = static_cast<int>(outline_chunks_.size());
+  for (int c = 0; c < chunks; ++c) {
+    const double centre_room = room_in_cells(*map_, pose, frame, outline_chunks_[c].centre);
+    bounds[c] = {centre_room - outline_chunks_[c].radius / resolution, c};
+  }
+  std::sort(bounds.begin(), bounds.begin() + chunks);
+  double clearance = INFINITY;
+  for (int k = 0; k < chunks && bounds[k].first < clearance; ++k) {
+    const OutlineChunk& chunk = outline_chunks_[bounds[k].second];
+    for (int i = chunk.begin; i < chunk.end; ++i) {
+      clearance = std::min(clearance, room_in_cells(*map_, pose, frame, outline_points_[i]));
+      if (clearance <= enough) return 0.0;  // also off the map, at -infinity
     }
-    clearance = std::min(clearance, room);
-    if (clearance <= enough) return 0.0;
   }
   // Every point of the outline lies within half a spacing of one of the points checked.
   return clearance * resolution - 0.5 * outline_spacing_;
 }
 
 double CollisionChecker::free_arc_length(const Pose& pose, double max_curvature) const {
-  const OccupancyGrid& grid = map_->grid();
-  const double resolution = grid.resolution();
-  const DistanceField& field = map_->distance_field();
-  const auto& boundaries = map_->world().boundaries;
-  const GridFrame frame(grid, pose);
+  const double resolution = map_->grid().resolution();
+  const GridFrame frame(map_->grid(), pose);
   double free = INFINITY;
   for (const Disc& disc : discs_) {
-    const GridPoint g = frame.cell(disc.centre);
-    if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return 0.0;
-    // The map's edge.
-    double room = resolution * std::min({g.x, g.y, grid.width() - g.x, grid.height() - g.y});
-    room = std::min(room, obstacle_room(field, g) * resolution);
-    if (!boundaries.empty()) {
-      const Vec2 centre = to_world(pose, disc.centre);
-      for (const Boundary& boundary : boundaries)
-        for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i)
-          room = std::min(room, distance_to_forbidden_strip(boundary, i, centre));
-    }
+    const double room = room_in_cells(*map_, pose, frame, disc.centre) * resolution;
     // Driving Δs along a curve of curvature at most κ moves this centre by at most Δs (1 + |c| κ).
     free = std::min(free, (room - disc.radius) / (1.0 + norm(disc.centre) * max_curvature));
-    if (free <= 0.0) return 0.0;
+    if (free <= 0.0) return 0.0;  // also off the map, at -infinity
   }
   return free;
 }

@@ -40,6 +40,37 @@ TEST(DistanceField, MatchesBruteForceOnRandomGrids) {
   }
 }
 
+TEST(CollisionMap, ObstacleBitsAndRowSpansMatchTheGrid) {
+  std::mt19937_64 rng(31);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = std::uniform_int_distribution<int>(1, 200)(rng),
+              h = std::uniform_int_distribution<int>(1, 6)(rng);
+    auto world = std::make_shared<World>(empty_world(w * 0.1, h * 0.1, 0.1));
+    world->unknown_is_free = trial % 2 == 0;
+    const double density = uniform(rng, 0.0, 0.1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const double u = uniform(rng, 0.0, 1.0);
+        world->grid.set(x, y, u < density ? 100 : u < 2 * density ? -1 : 0);
+      }
+    const CollisionMap map(world);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x)
+        ASSERT_EQ(map.obstacle(x, y), is_obstacle(*world, x, y))
+            << "trial " << trial << " cell " << x << "," << y;
+      for (int span = 0; span < 50; ++span) {
+        int x0 = std::uniform_int_distribution<int>(0, w - 1)(rng),
+            x1 = std::uniform_int_distribution<int>(0, w - 1)(rng);
+        if (x0 > x1) std::swap(x0, x1);
+        bool any = false;
+        for (int x = x0; x <= x1; ++x) any = any || is_obstacle(*world, x, y);
+        ASSERT_EQ(map.obstacle_in_row(y, x0, x1), any)
+            << "trial " << trial << " row " << y << " " << x0 << ".." << x1;
+      }
+    }
+  }
+}
+
 TEST(Rasterize, MarksCellsThatMeetTheShapeAndNoFarOnes) {
   std::mt19937_64 rng(5);
   const double resolution = 0.1, half_diagonal = resolution * std::sqrt(0.5);

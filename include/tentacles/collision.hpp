@@ -21,25 +21,28 @@ std::string_view to_string(Elimination reason);
 /// Counts per reason, indexed by Elimination.
 using EliminationCounts = std::array<int, kEliminationKinds>;
 
-/// A world prepared for collision checks: the obstacle mask and its distance field. Building it costs a pass
-/// over the grid; do it once per map, then share it (it is immutable) among checkers and threads.
+/// A world prepared for collision checks: the obstacle mask (a bit a cell) and its distance field (2 bytes a
+/// cell). Building it costs a pass over the grid; do it once per map, then share it (it is immutable) among
+/// checkers and threads.
 class CollisionMap {
  public:
   explicit CollisionMap(std::shared_ptr<const World> world);
 
   const World& world() const { return *world_; }
   const OccupancyGrid& grid() const { return world_->grid; }
-  bool obstacle(int x, int y) const { return mask_[static_cast<std::size_t>(y) * grid().width() + x] != 0; }
-  /// Row y of the obstacle mask: 1 for obstacle cells, 0 for free ones.
-  const std::uint8_t* obstacle_row(int y) const {
-    return &mask_[static_cast<std::size_t>(y) * grid().width()];
+  bool obstacle(int x, int y) const {
+    const std::size_t word = static_cast<std::size_t>(y) * words_per_row_ + (static_cast<unsigned>(x) >> 6);
+    return (mask_[word] >> (x & 63)) & 1u;
   }
+  /// Whether any of the cells x0..x1 (inclusive, x0 <= x1, both on the grid) of row y is an obstacle.
+  bool obstacle_in_row(int y, int x0, int x1) const;
   const DistanceField& distance_field() const { return distance_; }
-  std::size_t memory_bytes() const { return mask_.size() + distance_.memory_bytes(); }
+  std::size_t memory_bytes() const { return mask_.size() * sizeof(std::uint64_t) + distance_.memory_bytes(); }
 
  private:
   std::shared_ptr<const World> world_;
-  std::vector<std::uint8_t> mask_;
+  std::size_t words_per_row_ = 0;
+  std::vector<std::uint64_t> mask_;  // row by row, cell x of a row in bit x % 64 of word x / 64
   DistanceField distance_;
 };
 
@@ -108,6 +111,13 @@ class CollisionChecker {
   std::vector<Disc> discs_;
   std::vector<Vec2> outline_points_;  // along the footprint's edges, body frame
   double outline_spacing_ = 0.0;      // [m]
+  struct OutlineChunk {
+    Vec2 centre;    // body frame [m]
+    double radius;  // holds outline_points_[begin, end) [m]
+    int begin, end;
+  };
+  static constexpr int kMaxOutlineChunks = 32;
+  std::vector<OutlineChunk> outline_chunks_;
 };
 
 }  // namespace tentacles
