@@ -1,6 +1,7 @@
 // How the planning step's cost grows: with the map's resolution, the tentacles per set, the tentacles' length
 // (the speed set) and the footprint's size. All on the Fig. 6.2 world (seed 62), fast path, Norma unless
-// scaled, every candidate checked (CandidateChecks::all): the whole work of a step, not just the chosen one's.
+// scaled, every candidate checked (CandidateChecks::all): the whole work of a step, not just the chosen
+// one's.
 
 #include <benchmark/benchmark.h>
 

@@ -173,7 +173,8 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     }
     result.chosen = i;
     if (!check_all) {
-      for (std::size_t rest = k + 1; rest < order.size(); ++rest) result.verdicts[order[rest]].checked = false;
+      for (std::size_t rest = k + 1; rest < order.size(); ++rest)
+        result.verdicts[order[rest]].checked = false;
       result.unchecked = static_cast<int>(order.size() - k - 1);
     }
     break;

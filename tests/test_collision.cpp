@@ -143,10 +143,11 @@ TEST(CollisionChecker, SweepDoesNotTunnelThroughAOneCellWall) {
 }
 
 TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
+  // 2000 seeded random states on 100 random maps, four random tentacles of each state's pattern.
   std::mt19937_64 rng(29);
   const PatternParams params;
   int eliminated = 0, cases = 0;
-  for (int trial = 0; trial < 40; ++trial) {
+  for (int trial = 0; trial < 100; ++trial) {
     auto world = std::make_shared<World>(random_small_world(rng, 40.0, 0.05, 25));
     if (trial % 3 == 0)
       world->boundaries.push_back(
@@ -154,14 +155,18 @@ TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
     auto map = std::make_shared<const CollisionMap>(world);
     const Robot robot = trial % 2 ? norma() : point_robot();
     const CollisionChecker fast(map, robot, CheckMode::fast), reference(map, robot, CheckMode::reference);
-    for (int state_trial = 0; state_trial < 4; ++state_trial) {
+    for (int state_trial = 0; state_trial < 20; ++state_trial) {
       const MotionState start{{uniform(rng, 5, 35), uniform(rng, 5, 35), uniform(rng, -3.2, 3.2)},
                               uniform(rng, -0.2, 0.2)};
       const int k = std::uniform_int_distribution<int>(0, 6)(rng);
-      for (const Tentacle& t : make_pattern(params, Method::modified, start, k, uniform(rng, 0.4, 1.0))) {
+      const std::vector<Tentacle> pattern =
+          make_pattern(params, Method::modified, start, k, uniform(rng, 0.4, 1.0));
+      for (int pick = 0; pick < 4; ++pick) {
+        const Tentacle& t = pattern[std::uniform_int_distribution<std::size_t>(0, pattern.size() - 1)(rng)];
         const double up_to = uniform(rng, 0.5, 1.0) * t.length();
         const SweepResult a = fast.sweep(t, up_to), b = reference.sweep(t, up_to);
-        ASSERT_EQ(a.reason, b.reason) << "trial " << trial << " tentacle " << t.index();
+        ASSERT_EQ(a.reason, b.reason)
+            << "trial " << trial << " state " << state_trial << " tentacle " << t.index();
         ASSERT_DOUBLE_EQ(a.arc_length, b.arc_length);
         ASSERT_LE(a.exact_checks, b.exact_checks);
         eliminated += a.reason != Elimination::none;
@@ -169,6 +174,7 @@ TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
       }
     }
   }
+  EXPECT_EQ(cases, 8000);
   EXPECT_GT(eliminated, cases / 10);
   EXPECT_LT(eliminated, cases * 9 / 10);
 }

@@ -207,8 +207,9 @@ TEST(RosCore, StepIsThePlannersStep) {
   const core::State state{{7.0, 2.0, 0.6}, 0.05};  // heading for the corner: some are blocked
   const core::Step step = planner.step(state, {9.0, 8.0}, 0.9, 3.0, 40, 0.05);
 
-  // The library's own step on the same map.
-  const auto scenario = tentacles::io::read_scenario(kSource + "/scenarios/corridor_map.yaml");
+  // The library's own step on the same map, every candidate checked as the node does for its markers.
+  auto scenario = tentacles::io::read_scenario(kSource + "/scenarios/corridor_map.yaml");
+  scenario.planner.candidate_checks = tentacles::CandidateChecks::all;
   const tentacles::Planner reference(
       std::make_shared<const tentacles::CollisionMap>(tentacles::io::build_world(scenario)),
       tentacles::norma(), scenario.planner);
