@@ -1,7 +1,7 @@
 // How the planning step's cost grows: with the map's resolution, the tentacles per set, the tentacles' length
 // (the speed set) and the footprint's size. All on the Fig. 6.2 world (seed 62), fast path, Norma unless
-// scaled, every candidate checked (CandidateChecks::all): the whole work of a step, not just the chosen
-// one's.
+// scaled; the second argument `all` is 0 for the default step (CandidateChecks::until_chosen) and 1 for every
+// candidate checked (CandidateChecks::all, the whole work of a step).
 
 #include <benchmark/benchmark.h>
 
@@ -31,36 +31,35 @@ std::shared_ptr<const CollisionMap> fig6_2_at(double cells_per_metre) {
   return map;
 }
 
-PlannerConfig all_candidates() {
+PlannerConfig config_for(const benchmark::State& state) {
   PlannerConfig config;
-  config.candidate_checks = CandidateChecks::all;
+  config.candidate_checks = state.range(1) ? CandidateChecks::all : CandidateChecks::until_chosen;
   return config;
 }
 
 void run_step(benchmark::State& state, const Planner& planner) {
-  int feasible = 0;
+  int feasible = 0, checked = 0;
   for (auto _ : state) {
     const StepResult step = planner.step({{20.0, 25.0, 0.6}, 0.0}, {65.0, 55.0}, 1.0, 0.0);
     feasible = step.feasible();
+    checked = static_cast<int>(step.tentacles.size()) - step.unchecked;
     benchmark::DoNotOptimize(feasible);
   }
+  state.counters["checked"] = checked;
   state.counters["feasible"] = feasible;
 }
 
 void BM_StepByResolution(benchmark::State& state) {
-  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), norma(), all_candidates());
+  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), norma(), config_for(state));
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByResolution)
-    ->ArgName("cells_per_m")
-    ->Arg(10)
-    ->Arg(20)
-    ->Arg(50)
-    ->Arg(100)
+    ->ArgsProduct({{10, 20, 50, 100}, {0, 1}})
+    ->ArgNames({"cells_per_m", "all"})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_StepByTentacleCount(benchmark::State& state) {
-  PlannerConfig config = all_candidates();
+  PlannerConfig config = config_for(state);
   const int count = static_cast<int>(state.range(0));
   config.pattern.tentacles_per_set = count;
   // Keep the pattern's span: the widest tentacle stays ρ^40 R_k wide whatever the count.
@@ -69,35 +68,31 @@ void BM_StepByTentacleCount(benchmark::State& state) {
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByTentacleCount)
-    ->ArgName("tentacles")
-    ->Arg(21)
-    ->Arg(41)
-    ->Arg(81)
-    ->Arg(161)
+    ->ArgsProduct({{21, 41, 81, 161}, {0, 1}})
+    ->ArgNames({"tentacles", "all"})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_StepBySpeedSet(benchmark::State& state) {
-  PlannerConfig config = all_candidates();
+  PlannerConfig config = config_for(state);
   config.speed_set = static_cast<int>(state.range(0));
   const Planner planner(fig6_2_at(50.0), norma(), config);
   run_step(state, planner);
 }
-BENCHMARK(BM_StepBySpeedSet)->ArgName("set")->Arg(0)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepBySpeedSet)
+    ->ArgsProduct({{0, 4, 8, 12}, {0, 1}})
+    ->ArgNames({"set", "all"})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_StepByFootprint(benchmark::State& state) {
   const double scale = static_cast<double>(state.range(0)) / 100.0;
   Robot robot = scale == 0.0 ? point_robot() : norma();
   if (scale > 0.0) robot.footprint = rectangle_footprint(0.915 * scale, 0.635 * scale);
-  const Planner planner(fig6_2_at(50.0), robot, all_candidates());
+  const Planner planner(fig6_2_at(50.0), robot, config_for(state));
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByFootprint)
-    ->ArgName("percent_of_norma")
-    ->Arg(0)
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
-    ->Arg(400)
+    ->ArgsProduct({{0, 50, 100, 200, 400}, {0, 1}})
+    ->ArgNames({"percent_of_norma", "all"})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

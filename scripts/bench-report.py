@@ -3,8 +3,8 @@
 BM_PlanningStep/<scenario> and BM_PlanningStepAllVerdicts/<scenario> over BM_PlanningStepReference/<scenario>
 measured in the same run.
 
-    build/bench/tentacles_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \\
-        --benchmark_format=json > bench.json
+    build/bench/tentacles_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true \\
+        --benchmark_report_aggregates_only=true --benchmark_format=json > bench.json
     scripts/bench-report.py bench.json
 """
 import json
@@ -22,7 +22,8 @@ def main(path):
         rows[name] = b
     print("| case | median | unit |")
     print("|---|---|---|")
-    for name, b in rows.items():
+    # By name: --benchmark_enable_random_interleaving runs (and writes) them in a random order.
+    for name, b in sorted(rows.items()):
         print(f"| `{name}` | {b['real_time']:.4g} | {b['time_unit']} |")
     print()
     scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}
@@ -33,7 +34,7 @@ def main(path):
 
     print("| scenario | step (until chosen) | step (all verdicts) | reference step | speed-ups |")
     print("|---|---|---|---|---|")
-    for name in rows:
+    for name in sorted(rows):
         if not name.startswith("BM_PlanningStep/"):
             continue
         scenario = name.split("/", 1)[1]

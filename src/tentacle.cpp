@@ -7,6 +7,7 @@
 
 #include "angles.hpp"
 #include "check.hpp"
+#include "tentacles/geometry.hpp"
 
 namespace tentacles {
 
@@ -46,6 +47,29 @@ constexpr std::array<double, 4> kWeights4 = {0.3478548451374538, 0.6521451548625
 
 }  // namespace
 
+namespace {
+
+// ∫ e^{iφ(s)} ds over [0, length] with φ(s) = θ + s (κ + ½ κ' s), by an N-point rule on `panels` equal
+// panels.
+template <std::size_t N>
+Vec2 clothoid_chord(const std::array<double, N>& nodes, const std::array<double, N>& weights,
+                    const Pose& pose, double curvature, double curvature_rate, double length, int panels) {
+  const double panel_length = length / panels;
+  double sum_x = 0.0, sum_y = 0.0;
+  for (int panel = 0; panel < panels; ++panel) {
+    const double middle = (panel + 0.5) * panel_length;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double s = middle + 0.5 * panel_length * nodes[i];
+      const double heading = pose.theta + s * (curvature + 0.5 * curvature_rate * s);
+      sum_x += weights[i] * std::cos(heading);
+      sum_y += weights[i] * std::sin(heading);
+    }
+  }
+  return {0.5 * panel_length * sum_x, 0.5 * panel_length * sum_y};
+}
+
+}  // namespace
+
 Pose advance(const Pose& pose, double curvature, double curvature_rate, double length) {
   Pose out = pose;
   if (curvature_rate == 0.0) {
@@ -58,34 +82,13 @@ Pose advance(const Pose& pose, double curvature, double curvature_rate, double l
     const double end_curvature = curvature + curvature_rate * length;
     const double max_curvature = std::max(std::abs(curvature), std::abs(end_curvature));
     const double phase_scale = (max_curvature + std::sqrt(std::abs(curvature_rate))) * length;
-    if (phase_scale <= kSmallPhase) {
-      double sum_x = 0.0, sum_y = 0.0;
-      for (std::size_t i = 0; i < kNodes4.size(); ++i) {
-        const double s = 0.5 * length * (1.0 + kNodes4[i]);
-        const double heading = pose.theta + s * (curvature + 0.5 * curvature_rate * s);
-        sum_x += kWeights4[i] * std::cos(heading);
-        sum_y += kWeights4[i] * std::sin(heading);
-      }
-      out.x += 0.5 * length * sum_x;
-      out.y += 0.5 * length * sum_y;
-      out.theta = detail::wrap_angle(pose.theta + length * (curvature + 0.5 * curvature_rate * length));
-      return out;
-    }
-    const int panels = std::max(1, static_cast<int>(std::ceil(phase_scale / kPhasePerPanel)));
-    const double panel_length = length / panels;
-    double sum_x = 0.0;
-    double sum_y = 0.0;
-    for (int panel = 0; panel < panels; ++panel) {
-      const double middle = (panel + 0.5) * panel_length;
-      for (std::size_t i = 0; i < kNodes.size(); ++i) {
-        const double s = middle + 0.5 * panel_length * kNodes[i];
-        const double heading = pose.theta + s * (curvature + 0.5 * curvature_rate * s);
-        sum_x += kWeights[i] * std::cos(heading);
-        sum_y += kWeights[i] * std::sin(heading);
-      }
-    }
-    out.x += 0.5 * panel_length * sum_x;
-    out.y += 0.5 * panel_length * sum_y;
+    const Vec2 chord =
+        phase_scale <= kSmallPhase
+            ? clothoid_chord(kNodes4, kWeights4, pose, curvature, curvature_rate, length, 1)
+            : clothoid_chord(kNodes, kWeights, pose, curvature, curvature_rate, length,
+                             std::max(1, static_cast<int>(std::ceil(phase_scale / kPhasePerPanel))));
+    out.x += chord.x;
+    out.y += chord.y;
   }
   out.theta = detail::wrap_angle(pose.theta + length * (curvature + 0.5 * curvature_rate * length));
   return out;

@@ -38,7 +38,8 @@ TEST_P(CliPlanScenario, ArrivesAndWritesJsonAndPictures) {
   const auto& last = json["path"].back();
   EXPECT_LE(std::hypot(last[0].get<double>() - dx, last[1].get<double>() - dy), tolerance + 1e-6);
   for (const auto& segment : json["segments"]) {
-    for (const char* key : {"index", "start", "length", "zoom", "points", "feasible", "eliminated"})
+    for (const char* key :
+         {"index", "start", "length", "zoom", "points", "feasible", "eliminated", "unchecked"})
       EXPECT_TRUE(segment.contains(key)) << key;
     for (const char* key : {"x", "y", "theta", "yaw_rate"})
       EXPECT_TRUE(segment["start"].contains(key)) << key;
@@ -47,6 +48,7 @@ TEST_P(CliPlanScenario, ArrivesAndWritesJsonAndPictures) {
                   e["off_map"].get<int>(),
               81);
     EXPECT_GE(segment["feasible"].get<int>(), 1);
+    EXPECT_EQ(segment["unchecked"].get<int>(), 0) << "the plan command checks every candidate";
   }
   EXPECT_GT(std::filesystem::file_size(dir / "plan.png"), 1000u);
   EXPECT_GT(std::filesystem::file_size(dir / "plan.svg"), 1000u);

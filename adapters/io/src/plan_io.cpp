@@ -32,6 +32,7 @@ nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, cons
                         {"end", to_json(t.state_at(segment.length))},
                         {"feasible", step.feasible()},
                         {"eliminated", eliminated_to_json(step.counts)},
+                        {"unchecked", step.unchecked},
                         {"points", std::move(points)}});
   }
   nlohmann::json path = nlohmann::json::array();
