@@ -291,9 +291,10 @@ double CollisionChecker::outline_clearance(const Pose& pose) const {
   const GridFrame frame(map_->grid(), pose);
   // In cells until the end: the least room found, and where it stops being worth looking.
   const double enough = 0.5 * outline_spacing_ / resolution;
-  // Room is 1-Lipschitz, so a chunk's points have at least the room at its centre less its radius: visit the
-  // chunks from the least such bound up, and stop where the bound reaches the least room found. That gives
-  // the same least room as visiting every point, with fewer lookups.
+  // The true room is 1-Lipschitz and room_in_cells a lower bound on it, so every point of a chunk has at
+  // least the room found at the chunk's centre less its radius. Visiting the chunks from the least such bound
+  // up, and stopping where it reaches the least room found, gives a bound as sound as visiting every point,
+  // with fewer lookups.
   std::array<std::pair<double, int>, kMaxOutlineChunks> bounds;
   const int chunks = static_cast<int>(outline_chunks_.size());
   for (int c = 0; c < chunks; ++c) {
