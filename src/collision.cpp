@@ -346,31 +346,35 @@ double CollisionChecker::sample_spacing(const Tentacle& tentacle) const {
   return std::min(spacing, 0.02);
 }
 
+CollisionChecker::Lattice CollisionChecker::lattice(const Tentacle& tentacle, double up_to) const {
+  if (!(up_to >= 0.0)) detail::fail("up_to", up_to, ">= 0");
+  Lattice lattice;
+  lattice.end = std::min(up_to, tentacle.length());
+  lattice.spacing = sample_spacing(tentacle);
+  lattice.last = static_cast<long>(std::ceil(lattice.end / lattice.spacing - 1e-9));
+  return lattice;
+}
+
 Elimination CollisionChecker::check_sample(const Tentacle& tentacle, double up_to,
                                            double near_arc_length) const {
-  if (!(up_to >= 0.0)) detail::fail("up_to", up_to, ">= 0");
-  const double end = std::min(up_to, tentacle.length());
-  const double spacing = sample_spacing(tentacle);
-  const auto last = static_cast<long>(std::ceil(end / spacing - 1e-9));
-  const long n = std::clamp(std::lround(std::clamp(near_arc_length, 0.0, end) / spacing), 0L, last);
-  const double s = n >= last ? end : static_cast<double>(n) * spacing;
-  return verdict(tentacle.step({0.0, 0.0, tentacle.start()}, s).state.pose, swept_);
+  const Lattice samples = lattice(tentacle, up_to);
+  const long n = std::clamp(std::lround(std::clamp(near_arc_length, 0.0, samples.end) / samples.spacing), 0L,
+                            samples.last);
+  return verdict(tentacle.step({0.0, 0.0, tentacle.start()}, samples.at(n)).state.pose, swept_);
 }
 
 SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) const {
-  if (!(up_to >= 0.0)) detail::fail("up_to", up_to, ">= 0");
-  const double end = std::min(up_to, tentacle.length());
-  const double spacing = sample_spacing(tentacle);
+  const Lattice samples = lattice(tentacle, up_to);
+  const double end = samples.end, spacing = samples.spacing;
+  const long last = samples.last;
   const double max_curvature = largest_curvature(tentacle);
-  const auto last = static_cast<long>(std::ceil(end / spacing - 1e-9));
-  auto arc_at = [&](long n) { return n >= last ? end : static_cast<double>(n) * spacing; };
 
   SweepResult result;
   result.samples = static_cast<int>(last + 1);
   TentacleSample cursor{0.0, 0.0, tentacle.start()};
   long n = 0;
   while (n <= last) {
-    const double s = arc_at(n);
+    const double s = samples.at(n);
     cursor = tentacle.step(cursor, s);
     if (mode_ == CheckMode::fast) {
       // Far from everything, discs that hold the footprint prove it free; closer in, points along its outline

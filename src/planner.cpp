@@ -165,8 +165,9 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     CandidateVerdict& verdict = result.verdicts[i];
     if (!check_all) check(i);
     if (verdict.reason != Elimination::none) continue;
+    // One that does not arrive counts whole, so its way on starts at its end.
     if (config_.dead_end_check && !verdict.arrives &&
-        !has_way_on(result.tentacles[i].state_at(verdict.checked_length), destination, zoom, verdict.index)) {
+        !has_way_on(result.tentacles[i].end(), destination, zoom, verdict.index)) {
       verdict.dead_end = true;
       ++result.dead_ends;
       continue;

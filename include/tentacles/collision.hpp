@@ -92,6 +92,15 @@ class CollisionChecker {
     double radius;  // [m]
   };
 
+  /// The arc lengths that a sweep up to `up_to` checks: n * spacing for n < last, then `end`.
+  struct Lattice {
+    double end = 0.0;      // [m]
+    double spacing = 0.0;  // [m]
+    long last = 0;
+    double at(long n) const { return n >= last ? end : static_cast<double>(n) * spacing; }
+  };
+  Lattice lattice(const Tentacle& tentacle, double up_to) const;
+
   Elimination verdict(const Pose& pose, const Footprint& footprint) const;
   bool footprint_hits_obstacle(const Pose& pose, const Footprint& footprint) const;  // row by row (fast)
   bool footprint_hits_obstacle_by_cells(const Pose& pose,
