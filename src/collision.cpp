@@ -357,9 +357,13 @@ CollisionChecker::Lattice CollisionChecker::lattice(const Tentacle& tentacle, do
 
 Elimination CollisionChecker::check_sample(const Tentacle& tentacle, double up_to,
                                            double near_arc_length) const {
+  detail::require_finite("near_arc_length", near_arc_length);
   const Lattice samples = lattice(tentacle, up_to);
-  const long n = std::clamp(std::lround(std::clamp(near_arc_length, 0.0, samples.end) / samples.spacing), 0L,
-                            samples.last);
+  // The samples below and above, the last of them at `end` rather than on the spacing's grid.
+  const double near = std::clamp(near_arc_length, 0.0, samples.end);
+  const long below = std::min(samples.last, static_cast<long>(near / samples.spacing));
+  const long above = std::min(samples.last, below + 1);
+  const long n = near - samples.at(below) <= samples.at(above) - near ? below : above;
   return verdict(tentacle.step({0.0, 0.0, tentacle.start()}, samples.at(n)).state.pose, swept_);
 }
 

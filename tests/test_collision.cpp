@@ -7,6 +7,7 @@
 #include "exact_geometry.hpp"
 #include "random_worlds.hpp"
 #include "tentacles/collision.hpp"
+#include "tentacles/error.hpp"
 #include "tentacles/pattern.hpp"
 
 namespace tentacles {
@@ -177,6 +178,47 @@ TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
   EXPECT_EQ(cases, 8000);
   EXPECT_GT(eliminated, cases / 10);
   EXPECT_LT(eliminated, cases * 9 / 10);
+}
+
+TEST(CollisionChecker, CheckSampleGivesTheSweepsVerdictAtThatSample) {
+  std::mt19937_64 rng(37);
+  const PatternParams params;
+  int blocked = 0, free = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    auto map = std::make_shared<const CollisionMap>(
+        std::make_shared<const World>(random_small_world(rng, 40.0, 0.05, 25)));
+    const CollisionChecker checker(map, trial % 2 ? norma() : point_robot());
+    for (int state_trial = 0; state_trial < 10; ++state_trial) {
+      const MotionState start{{uniform(rng, 5, 35), uniform(rng, 5, 35), uniform(rng, -3.2, 3.2)},
+                              uniform(rng, -0.2, 0.2)};
+      const std::vector<Tentacle> pattern =
+          make_pattern(params, Method::modified, start, std::uniform_int_distribution<int>(0, 6)(rng), 0.5);
+      for (int pick = 0; pick < 4; ++pick) {
+        const Tentacle& t = pattern[std::uniform_int_distribution<std::size_t>(0, pattern.size() - 1)(rng)];
+        const double up_to = uniform(rng, 0.3, 1.0) * t.length();
+        const SweepResult sweep = checker.sweep(t, up_to);
+        if (sweep.reason != Elimination::none) {
+          // The first failing sample fails alone too, for the same reason.
+          EXPECT_EQ(checker.check_sample(t, up_to, sweep.arc_length), sweep.reason) << "trial " << trial;
+          ++blocked;
+        } else {
+          // Every sample of a free sweep is free, wherever it is asked for (beyond the ends: the end
+          // samples).
+          for (double near : {-1.0, 0.0, uniform(rng, 0.0, up_to), up_to, up_to + 1.0})
+            EXPECT_EQ(checker.check_sample(t, up_to, near), Elimination::none) << "trial " << trial;
+          ++free;
+        }
+      }
+    }
+  }
+  EXPECT_GT(blocked, 100);
+  EXPECT_GT(free, 100);
+  const Tentacle t(Method::modified, {{20.0, 20.0, 0.0}, 0.0}, {0, 1.0, 0.1, 5.0, 0.2});
+  const CollisionChecker checker(
+      std::make_shared<const CollisionMap>(std::make_shared<const World>(empty_world(40.0, 40.0, 0.1))),
+      norma());
+  EXPECT_THROW(checker.check_sample(t, 5.0, std::nan("")), InvalidArgument);
+  EXPECT_THROW(checker.check_sample(t, -1.0, 1.0), InvalidArgument);
 }
 
 }  // namespace
