@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "tentacles/state.hpp"
 #include "tentacles/world.hpp"
 
 namespace tentacles::test {
@@ -23,6 +24,12 @@ inline World random_small_world(std::mt19937_64& rng, double size, double resolu
     rasterize(world.grid, shape);
   }
   return world;
+}
+
+/// A state inside a 40 x 40 m world, 5 m from its edges, at any heading and a yaw rate up to 0.2 rad/s.
+inline MotionState random_state_in_40m_world(std::mt19937_64& rng) {
+  // Braced initialisers evaluate left to right, so the draws come in this order.
+  return {{uniform(rng, 5, 35), uniform(rng, 5, 35), uniform(rng, -3.2, 3.2)}, uniform(rng, -0.2, 0.2)};
 }
 
 }  // namespace tentacles::test

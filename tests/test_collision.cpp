@@ -157,8 +157,7 @@ TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
     const Robot robot = trial % 2 ? norma() : point_robot();
     const CollisionChecker fast(map, robot, CheckMode::fast), reference(map, robot, CheckMode::reference);
     for (int state_trial = 0; state_trial < 20; ++state_trial) {
-      const MotionState start{{uniform(rng, 5, 35), uniform(rng, 5, 35), uniform(rng, -3.2, 3.2)},
-                              uniform(rng, -0.2, 0.2)};
+      const MotionState start = test::random_state_in_40m_world(rng);
       const int k = std::uniform_int_distribution<int>(0, 6)(rng);
       const std::vector<Tentacle> pattern =
           make_pattern(params, Method::modified, start, k, uniform(rng, 0.4, 1.0));
@@ -189,8 +188,7 @@ TEST(CollisionChecker, CheckSampleGivesTheSweepsVerdictAtThatSample) {
         std::make_shared<const World>(random_small_world(rng, 40.0, 0.05, 25)));
     const CollisionChecker checker(map, trial % 2 ? norma() : point_robot());
     for (int state_trial = 0; state_trial < 10; ++state_trial) {
-      const MotionState start{{uniform(rng, 5, 35), uniform(rng, 5, 35), uniform(rng, -3.2, 3.2)},
-                              uniform(rng, -0.2, 0.2)};
+      const MotionState start = test::random_state_in_40m_world(rng);
       const std::vector<Tentacle> pattern =
           make_pattern(params, Method::modified, start, std::uniform_int_distribution<int>(0, 6)(rng), 0.5);
       for (int pick = 0; pick < 4; ++pick) {

@@ -274,9 +274,7 @@ TEST(Planner, CheckingUntilChosenChoosesWhatTheReferenceChooses) {
       fast.dead_end_check = reference.dead_end_check = state_trial % 2 == 0;
       reference.check_mode = CheckMode::reference;
       reference.candidate_checks = CandidateChecks::all;
-      const MotionState start{
-          {test::uniform(rng, 5, 35), test::uniform(rng, 5, 35), test::uniform(rng, -3.2, 3.2)},
-          test::uniform(rng, -0.2, 0.2)};
+      const MotionState start = test::random_state_in_40m_world(rng);
       const Vec2 destination{test::uniform(rng, 0, 40), test::uniform(rng, 0, 40)};
       const double zoom = test::uniform(rng, 0.4, 1.0), travelled = test::uniform(rng, 0, 20);
       const StepResult a = Planner(map, robot, fast).step(start, destination, zoom, travelled);
