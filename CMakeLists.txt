@@ -15,10 +15,20 @@ option(TENTACLES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TENTACLES_BUILD_BENCHMARKS "Build the Google Benchmark cases" ON)
 option(TENTACLES_BUILD_ROS "Build the ROS 1 nodes when roscpp is found" ON)
 option(TENTACLES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TENTACLES_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
-if(TENTACLES_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  add_link_options(-fsanitize=address,undefined)
+# The sanitizers of the CI's sanitizer build and of the fuzzers.
+set(TENTACLES_SANITIZERS address,undefined)
+if(TENTACLES_SANITIZE OR TENTACLES_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=${TENTACLES_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TENTACLES_SANITIZERS})
+endif()
+if(TENTACLES_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TENTACLES_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage for libFuzzer in every object; only the fuzz executables link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)
@@ -84,18 +94,25 @@ if(TENTACLES_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Fuzz targets: replayed on their corpus as tests in every build, fuzzed in a TENTACLES_BUILD_FUZZERS build.
+if(TENTACLES_BUILD_APPS AND (TENTACLES_BUILD_TESTS OR TENTACLES_BUILD_FUZZERS))
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
+
 if(TENTACLES_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The ROS node is a thin adapter; everything else builds and tests without ROS.
+# The ROS node is a thin adapter; everything else builds and tests without ROS (-DTENTACLES_BUILD_ROS=OFF). When
+# it is on, a missing ROS package is an error, not a silent skip: a build without its ROS tests must say so.
 if(TENTACLES_BUILD_ROS AND TENTACLES_BUILD_APPS)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(ROS QUIET IMPORTED_TARGET roscpp nav_msgs geometry_msgs visualization_msgs tf2_ros)
-  if(ROS_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros/CMakeLists.txt)
-    message(STATUS "ROS 1 found (roscpp ${ROS_roscpp_VERSION}): building ros/")
-    add_subdirectory(ros)
-  else()
-    message(STATUS "ROS 1 not found: skipping ros/")
+  if(NOT ROS_FOUND)
+    message(FATAL_ERROR "ROS 1 not found by pkg-config (roscpp nav_msgs geometry_msgs visualization_msgs tf2_ros): "
+                        "run scripts/install-deps.sh, or configure with -DTENTACLES_BUILD_ROS=OFF")
   endif()
+  message(STATUS "ROS 1 found (roscpp ${ROS_roscpp_VERSION}): building ros/")
+  add_subdirectory(ros)
 endif()

@@ -1,12 +1,12 @@
 # ROS 1 nodes: tentacles_planner and tentacles_sim, a thin adapter over the library (see ros/README.md). The root
-# CMakeLists.txt adds this directory when pkg-config finds roscpp, nav_msgs, geometry_msgs, visualization_msgs and
-# tf2_ros (the target PkgConfig::ROS). Everything comes from Debian 12's ROS packages; there is no catkin workspace.
+# CMakeLists.txt adds this directory unless -DTENTACLES_BUILD_ROS=OFF, once pkg-config has found roscpp, nav_msgs,
+# geometry_msgs, visualization_msgs and tf2_ros (the target PkgConfig::ROS). Everything comes from Debian 12's ROS packages; there is no catkin workspace.
 
 # std_msgs (Bool, Float64, String, Empty) and tf2 (LinearMath) have pkg-config names of their own.
 pkg_check_modules(ROS_EXTRA QUIET IMPORTED_TARGET std_msgs tf2)
 if(NOT ROS_EXTRA_FOUND)
-  message(WARNING "ros/: pkg-config finds no std_msgs or tf2 (Debian: libstd-msgs-dev, libtf2-dev): skipping the ROS nodes")
-  return()
+  message(FATAL_ERROR "ros/: pkg-config finds no std_msgs or tf2 (Debian: libstd-msgs-dev, libtf2-dev): run "
+                      "scripts/install-deps.sh, or configure with -DTENTACLES_BUILD_ROS=OFF")
 endif()
 
 # A catkin-style devel space in the build tree, so that roslaunch finds the nodes without a workspace:
@@ -79,8 +79,8 @@ if(TENTACLES_BUILD_TESTS)
     add_test(NAME RosCorridor.${mode}
              COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/corridor_test.py
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --mode ${mode})
-    # The script stops itself after 150 s; CTest's timeout is the backstop. 77: rospy or roscore missing.
-    set_tests_properties(RosCorridor.${mode} PROPERTIES TIMEOUT 200 LABELS ros SKIP_RETURN_CODE 77
+    # The script stops itself after 150 s; CTest's timeout is the backstop. A missing rospy or roscore fails it.
+    set_tests_properties(RosCorridor.${mode} PROPERTIES TIMEOUT 200 LABELS ros
                          RESOURCE_LOCK ros_real_time)
   endforeach()
 endif()

@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
 # Installs what tentacles needs to build and test, from Debian 12 packages only. Runs apt as root or through sudo.
 # That includes Debian's ROS 1 packages (ros-core-dev and the message packages) for the ROS node and its
-# integration test; --no-ros leaves them out.
+# integration test; --no-ros leaves them out (then build with scripts/build.sh -DTENTACLES_BUILD_ROS=OFF).
+# --fuzz adds clang 14 and its sanitizer runtimes, for libFuzzer (scripts/fuzz.sh).
 set -euo pipefail
+ros=1
+fuzz=0
+for option in "$@"; do
+  case "$option" in
+    --no-ros) ros=0 ;;
+    --fuzz) fuzz=1 ;;
+    *) echo "install-deps: unknown option $option (known: --no-ros, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake pkg-config git
@@ -10,9 +20,14 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libtbb-dev
   libcairo2-dev libpng-dev fonts-dejavu-core
 )
-if [[ "${1:-}" != "--no-ros" ]]; then
+if ((ros)); then
   packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev python3
-             python3-rospy python3-rostopic)
+             python3-rospy python3-rostopic python3-rosgraph-msgs python3-std-msgs python3-geometry-msgs
+             python3-nav-msgs)
+fi
+
+if ((fuzz)); then
+  packages+=(clang-14 libclang-rt-14-dev)
 fi
 
 missing=()

@@ -34,7 +34,7 @@ if(NOT TENTACLES_SANITIZE)
   set_tests_properties(InstallAndFindPackage PROPERTIES PASS_REGULAR_EXPRESSION "tentacle 68 ends at")
 endif()
 
-# The ROS map_server loader, against hand-made maps and the shared benchmark maps (read-only; skipped when absent).
+# The ROS map_server loader, against hand-made maps and the shared benchmark maps (read-only; a missing one fails).
 # libpng writes the test's own PNGs.
 if(TENTACLES_BUILD_APPS)
   add_executable(tentacles_io_tests

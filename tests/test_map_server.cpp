@@ -599,7 +599,7 @@ std::vector<int> map_saver_greys() {
 
 TEST(BenchmarkMaps, EveryBarnMapLoads) {
   const fs::path maps = kBenchmarks / "barn" / "maps";
-  if (!fs::exists(maps)) GTEST_SKIP() << "no BARN maps at " << maps.string();
+  ASSERT_TRUE(fs::exists(maps)) << "no BARN maps at " << maps.string();
   const std::vector<int> greys = map_saver_greys();
   for (int world = 0; world < 300; ++world) {
     SCOPED_TRACE("world " + std::to_string(world));
@@ -634,7 +634,7 @@ std::vector<std::pair<double, double>> read_cylinders(const fs::path& csv) {
 
 TEST(BenchmarkMaps, BarnMapsMatchTheirCylinders) {
   const fs::path barn = kBenchmarks / "barn";
-  if (!fs::exists(barn / "worlds")) GTEST_SKIP() << "no BARN worlds at " << (barn / "worlds").string();
+  ASSERT_TRUE(fs::exists(barn / "worlds")) << "no BARN worlds at " << (barn / "worlds").string();
   constexpr double kRadius = 0.075, kMargin = 0.02;
   for (int world : {0, 150, 299}) {
     SCOPED_TRACE("world " + std::to_string(world));
@@ -666,7 +666,7 @@ TEST(BenchmarkMaps, BarnMapsMatchTheirCylinders) {
 
 TEST(BenchmarkMaps, EveryMrpbMapLoads) {
   const fs::path mrpb = kBenchmarks / "mrpb";
-  if (!fs::exists(mrpb)) GTEST_SKIP() << "no MRPB maps at " << mrpb.string();
+  ASSERT_TRUE(fs::exists(mrpb)) << "no MRPB maps at " << mrpb.string();
   const std::vector<int> greys = map_saver_greys();
   int scenes = 0;
   for (const auto& entry : fs::directory_iterator(mrpb)) {

@@ -10,8 +10,8 @@ It starts roscore on a free port (ROS_HOME and ROS_LOG_DIR in a temporary folder
      that cmd_vel is zero within 1 s, then resumes. It asserts arrival within the tolerance in bounded time, and
      that the simulator never found the true footprint in collision.
 Everything runs in real time (about 65 s). Every process it started is stopped on exit, whatever happens; a
-hard deadline stops the test after 150 s. Exit 0: passed, 1: failed (one line per failure), 77: skipped
-(rospy or roscore missing).
+hard deadline stops the test after 150 s. Exit 0: passed, 1: failed (one line per failure; a missing rospy,
+message module or roscore is a failure too: scripts/install-deps.sh installs them).
 """
 
 import argparse
@@ -389,13 +389,13 @@ def main():
 
     for module in ("rospy", "rosgraph", "geometry_msgs", "nav_msgs", "std_msgs", "rosgraph_msgs"):
         if importlib.util.find_spec(module) is None:
-            print(f"corridor_test: skipped: {sys.executable} has no Python module {module} "
-                  "(Debian: python3-rospy, python3-rostopic)")
-            return 77
+            print(f"corridor_test: FAILED: {sys.executable} has no Python module {module} "
+                  "(scripts/install-deps.sh installs Debian's python3-* ROS packages)")
+            return 1
     for tool in ("roscore", "roslaunch"):
         if shutil.which(tool) is None:
-            print(f"corridor_test: skipped: {tool} is not installed (ros-core)")
-            return 77
+            print(f"corridor_test: FAILED: {tool} is not installed (Debian: ros-core)")
+            return 1
 
     tmp = tempfile.mkdtemp(prefix="tentacles-ros-test-")
     args.port = free_port()
