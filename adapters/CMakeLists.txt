@@ -7,6 +7,7 @@ add_library(tentacles_io
   io/src/plan_io.cpp
   io/src/run_io.cpp
   io/src/map_server.cpp
+  io/src/yaml_input.cpp
 )
 add_library(tentacles::io ALIAS tentacles_io)
 target_include_directories(tentacles_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io/include)

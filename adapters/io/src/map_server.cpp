@@ -16,13 +16,22 @@
 #include <utility>
 
 #include "tentacles/io/files.hpp"
+#include "yaml_input.hpp"
 
 namespace tentacles::io {
 namespace {
 
+using detail::yaml_text;
+
 // The grid refuses more cells than this; refusing such pictures up front keeps a lying header from making us
 // allocate gigabytes first.
 constexpr double kMaxPixels = 1e9;
+// The most that a decoded picture may hold (width x height x channels, a byte each): 1 GiB, so that loading a
+// map needs at most about twice this (the samples and the grid) besides the file.
+constexpr std::size_t kMaxSampleBytes = std::size_t{1} << 30;
+// Deflate's largest expansion: every 258 bytes it writes cost at least a length code and a distance code, 2
+// bits. A PNG's pixel data can therefore be at most this many times the bytes that hold it.
+constexpr std::uint64_t kDeflateMaxExpansion = 1032;
 
 constexpr std::string_view kPngSignature = "\x89PNG\r\n\x1a\n";
 
@@ -243,7 +252,34 @@ bool decode_png_into(PngSource& source, Image& image, std::vector<png_bytep>& ro
     return false;
   }
   png_set_read_fn(png, &source, png_read_from_memory);
+  // Ancillary chunks that change nothing here are skipped unread: their compressed text and colour profiles
+  // would cost time and memory for nothing (PLTE and tRNS are kept: palette expansion uses them).
+  // A negative count: every chunk but IHDR, PLTE, tRNS, IDAT and IEND.
+  png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(png, info);
+  {
+    // The header's size against the data that follows it, before anything is allocated: a few bytes must not
+    // claim gigapixels. png_get_rowbytes is still the stored row, before the transformations below.
+    const png_uint_32 width = png_get_image_width(png, info), height = png_get_image_height(png, info);
+    if (static_cast<double>(width) * height > kMaxPixels) {
+      std::snprintf(source.error, sizeof source.error, "%u x %u pixels: too large, at most 1e9 pixels", width,
+                    height);
+      png_destroy_read_struct(&png, &info, nullptr);
+      return false;
+    }
+    const std::uint64_t stored_bytes = static_cast<std::uint64_t>(png_get_rowbytes(png, info)) * height;
+    const std::uint64_t left = source.bytes.size() - source.position;
+    if (stored_bytes > kDeflateMaxExpansion * left) {
+      source.truncated = true;
+      std::snprintf(source.error, sizeof source.error,
+                    "%u x %u pixels need %llu bytes of pixel data, more than the %llu bytes after the header "
+                    "can hold",
+                    width, height, static_cast<unsigned long long>(stored_bytes),
+                    static_cast<unsigned long long>(left));
+      png_destroy_read_struct(&png, &info, nullptr);
+      return false;
+    }
+  }
   // The transformations SDL_image applies before image_loader sees the pixels: 16 bits keep the high byte, 1,
   // 2 and 4 bits become bytes scaled to 0..255. Palettes become their colours (SDL would hand over the
   // indices). No gamma correction, no tRNS: image_loader averages the stored samples.
@@ -257,9 +293,11 @@ bool decode_png_into(PngSource& source, Image& image, std::vector<png_bytep>& ro
   png_read_update_info(png, info);
 
   const png_uint_32 width = png_get_image_width(png, info), height = png_get_image_height(png, info);
-  if (static_cast<double>(width) * height > kMaxPixels) {
-    std::snprintf(source.error, sizeof source.error, "%u x %u pixels: too large, at most 1e9 pixels", width,
-                  height);
+  // The pixel count alone does not bound the decoded size: a PNG has up to 4 channels.
+  if (static_cast<std::uint64_t>(width) * height * png_get_channels(png, info) > kMaxSampleBytes) {
+    std::snprintf(source.error, sizeof source.error,
+                  "%u x %u pixels x %u channels: too large, at most %zu bytes", width, height,
+                  static_cast<unsigned>(png_get_channels(png, info)), kMaxSampleBytes);
     png_destroy_read_struct(&png, &info, nullptr);
     return false;
   }
@@ -282,7 +320,7 @@ bool decode_png_into(PngSource& source, Image& image, std::vector<png_bytep>& ro
   return true;
 }
 
-Image decode_png(std::string_view bytes, const std::filesystem::path& path) {
+Image png_image(std::string_view bytes, const std::filesystem::path& path) {
   PngSource source;
   source.bytes = bytes;
   Image image;
@@ -305,17 +343,6 @@ Image decode_png(std::string_view bytes, const std::filesystem::path& path) {
 }
 
 // --- YAML ---
-
-// A node's text for a message, on one line and as the file spells it where it is a scalar.
-std::string yaml_text(const YAML::Node& node) {
-  if (node.IsNull()) return "null";
-  if (node.IsScalar()) return node.Scalar().empty() ? "''" : node.Scalar();
-  YAML::Emitter out;
-  out.SetSeqFormat(YAML::Flow);
-  out.SetMapFormat(YAML::Flow);
-  out << node;
-  return one_line(out.c_str());
-}
 
 class YamlFields {
  public:
@@ -352,15 +379,11 @@ class YamlFields {
   YAML::Node document_;
 };
 
-YAML::Node parse_yaml(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
+YAML::Node parse_yaml(std::string_view text, const std::filesystem::path& path) {
   try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& error) {
-    fail(path, fmt::format("invalid YAML at line {}, column {}: {}", error.mark.line + 1,
-                           error.mark.column + 1, error.msg));
-  } catch (const YAML::Exception& error) {
-    fail(path, fmt::format("invalid YAML: {}", error.msg));
+    return detail::parse_yaml(text, path.string());
+  } catch (const detail::YamlSyntaxError& error) {
+    fail(path, fmt::format("invalid YAML at line {}, column {}: {}", error.line, error.column, error.what()));
   }
 }
 
@@ -368,27 +391,40 @@ YAML::Node parse_yaml(const std::filesystem::path& path) {
 
 // --- public ---
 
-Image read_pgm(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
+Image decode_pgm(std::string_view bytes, const std::filesystem::path& path) {
   if (!is_pgm(bytes)) fail_not_an_image(path, bytes, "PGM");
   return PgmDecoder(bytes, path).decode();
 }
 
-Image read_png(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
+Image decode_png(std::string_view bytes, const std::filesystem::path& path) {
   if (!is_png(bytes)) fail_not_an_image(path, bytes, "PNG");
-  return decode_png(bytes, path);
+  return png_image(bytes, path);
 }
 
-Image read_image(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
-  if (is_png(bytes)) return decode_png(bytes, path);
+Image decode_image(std::string_view bytes, const std::filesystem::path& path) {
+  if (is_png(bytes)) return png_image(bytes, path);
   if (is_pgm(bytes)) return PgmDecoder(bytes, path).decode();
   fail_not_an_image(path, bytes, "PGM or PNG");
 }
 
+Image read_pgm(const std::filesystem::path& path) {
+  return decode_pgm(read_file(path, kMaxImageFileBytes), path);
+}
+
+Image read_png(const std::filesystem::path& path) {
+  return decode_png(read_file(path, kMaxImageFileBytes), path);
+}
+
+Image read_image(const std::filesystem::path& path) {
+  return decode_image(read_file(path, kMaxImageFileBytes), path);
+}
+
 MapServerMetadata read_map_server_yaml(const std::filesystem::path& yaml_path) {
-  const YAML::Node document = parse_yaml(yaml_path);
+  return parse_map_server_yaml(read_file(yaml_path, kMaxYamlFileBytes), yaml_path);
+}
+
+MapServerMetadata parse_map_server_yaml(std::string_view text, const std::filesystem::path& yaml_path) {
+  const YAML::Node document = parse_yaml(text, yaml_path);
   if (document.IsNull())
     fail(yaml_path,
          "empty: expected the keys image, resolution, origin, negate, occupied_thresh, free_thresh");

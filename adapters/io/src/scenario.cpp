@@ -1,17 +1,30 @@
 #include "tentacles/io/scenario.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <concepts>
 #include <set>
 #include <stdexcept>
 
 #include "tentacles/error.hpp"
+#include "tentacles/io/files.hpp"
 #include "tentacles/io/map_server.hpp"
+#include "yaml_input.hpp"
 
 namespace tentacles::io {
 
 namespace {
+
+// Text from the file in a message: quoted, cut when long.
+std::string quoted(const std::string& text) {
+  return "\"" + detail::shown_text(text) + "\"";
+}
+
+std::string quoted(const YAML::Node& value) {
+  return value.IsScalar() ? quoted(value.Scalar()) : detail::yaml_text(value);
+}
 
 // Reads one YAML mapping, tracking the key path for messages and refusing keys it was not asked about.
 class Section {
@@ -58,33 +71,49 @@ class Section {
   }
 
   double as_number(const YAML::Node& value, const std::string& key) const {
-    if (!value.IsScalar()) fail(key, "must be a number");
+    if (!value.IsScalar()) fail(key, "= " + detail::yaml_text(value) + ": must be a number");
     try {
       return value.as<double>();
     } catch (const YAML::Exception&) {
-      throw std::runtime_error(file_ + ": " + qualified_name(key) + " = \"" + value.Scalar() +
-                               "\": must be a number");
+      fail(key, "= " + quoted(value) + ": must be a number");
     }
   }
 
   double finite(const std::string& key, std::optional<double> fallback = std::nullopt) {
     const double value = number(key, fallback);
-    if (!std::isfinite(value)) fail(key, "= " + node(key).Scalar() + ": must be a finite number");
+    if (!std::isfinite(value)) fail(key, "= " + detail::yaml_text(node(key)) + ": must be a finite number");
     return value;
   }
 
-  long integer(const std::string& key, std::optional<long> fallback = std::nullopt) {
-    if (!has(key)) {
-      if (fallback) return *fallback;
-      fail(key, "missing");
-    }
+  /// A whole number as a T, never wrapped. One outside T's range is kept clamped to T's nearest end, for
+  /// check_fields to refuse.
+  template <std::integral T>
+  T whole_number(const std::string& key, T fallback) {
+    if (!has(key)) return fallback;
     const YAML::Node value = node(key);
+    const auto number = value.IsScalar() ? detail::parse_whole_number(value.Scalar()) : std::nullopt;
+    if (!number) fail(key, "= " + quoted(value) + ": must be a whole number (in decimal, no leading zeros)");
+    const detail::Fitted<T> fitted = detail::fit<T>(*number);
+    std::string type_rule;
+    if (fitted.clamped)
+      type_rule = fmt::format("{} {}", number->negative ? "at least" : "at most", fitted.value);
+    whole_numbers_.push_back({key, std::to_string(fitted.value), value.Scalar(), std::move(type_rule)});
+    return fitted.value;
+  }
+
+  /// Runs a core validate() on the values this section read, its message naming this file and section and
+  /// showing whole numbers as written. One that did not fit its type was checked at the type's nearest end:
+  /// when the core refuses that, the core's rule is given; when it accepts it, the type's end is the rule.
+  template <std::invocable Check>
+  void check_fields(Check&& check) const {
     try {
-      return value.as<long>();
-    } catch (const YAML::Exception&) {
-      throw std::runtime_error(file_ + ": " + qualified_name(key) + " = \"" + value.Scalar() +
-                               "\": must be a whole number");
+      check();
+    } catch (const InvalidArgument& e) {
+      fail_validation(as_written(e.what()));
     }
+    for (const WholeNumberRead& number : whole_numbers_)
+      if (!number.type_rule.empty())
+        fail(number.key, "= " + number.written + ": must be " + number.type_rule);
   }
 
   std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
@@ -102,8 +131,7 @@ class Section {
     try {
       return node(key).as<bool>();
     } catch (const YAML::Exception&) {
-      throw std::runtime_error(file_ + ": " + qualified_name(key) + " = \"" + node(key).Scalar() +
-                               "\": must be true or false");
+      fail(key, "= " + quoted(node(key)) + ": must be true or false");
     }
   }
 
@@ -112,7 +140,7 @@ class Section {
     if (!node_) return;
     for (const auto& entry : node_) {
       const std::string key = entry.first.Scalar();
-      if (!seen_.count(key)) fail_here("unknown key '" + key + "'");
+      if (!seen_.count(key)) fail_here("unknown key '" + detail::shown_text(key) + "'");
     }
   }
 
@@ -120,10 +148,31 @@ class Section {
   const std::string& file() const { return file_; }
 
  private:
+  struct WholeNumberRead {
+    std::string key;
+    std::string value;      // as read (clamped into its type), as the core prints it
+    std::string written;    // as the file has it: +7, or a number beyond the type
+    std::string type_rule;  // "at most <the type's largest>" when clamped, or "at least <smallest>"
+  };
+
+  // The core's "field = value: rule" about a whole number, with the value as written.
+  std::string as_written(std::string message) const {
+    for (const WholeNumberRead& c : whole_numbers_) {
+      const std::string shown = c.key + " = " + c.value + ":";
+      const auto at = message.find(shown);
+      if (at != std::string::npos && (at == 0 || message[at - 1] == '.')) {
+        message.replace(at + c.key.size() + 3, c.value.size(), c.written);
+        break;
+      }
+    }
+    return message;
+  }
+
   std::string file_;
   YAML::Node node_;
   std::string path_;
   std::set<std::string> seen_;
+  std::vector<WholeNumberRead> whole_numbers_;
 };
 
 Vec2 read_point(const Section& owner, const YAML::Node& node, const std::string& key) {
@@ -166,7 +215,7 @@ MapSpec read_map(Section map, const std::filesystem::path& folder) {
   else if (source == "geometry")
     spec.source = MapSpec::Source::geometry;
   else
-    map.fail("source", "= \"" + source + "\": must be random, file or geometry");
+    map.fail("source", "= " + quoted(source) + ": must be random, file or geometry");
 
   RandomMapParams& r = spec.random;
   if (spec.source != MapSpec::Source::file) {
@@ -175,8 +224,8 @@ MapSpec read_map(Section map, const std::filesystem::path& folder) {
     r.resolution = map.finite("resolution", r.resolution);
   }
   if (spec.source == MapSpec::Source::random) {
-    r.obstacle_count = static_cast<int>(map.integer("obstacles", r.obstacle_count));
-    r.seed = static_cast<std::uint64_t>(map.integer("seed", static_cast<long>(r.seed)));
+    r.obstacle_count = map.whole_number("obstacles", r.obstacle_count);
+    r.seed = map.whole_number("seed", r.seed);
     r.min_size = map.finite("min_size", r.min_size);
     r.max_size = map.finite("max_size", r.max_size);
     r.circle_share = map.finite("circle_share", r.circle_share);
@@ -194,11 +243,7 @@ MapSpec read_map(Section map, const std::filesystem::path& folder) {
     for (std::size_t i = 0; i < shapes.size(); ++i)
       spec.shapes.push_back(read_shape(map, shapes[i], "shapes[" + std::to_string(i) + "]"));
   }
-  try {
-    validate(r);
-  } catch (const InvalidArgument& e) {
-    map.fail_validation(e.what());
-  }
+  map.check_fields([&] { validate(r); });
   map.no_other_keys();
   return spec;
 }
@@ -211,18 +256,31 @@ Robot read_robot(Section& top) {
     if (name == "norma") return norma();
     if (name == "point") return point_robot();
     top.fail("robot",
-             "= \"" + name + "\": must be norma, point, or {footprint: [[x, y], ...], track_width: ...}");
+             "= " + quoted(name) + ": must be norma, point, or {footprint: [[x, y], ...], track_width: ...}");
   }
   Section section = top.section("robot");
   Robot robot;
   robot.name = section.text("name", "custom");
   robot.track_width = section.finite("track_width", robot.track_width);
-  if (section.has("length") || section.has("width")) {
+  // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
+  // whose outline went missing is never planned as a point.
+  constexpr const char* kOutline =
+      "footprint: [[x, y], ...] or length and width (a point robot is robot: point)";
+  const bool rectangle = section.has("length") || section.has("width");
+  const bool polygon = section.has("footprint");
+  if (rectangle && polygon)
+    section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
+  if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
+  if (rectangle) {
     robot.footprint = rectangle_footprint(section.finite("length"), section.finite("width"),
                                           section.finite("axle_from_centre", 0.0));
-  } else if (section.has("footprint")) {
+  } else {
     const YAML::Node vertices = section.node("footprint");
     if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
+    if (vertices.size() == 0)
+      section.fail("footprint",
+                   "= []: must list the vertices [[x, y], ...] of a convex polygon (a point robot "
+                   "is robot: point)");
     for (std::size_t i = 0; i < vertices.size(); ++i)
       robot.footprint.vertices.push_back(
           read_point(section, vertices[i], "footprint[" + std::to_string(i) + "]"));
@@ -242,9 +300,9 @@ PlannerConfig read_planner(Section p) {
   try {
     c.method = parse_method(method);
   } catch (const InvalidArgument& e) {
-    p.fail("method", "= \"" + method + "\": must be modified or classic");
+    p.fail("method", "= " + quoted(method) + ": must be modified or classic");
   }
-  c.speed_set = static_cast<int>(p.integer("speed_set", c.speed_set));
+  c.speed_set = p.whole_number("speed_set", c.speed_set);
   c.pattern.rotational_acceleration = p.finite("rotational_acceleration", c.pattern.rotational_acceleration);
   c.pattern.speed_scale = p.finite("speed_scale", c.pattern.speed_scale);
   c.pattern.length_scale = p.finite("length_scale", c.pattern.length_scale);
@@ -252,35 +310,29 @@ PlannerConfig read_planner(Section p) {
   c.goal_weight = p.finite("goal_weight", c.goal_weight);
   c.time_weight = p.finite("time_weight", c.time_weight);
   c.arrival_tolerance = p.finite("arrival_tolerance", c.arrival_tolerance);
-  c.max_iterations = static_cast<int>(p.integer("max_iterations", c.max_iterations));
-  c.progress_window = static_cast<int>(p.integer("progress_window", c.progress_window));
+  c.max_iterations = p.whole_number("max_iterations", c.max_iterations);
+  c.progress_window = p.whole_number("progress_window", c.progress_window);
   c.min_progress = p.finite("min_progress", c.min_progress);
   c.control_period = p.finite("control_period", c.control_period);
   p.no_other_keys();
-  try {
-    validate(c);
-  } catch (const InvalidArgument& e) {
-    p.fail_validation(e.what());
-  }
+  p.check_fields([&] { validate(c); });
   return c;
 }
 
 }  // namespace
 
 Scenario read_scenario(const std::filesystem::path& path) {
+  return parse_scenario(read_file(path, kMaxYamlFileBytes), path);
+}
+
+Scenario parse_scenario(std::string_view text, const std::filesystem::path& path) {
   YAML::Node root;
   const std::string file = path.string();
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw std::runtime_error(file + ": cannot read: " +
-                             (std::filesystem::exists(path, error) ? "not a regular file" : "no such file"));
   try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(file + ": not valid YAML: line " + std::to_string(e.mark.line + 1) +
-                             ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(file + ": cannot read: " + e.what());
+    root = detail::parse_yaml(text, file);
+  } catch (const detail::YamlSyntaxError& e) {
+    throw std::runtime_error(file + ": not valid YAML: line " + std::to_string(e.line) + ", column " +
+                             std::to_string(e.column) + ": " + e.what());
   }
   if (!root.IsMap()) throw std::runtime_error(file + ": must be a YAML mapping of scenario keys");
   Section top(file, root, "");
@@ -310,7 +362,7 @@ Scenario read_scenario(const std::filesystem::path& path) {
       else if (side == "right")
         boundary.drivable = DrivableSide::right;
       else
-        b.fail("drivable", "= \"" + side + "\": must be left or right");
+        b.fail("drivable", "= " + quoted(side) + ": must be left or right");
       b.no_other_keys();
       scenario.boundaries.push_back(boundary);
     }

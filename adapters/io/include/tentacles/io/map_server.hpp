@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 #include "tentacles/grid.hpp"
@@ -40,7 +41,13 @@ struct Image {
 /// `resolution`, `origin` [x, y, yaw], `negate` (0/1/true/false), `occupied_thresh`, `free_thresh` and the
 /// optional `mode` (trinary, scale or raw; default trinary). Other keys are ignored, as map_server ignores
 /// them. Throws std::runtime_error with one line naming the file, the key and the bad value.
+/// The file is read by read_file, at most kMaxYamlFileBytes; duplicate keys, at any depth, are errors
+/// (map_server would take the first).
 MapServerMetadata read_map_server_yaml(const std::filesystem::path& yaml_path);
+
+/// read_map_server_yaml on a YAML text already in memory; `yaml_path` names it in messages and is the folder
+/// against which a relative `image` is resolved.
+MapServerMetadata parse_map_server_yaml(std::string_view text, const std::filesystem::path& yaml_path);
 
 /// The YAML and the picture it names, as one grid. Throws std::runtime_error with one line naming the bad
 /// file; errors about the picture also name the YAML that referenced it.
@@ -69,5 +76,14 @@ Image read_png(const std::filesystem::path& path);
 
 /// A PGM or PNG picture, told apart by its first bytes rather than its name.
 Image read_image(const std::filesystem::path& path);
+
+/// The read_* functions read the file with read_file (at most kMaxImageFileBytes) and decode it with these,
+/// which take the file's bytes; `path` names the picture in messages. A picture of more than 1e9 pixels or
+/// more than 1 GiB of decoded samples (width x height x channels) is refused, and so is a header that claims
+/// more pixels than the data can hold (a PGM's raster must be all there; a PNG's pixel data cannot exceed
+/// 1032 times its compressed bytes, deflate's largest expansion), all before the pixels are allocated.
+Image decode_pgm(std::string_view bytes, const std::filesystem::path& path);
+Image decode_png(std::string_view bytes, const std::filesystem::path& path);
+Image decode_image(std::string_view bytes, const std::filesystem::path& path);
 
 }  // namespace tentacles::io
