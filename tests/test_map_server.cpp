@@ -2,21 +2,28 @@
 // (occ = (255 - avg) / 255; > occupied_thresh -> 100, < free_thresh -> 0, else -1 or the scale value), with
 // the arithmetic in the comments, never taken from the code under test.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <png.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "tentacles/io/files.hpp"
 #include "tentacles/io/map_server.hpp"
 
 namespace tentacles::io {
@@ -551,6 +558,253 @@ TEST_F(MapServerFiles, BadImagesNameTheImageAndTheYaml) {
   // The readers on their own name the format they expected.
   EXPECT_THROW(read_png(write("not.png", kThresholdPgm)), std::runtime_error);
   EXPECT_THROW(read_pgm(dir_ / "whole.png"), std::runtime_error);
+}
+
+// --- input that must not exhaust memory or time ---
+
+// CRC-32 of PNG chunks (ISO 3309), bit by bit: the test builds PNGs whose headers lie.
+std::uint32_t crc32_of(std::string_view bytes) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (const char c : bytes) {
+    crc ^= static_cast<unsigned char>(c);
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xFFFFFFFFu;
+}
+
+std::string big_endian(std::uint32_t value) {
+  return bytes_of({static_cast<int>(value >> 24), static_cast<int>((value >> 16) & 0xFF),
+                   static_cast<int>((value >> 8) & 0xFF), static_cast<int>(value & 0xFF)});
+}
+
+std::string png_chunk(const std::string& type, const std::string& data) {
+  return big_endian(static_cast<std::uint32_t>(data.size())) + type + data +
+         big_endian(crc32_of(type + data));
+}
+
+// A PNG with the given header and `compressed` as its one IDAT chunk.
+std::string png_claiming(std::uint32_t width, std::uint32_t height, int bit_depth, int colour_type,
+                         const std::string& compressed) {
+  const std::string header =
+      big_endian(width) + big_endian(height) + bytes_of({bit_depth, colour_type, 0, 0, 0});
+  return "\x89PNG\r\n\x1a\n" + png_chunk("IHDR", header) + png_chunk("IDAT", compressed) +
+         png_chunk("IEND", "");
+}
+
+// The issue's 65-byte PNG: a header claiming 40000 x 25000 gray pixels (1e9 bytes), and an empty zlib stream.
+const std::string kEmptyZlibStream = bytes_of({0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01});
+
+std::string error_of(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const std::runtime_error& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(ImageLimits, APngHeaderIsCheckedAgainstItsDataBeforeAllocating) {
+  const std::string lying = png_claiming(40000, 25000, 8, 0, kEmptyZlibStream);
+  ASSERT_EQ(lying.size(), 65u);
+  // After png_read_info: IDAT's 8 data bytes, its CRC and IEND's 12 bytes; deflate expands 24 bytes to at
+  // most 24768.
+  EXPECT_EQ(
+      error_of([&] { decode_png(lying, "lying.png"); }),
+      "lying.png: truncated PNG: 40000 x 25000 pixels need 1000000000 bytes of pixel data, more than the 24 "
+      "bytes after the header can hold");
+  // Past the grid's 1e9 cells, whatever the data.
+  EXPECT_EQ(error_of([&] { decode_png(png_claiming(40000, 25001, 8, 0, kEmptyZlibStream), "big.png"); }),
+            "big.png: bad PNG: 40000 x 25001 pixels: too large, at most 1e9 pixels");
+  // 1-bit pixels: 1e9 pixels are 125e6 stored bytes, still far more than 24 bytes can hold.
+  EXPECT_NE(error_of([&] {
+              decode_png(png_claiming(40000, 25000, 1, 0, kEmptyZlibStream), "bits.png");
+            }).find("need 125000000 bytes of pixel data"),
+            std::string::npos);
+}
+
+TEST(ImageLimits, APngOfMoreThan1GiBOfSamplesIsRefusedBeforeAllocating) {
+  // 20000 x 20000 RGBA: 4e8 pixels (under 1e9) but 1.6e9 bytes decoded. 1.6 MB of data (unchecked: it is
+  // never inflated) passes the deflate bound, 1032 x 1.6e6 > 1.6e9 + 20000 filter bytes.
+  const std::string png = png_claiming(20000, 20000, 8, 6, std::string(1'600'000, '\x55'));
+  EXPECT_EQ(error_of([&] { decode_png(png, "rgba.png"); }),
+            "rgba.png: bad PNG: 20000 x 20000 pixels x 4 channels: too large, at most 1073741824 bytes");
+}
+
+TEST_F(MapServerFiles, TheDeflateBoundNeverRefusesARealPng) {
+  // 3000 x 3000 black pixels, compressed as hard as zlib can: about 1018 times (the bound is 1032).
+  const fs::path path = dir_ / "black.png";
+  {
+    FILE* file = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(file, nullptr);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png_create_info_struct(png);
+    png_init_io(png, file);
+    png_set_compression_level(png, 9);
+    png_set_filter(png, 0, PNG_FILTER_NONE);
+    png_set_IHDR(png, info, 3000, 3000, 8, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    std::vector<png_byte> row(3000, 0);
+    for (int y = 0; y < 3000; ++y) png_write_row(png, row.data());
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    std::fclose(file);
+  }
+  const auto size = fs::file_size(path);
+  ASSERT_LT(size, 9'000'000u / 1000);  // compressed over 1000 times: near the bound
+  const Image image = read_png(path);
+  EXPECT_EQ(image.width, 3000);
+  EXPECT_EQ(image.height, 3000);
+  EXPECT_EQ(std::count(image.samples.begin(), image.samples.end(), 0), 9'000'000);
+}
+
+TEST(ImageLimits, PgmHeadersAreCheckedAgainstTheirData) {
+  // A header's claim costs nothing until the data is there: no 1e9-byte raster is allocated for 5 bytes.
+  EXPECT_EQ(error_of([&] { decode_pgm("P5\n40000 25000\n255\n" + std::string(5, 'x'), "a.pgm"); }),
+            "a.pgm: truncated: 5 of 1000000000 pixels");
+  EXPECT_EQ(error_of([&] {
+              decode_pgm("P5\n# a comment\n40000 25000\n# another\n65535\n" + std::string(5, 'x'), "b.pgm");
+            }),
+            "b.pgm: truncated: 2 of 1000000000 pixels");
+  EXPECT_EQ(error_of([&] { decode_pgm("P2\n40000 25000\n255\n1 2 3", "c.pgm"); }),
+            "c.pgm: truncated: 3 of 1000000000 pixels");
+  EXPECT_EQ(error_of([&] { decode_pgm("P5\n40000 25001\n255\n", "d.pgm"); }),
+            "d.pgm: 40000 x 25001 pixels: too large, at most 1e9 pixels");
+  EXPECT_EQ(error_of([&] { decode_pgm("P2\n99999999999 1\n255\n", "e.pgm"); }),
+            "e.pgm: bad header: width = \"99999999999\": must be a whole number in 1..2147483647");
+  EXPECT_EQ(error_of([&] { decode_pgm("P5\n1 1\n0\n", "f.pgm"); }),
+            "f.pgm: bad header: maxval = \"0\": must be a whole number in 1..65535");
+}
+
+// Over random headers and data lengths, a binary PGM decodes exactly when its raster is all there.
+TEST(ImageLimits, RandomPgmHeadersDecodeExactlyWhenTheDataIsThere) {
+  std::mt19937_64 rng(2024);
+  for (int i = 0; i < 300; ++i) {
+    const int width = 1 + static_cast<int>(rng() % 300), height = 1 + static_cast<int>(rng() % 300);
+    const bool wide = rng() % 2;  // maxval 65535: two bytes per sample
+    const std::size_t needed = static_cast<std::size_t>(width) * height * (wide ? 2 : 1);
+    const std::size_t length = rng() % (2 * needed + 1);
+    std::string raster(length, '\0');
+    for (char& byte : raster) byte = static_cast<char>(rng());
+    const std::string pgm = fmt::format("P5\n{} {}\n{}\n", width, height, wide ? 65535 : 255) + raster;
+    SCOPED_TRACE(
+        fmt::format("{} x {}, maxval {}, {} of {} bytes", width, height, wide ? 65535 : 255, length, needed));
+    if (length >= needed) {
+      const Image image = decode_pgm(pgm, "random.pgm");
+      ASSERT_EQ(image.width, width);
+      ASSERT_EQ(image.height, height);
+      ASSERT_EQ(image.samples.size(), static_cast<std::size_t>(width) * height);
+      // Spot-check one sample: the raster byte (or the high byte of the pair, scaled by 255 / 65535).
+      const std::size_t k = rng() % image.samples.size();
+      const unsigned expected = wide ? (static_cast<unsigned char>(raster[2 * k]) * 256u +
+                                        static_cast<unsigned char>(raster[2 * k + 1])) *
+                                           255u / 65535u
+                                     : static_cast<unsigned char>(raster[k]);
+      EXPECT_EQ(image.samples[k], expected);
+    } else {
+      EXPECT_EQ(error_of([&] { decode_pgm(pgm, "random.pgm"); }),
+                fmt::format("random.pgm: truncated: {} of {} pixels", length / (wide ? 2 : 1),
+                            static_cast<std::size_t>(width) * height));
+    }
+  }
+}
+
+TEST_F(MapServerFiles, SpecialFilesAreRefusedAsMapsAndPictures) {
+  const fs::path fifo = dir_ / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // As the YAML: a FIFO would block until a writer came, /dev/zero and /dev/urandom never end.
+  for (const auto& [path, reason] : std::vector<std::pair<fs::path, std::string>>{
+           {fifo, "not a regular file (a FIFO)"},
+           {"/dev/zero", "not a regular file (a character device)"},
+           {"/dev/urandom", "not a regular file (a character device)"},
+           {dir_, "is a directory"}}) {
+    SCOPED_TRACE(path.string());
+    EXPECT_EQ(error_of([&] { load_map_server(path); }), path.string() + ": cannot read: " + reason);
+    // As the picture a YAML names.
+    write("special.yaml", yaml_of(with(default_keys(), "image", path.string())));
+    EXPECT_EQ(load_error("special.yaml"), path.string() + ": cannot read: " + reason + " (referenced by " +
+                                              (dir_ / "special.yaml").string() + ")");
+    EXPECT_EQ(error_of([&] { read_image(path); }), path.string() + ": cannot read: " + reason);
+  }
+  // A symbolic link is followed, to a regular file or not.
+  fs::create_symlink(fifo, dir_ / "link");
+  EXPECT_EQ(error_of([&] { read_pgm(dir_ / "link"); }),
+            (dir_ / "link").string() + ": cannot read: not a regular file (a FIFO)");
+  write("map.pgm", kThresholdPgm);
+  fs::create_symlink(dir_ / "map.pgm", dir_ / "good_link");
+  EXPECT_EQ(read_pgm(dir_ / "good_link").width, 3);
+}
+
+TEST_F(MapServerFiles, FilesAboveTheLimitsAreRefused) {
+  // A YAML above 1 MiB (padded with a comment), a picture above 256 MiB (sparse: the file has a hole).
+  const std::string yaml = yaml_of(default_keys()) + "#" + std::string(kMaxYamlFileBytes, ' ') + "\n";
+  write("large.yaml", yaml);
+  EXPECT_EQ(load_error("large.yaml"), (dir_ / "large.yaml").string() +
+                                          ": cannot read: " + std::to_string(yaml.size()) +
+                                          " bytes: the limit for this kind of file is 1048576 bytes");
+  const fs::path huge = write("huge.pgm", "P5\n16384 16385\n255\n");
+  fs::resize_file(huge, kMaxImageFileBytes + 1);
+  EXPECT_EQ(
+      error_of([&] { read_pgm(huge); }),
+      huge.string() + ": cannot read: 268435457 bytes: the limit for this kind of file is 268435456 bytes");
+}
+
+TEST_F(MapServerFiles, DuplicateKeysAreErrorsNamingBothLines) {
+  write("map.pgm", kThresholdPgm);
+  write("twice.yaml", yaml_of(default_keys()) + "resolution: 0.1\n");
+  EXPECT_EQ(load_error("twice.yaml"), (dir_ / "twice.yaml").string() +
+                                          ": resolution: duplicate key at line 7, column 1 (first at line 2, "
+                                          "column 1)");
+  // In keys map_server ignores too, and at any depth.
+  write("ignored.yaml", yaml_of(default_keys()) + "comment: a\ncomment: b\n");
+  EXPECT_EQ(load_error("ignored.yaml"),
+            (dir_ / "ignored.yaml").string() +
+                ": comment: duplicate key at line 8, column 1 (first at line 7, column 1)");
+  write("deep.yaml", yaml_of(default_keys()) + "extra: {a: [1, {b: 1, b: 2}]}\n");
+  EXPECT_EQ(load_error("deep.yaml"),
+            (dir_ / "deep.yaml").string() +
+                ": extra.a[1].b: duplicate key at line 7, column 23 (first at line 7, "
+                "column 17)");
+  write("two.yaml", yaml_of(default_keys()) + "---\n" + yaml_of(default_keys()));
+  EXPECT_EQ(load_error("two.yaml"),
+            (dir_ / "two.yaml").string() + ": top level: holds more than one YAML document (---)");
+}
+
+TEST_F(MapServerFiles, AnAliasBombInAMessageIsShownCut) {
+  // Ten levels of ten aliases each: 10^10 scalars if the message showed them all.
+  std::string yaml =
+      yaml_of(without(default_keys(), "resolution")) + "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int level = 1; level <= 10; ++level) {
+    const std::string previous = "*l" + std::to_string(level - 1);
+    yaml += fmt::format("l{0}: &l{0} [{1}, {1}, {1}, {1}, {1}, {1}, {1}, {1}, {1}, {1}]\n", level, previous);
+  }
+  yaml += "resolution: *l10\n";
+  write("bomb.yaml", yaml);
+  const std::string message = load_error("bomb.yaml");
+  EXPECT_EQ(message.rfind((dir_ / "bomb.yaml").string() + ": resolution = [[[[[[[[[[[x, x, x, x,", 0), 0u)
+      << message;
+  EXPECT_NE(message.find("...: must be a finite number > 0"), std::string::npos) << message;
+  EXPECT_LT(message.size(), 300u);
+}
+
+TEST_F(MapServerFiles, TheReadersFromMemoryAgreeWithTheFileReaders) {
+  const std::string yaml = yaml_of(with(default_keys(), "mode", "scale"));
+  write("map.yaml", yaml);
+  const MapServerMetadata from_file = read_map_server_yaml(dir_ / "map.yaml");
+  const MapServerMetadata from_memory = parse_map_server_yaml(yaml, dir_ / "map.yaml");
+  EXPECT_EQ(from_memory.image, from_file.image);
+  EXPECT_EQ(from_memory.mode, Mode::scale);
+  EXPECT_EQ(from_memory.resolution, from_file.resolution);
+  write("map.pgm", kThresholdPgm);
+  EXPECT_EQ(decode_image(kThresholdPgm, "x.pgm").samples, read_image(dir_ / "map.pgm").samples);
+  EXPECT_EQ(decode_pgm(kThresholdPgm, "x.pgm").samples, read_pgm(dir_ / "map.pgm").samples);
+  const fs::path png =
+      write_png("gray.png", 3, 2, PNG_FORMAT_GRAY, std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6});
+  std::ifstream in(png, std::ios::binary);
+  const std::string png_bytes{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_EQ(decode_png(png_bytes, png).samples, (std::vector<std::uint8_t>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(error_of([&] { decode_png(kThresholdPgm, "x.png"); }),
+            "x.png: not a PNG image (starts with \"P5\\x0a3\")");
 }
 
 // --- the shared benchmark maps ---

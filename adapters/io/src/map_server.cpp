@@ -335,7 +335,8 @@ Image png_image(std::string_view bytes, const std::filesystem::path& path) {
 [[noreturn]] void fail_not_an_image(const std::filesystem::path& path, std::string_view bytes,
                                     std::string_view expected) {
   if (bytes.empty()) fail(path, fmt::format("not a {} image (the file is empty)", expected));
-  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7')
+  // Netpbm's other types (P1 to P7) get a hint where a PGM would do.
+  if (expected != "PNG" && bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7')
     fail(path,
          fmt::format("not a {} image (starts with \"P{}\": only the grayscale PGM types P2 and P5 are read)",
                      expected, bytes[1]));
