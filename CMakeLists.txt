@@ -84,6 +84,7 @@ if(TENTACLES_BUILD_APPS)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-svg cairo-png)
   pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+  find_package(ZLIB REQUIRED)  # under libpng; the PNG tests and fuzz target write chunk CRCs with it
   find_package(yaml-cpp REQUIRED)
   add_subdirectory(adapters)
   add_subdirectory(apps)

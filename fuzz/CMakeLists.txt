@@ -41,3 +41,8 @@ function(tentacles_add_fuzz_target name)
 endfunction()
 
 # The targets of the core's adapters. (The ROS nodes' message handlers are in ros/CMakeLists.txt.)
+# The io readers: map_server YAML, PGM and PNG pictures, scenarios. Each reads from memory and writes nothing.
+tentacles_add_fuzz_target(map_yaml SOURCES map_yaml.cpp LIBRARIES tentacles::io)
+tentacles_add_fuzz_target(pgm SOURCES pgm.cpp LIBRARIES tentacles::io)
+tentacles_add_fuzz_target(png SOURCES png.cpp LIBRARIES tentacles::io ZLIB::ZLIB)
+tentacles_add_fuzz_target(scenario SOURCES scenario.cpp LIBRARIES tentacles::io)

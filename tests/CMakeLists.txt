@@ -41,7 +41,8 @@ if(TENTACLES_BUILD_APPS)
     test_map_server.cpp
     test_scenario.cpp
   )
-  target_link_libraries(tentacles_io_tests PRIVATE tentacles::tentacles tentacles::io PkgConfig::PNG fmt::fmt
+  target_link_libraries(tentacles_io_tests PRIVATE tentacles::tentacles tentacles::io PkgConfig::PNG ZLIB::ZLIB
+                        fmt::fmt
                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(tentacles_io_tests PRIVATE
                              TENTACLES_BENCHMARKS_DIR="${CMAKE_SOURCE_DIR}/../shared/benchmarks"

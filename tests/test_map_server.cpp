@@ -7,6 +7,7 @@
 #include <png.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -562,27 +563,19 @@ TEST_F(MapServerFiles, BadImagesNameTheImageAndTheYaml) {
 
 // --- input that must not exhaust memory or time ---
 
-// CRC-32 of PNG chunks (ISO 3309), bit by bit: the test builds PNGs whose headers lie.
-std::uint32_t crc32_of(std::string_view bytes) {
-  std::uint32_t crc = 0xFFFFFFFFu;
-  for (const char c : bytes) {
-    crc ^= static_cast<unsigned char>(c);
-    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return crc ^ 0xFFFFFFFFu;
-}
-
 std::string big_endian(std::uint32_t value) {
   return bytes_of({static_cast<int>(value >> 24), static_cast<int>((value >> 16) & 0xFF),
                    static_cast<int>((value >> 8) & 0xFF), static_cast<int>(value & 0xFF)});
 }
 
 std::string png_chunk(const std::string& type, const std::string& data) {
-  return big_endian(static_cast<std::uint32_t>(data.size())) + type + data +
-         big_endian(crc32_of(type + data));
+  const std::string typed = type + data;
+  const auto crc = crc32(0, reinterpret_cast<const Bytef*>(typed.data()), static_cast<uInt>(typed.size()));
+  return big_endian(static_cast<std::uint32_t>(data.size())) + typed +
+         big_endian(static_cast<std::uint32_t>(crc));
 }
 
-// A PNG with the given header and `compressed` as its one IDAT chunk.
+// PNGs whose headers lie: the given header, and `compressed` as the one IDAT chunk.
 std::string png_claiming(std::uint32_t width, std::uint32_t height, int bit_depth, int colour_type,
                          const std::string& compressed) {
   const std::string header =

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <utility>
 
+#include "tentacles/error.hpp"
 #include "tentacles/io/files.hpp"
 #include "yaml_input.hpp"
 
@@ -496,7 +497,11 @@ OccupancyGrid load_map_server(const std::filesystem::path& yaml_path) {
   } catch (const std::runtime_error& error) {
     throw std::runtime_error(fmt::format("{} (referenced by {})", error.what(), yaml_path.string()));
   }
-  return image_to_grid(image, metadata);
+  try {
+    return image_to_grid(image, metadata);
+  } catch (const std::runtime_error& error) {
+    fail(yaml_path, error.what());
+  }
 }
 
 OccupancyGrid image_to_grid(const Image& image, const MapServerMetadata& m) {
@@ -523,7 +528,12 @@ OccupancyGrid image_to_grid(const Image& image, const MapServerMetadata& m) {
   if (m.mode != Mode::trinary && m.mode != Mode::scale && m.mode != Mode::raw)
     bad("mode", static_cast<int>(m.mode), "trinary, scale or raw");
 
-  OccupancyGrid grid(GridInfo{image.width, image.height, m.resolution, m.origin});
+  OccupancyGrid grid;
+  try {
+    grid = OccupancyGrid(GridInfo{image.width, image.height, m.resolution, m.origin});
+  } catch (const InvalidArgument& error) {
+    throw std::runtime_error(one_line(error.what()));
+  }
   const int channels = image.channels;
   // image_loader sees the picture through SDL, which expands gray + alpha to RGBA (gray, gray, gray, alpha).
   // It averages every channel in trinary mode ("to preserve existing behavior", alpha included) and the

@@ -383,24 +383,25 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
 
 std::shared_ptr<World> build_world(const Scenario& s) {
   auto world = std::make_shared<World>();
-  switch (s.map.source) {
-    case MapSpec::Source::random:
-      try {
+  // What the core refuses here (a grid of too many cells, a shape it cannot draw) names the scenario too.
+  try {
+    switch (s.map.source) {
+      case MapSpec::Source::random:
         *world = random_obstacle_world(s.map.random, {{s.start.pose.x, s.start.pose.y}, s.destination});
-      } catch (const InvalidArgument& e) {
-        throw std::runtime_error(s.path.string() + ": map: " + e.what());
-      }
-      break;
-    case MapSpec::Source::file:
-      world->grid = load_map_server(s.map.file);
-      break;
-    case MapSpec::Source::geometry:
-      *world = empty_world(s.map.random.width, s.map.random.height, s.map.random.resolution);
-      break;
-  }
-  for (const Shape& shape : s.map.shapes) {
-    world->obstacles.push_back(shape);
-    rasterize(world->grid, shape);
+        break;
+      case MapSpec::Source::file:
+        world->grid = load_map_server(s.map.file);
+        break;
+      case MapSpec::Source::geometry:
+        *world = empty_world(s.map.random.width, s.map.random.height, s.map.random.resolution);
+        break;
+    }
+    for (const Shape& shape : s.map.shapes) {
+      world->obstacles.push_back(shape);
+      rasterize(world->grid, shape);
+    }
+  } catch (const InvalidArgument& e) {
+    throw std::runtime_error(s.path.string() + ": map: " + e.what());
   }
   world->boundaries = s.boundaries;
   world->unknown_is_free = s.map.unknown_is_free;

@@ -1,0 +1,8 @@
+# The L-shaped hallway of scenarios/corridor.yaml (written by make_corridor.py)
+image: corridor.pgm
+resolution: 0.02
+origin: [0.0, 0.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: trinary
