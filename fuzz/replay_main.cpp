@@ -1,7 +1,6 @@
-// Replays inputs through a fuzz target's LLVMFuzzerTestOneInput without libFuzzer: the committed corpus and
-// every regression input run as ordinary tests in every build (GCC, and GCC under AddressSanitizer and UBSan
-// in CI), so a finding stays fixed. Arguments are files or directories (every regular file inside, in name
-// order).
+// Replays inputs through a fuzz target's LLVMFuzzerTestOneInput without libFuzzer: the committed corpus and every
+// regression input run as ordinary tests in every build (GCC, and GCC under AddressSanitizer and UBSan in CI), so a
+// finding stays fixed. Arguments are files or directories (every regular file inside, in name order).
 
 #include <algorithm>
 #include <cstddef>
