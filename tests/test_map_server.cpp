@@ -758,6 +758,11 @@ TEST_F(MapServerFiles, DuplicateKeysAreErrorsNamingBothLines) {
             (dir_ / "deep.yaml").string() +
                 ": extra.a[1].b: duplicate key at line 7, column 23 (first at line 7, "
                 "column 17)");
+  // Fuzzing found a duplicate key whose name held a line break (fuzz/regressions/map_yaml/): one line still.
+  write("line_break.yaml", yaml_of(default_keys()) + "\"a\\nb\": 1\n\"a\\nb\": 2\n");
+  EXPECT_EQ(load_error("line_break.yaml"),
+            (dir_ / "line_break.yaml").string() +
+                ": a b: duplicate key at line 8, column 1 (first at line 7, column 1)");
   write("two.yaml", yaml_of(default_keys()) + "---\n" + yaml_of(default_keys()));
   EXPECT_EQ(load_error("two.yaml"),
             (dir_ / "two.yaml").string() + ": top level: holds more than one YAML document (---)");

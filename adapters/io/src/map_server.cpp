@@ -386,6 +386,9 @@ YAML::Node parse_yaml(std::string_view text, const std::filesystem::path& path) 
     return detail::parse_yaml(text, path.string());
   } catch (const detail::YamlSyntaxError& error) {
     fail(path, fmt::format("invalid YAML at line {}, column {}: {}", error.line, error.column, error.what()));
+  } catch (const std::runtime_error& error) {
+    // A duplicate key: its name may hold a line break.
+    throw std::runtime_error(one_line(error.what()));
   }
 }
 

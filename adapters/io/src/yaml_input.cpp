@@ -70,7 +70,8 @@ class KeyChecker : public YAML::EventHandler {
   }
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw std::runtime_error(fmt::format("{}: {}: {}", file_, path.empty() ? "top level" : path, what));
+    throw std::runtime_error(
+        fmt::format("{}: {}: {}", file_, path.empty() ? "top level" : shown_text(path), what));
   }
 
   // The path of the node that starts now, as the readers name keys: planner.speed_set, map.shapes[0].
