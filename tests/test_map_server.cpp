@@ -785,6 +785,14 @@ TEST_F(MapServerFiles, AnAliasBombInAMessageIsShownCut) {
   EXPECT_LT(message.size(), 300u);
 }
 
+TEST_F(MapServerFiles, AValueThatHoldsItselfIsShownCut) {
+  // An anchor inside its own list: yaml-cpp builds a cycle.
+  write("cycle.yaml", yaml_of(with(default_keys(), "origin", "&o [*o, 1, 2]")));
+  const std::string message = load_error("cycle.yaml");
+  EXPECT_EQ(message.rfind((dir_ / "cycle.yaml").string() + ": origin[0] = [[[[", 0), 0u) << message;
+  EXPECT_NE(message.find("...: must be a finite number"), std::string::npos) << message;
+}
+
 TEST_F(MapServerFiles, TheReadersFromMemoryAgreeWithTheFileReaders) {
   const std::string yaml = yaml_of(with(default_keys(), "mode", "scale"));
   write("map.yaml", yaml);

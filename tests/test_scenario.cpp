@@ -390,6 +390,16 @@ TEST(ScenarioDuplicateKeys, EqualKeysInDifferentMappingsAreFine) {
   EXPECT_EQ(s.map.shapes.size(), 2u);
 }
 
+TEST(ScenarioAliases, AListThatHoldsItselfIsAnErrorNotALoop) {
+  const std::string base = "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n";
+  EXPECT_EQ(parse_error(base + "map: {source: geometry, shapes: &s [*s]}\n"),
+            kInMemory.string() + ": map.shapes[0]: must be a mapping");
+  EXPECT_EQ(parse_error(base + "robot: {footprint: &f [*f, *f, *f]}\n"),
+            kInMemory.string() + ": robot.footprint[0]: must be a point [x, y]");
+  EXPECT_EQ(parse_error(base + "boundaries: &b [{points: *b}]\n"),
+            kInMemory.string() + ": boundaries[0].points: must be a list of at least two [x, y] points");
+}
+
 // --- robots: a point robot only by name ---
 
 TEST(ScenarioRobots, AnEmptyRobotIsAnErrorNotAPointRobot) {
@@ -424,6 +434,16 @@ TEST(ScenarioRobots, AnEmptyRobotIsAnErrorNotAPointRobot) {
 
 // --- special and oversized files ---
 
+// The message of the error that building the scenario's world throws, or "" when it is built.
+std::string world_error(const io::Scenario& scenario) {
+  try {
+    io::build_world(scenario);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(ScenarioFiles, SpecialFilesAreRefusedWithoutWaitingForData) {
   const auto fifo = write_scenario("placeholder.yaml", "").parent_path() / "fifo.yaml";
   std::filesystem::remove(fifo);
@@ -448,13 +468,8 @@ map: {source: file, file: fifo.yaml}
 start: {x: 1, y: 1}
 destination: {x: 2, y: 2}
 )");
-  const io::Scenario s = io::read_scenario(scenario);
-  try {
-    io::build_world(s);
-    FAIL() << "a FIFO loaded as a map";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), fifo.string() + ": cannot read: not a regular file (a FIFO)");
-  }
+  EXPECT_EQ(world_error(io::read_scenario(scenario)),
+            fifo.string() + ": cannot read: not a regular file (a FIFO)");
   std::filesystem::remove(fifo);
 }
 
@@ -481,12 +496,7 @@ TEST(ScenarioFiles, AMapFileNameWithANulByteIsRefused) {
   const io::Scenario s = io::parse_scenario(
       "map: {source: file, file: \"map.yaml\\0x\"}\nstart: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n",
       kInMemory);
-  try {
-    io::build_world(s);
-    FAIL() << "accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "scenarios/map.yaml\\0...: cannot read: the file name holds a NUL byte");
-  }
+  EXPECT_EQ(world_error(s), "scenarios/map.yaml\\0...: cannot read: the file name holds a NUL byte");
 }
 
 }  // namespace
