@@ -432,6 +432,20 @@ TEST(ScenarioRobots, AnEmptyRobotIsAnErrorNotAPointRobot) {
   EXPECT_EQ(io::parse_scenario(base, kInMemory).robot.name, "norma");  // no robot key: the default
 }
 
+// Fuzzing found that the core's refusal of the rectangle escaped the reader without the file's name, as an
+// exception the reader does not promise (fuzz/regressions/scenario/robot_length_zero.yaml).
+TEST(ScenarioRobots, ARectangleRobotWithoutAreaIsAClearError) {
+  const std::string base = "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n";
+  EXPECT_EQ(parse_error(base + "robot: {name: chair, length: 0.0, width: 0.6, axle_from_centre: 0.1}\n"),
+            kInMemory.string() + ": robot.length = 0.0: must be > 0");
+  EXPECT_EQ(parse_error(base + "robot: {length: 1, width: -0.5}\n"),
+            kInMemory.string() + ": robot.width = -0.5: must be > 0");
+  EXPECT_EQ(parse_error(base + "robot: {length: 1}\n"), kInMemory.string() + ": robot.width: missing");
+  EXPECT_EQ(parse_error(
+                base + "map: {source: geometry, shapes: [{rectangle: {x: 1, y: 1, length: 0, width: 1}}]}\n"),
+            kInMemory.string() + ": map.shapes[0].rectangle.length = 0: must be > 0");
+}
+
 // --- special and oversized files ---
 
 // The message of the error that building the scenario's world throws, or "" when it is built.

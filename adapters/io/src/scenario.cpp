@@ -85,6 +85,12 @@ class Section {
     return value;
   }
 
+  double positive(const std::string& key) {
+    const double value = finite(key);
+    if (!(value > 0.0)) fail(key, "= " + detail::yaml_text(node(key)) + ": must be > 0");
+    return value;
+  }
+
   /// A whole number as a T, never wrapped. One outside T's range is kept clamped to T's nearest end, for
   /// check_fields to refuse.
   template <std::integral T>
@@ -186,18 +192,15 @@ Shape read_shape(Section& list, const YAML::Node& node, const std::string& key) 
   Section shape(list.file(), node, list.qualified_name(key));
   if (shape.has("circle")) {
     Section c = shape.section("circle");
-    Circle circle{{c.finite("x"), c.finite("y")}, c.finite("radius")};
-    if (!(circle.radius > 0.0)) c.fail("radius", "= " + std::to_string(circle.radius) + ": must be > 0");
+    const Circle circle{{c.finite("x"), c.finite("y")}, c.positive("radius")};
     c.no_other_keys();
     shape.no_other_keys();
     return circle;
   }
   if (shape.has("rectangle")) {
     Section r = shape.section("rectangle");
-    Rectangle rectangle{
-        {r.finite("x"), r.finite("y")}, r.finite("length"), r.finite("width"), r.finite("yaw", 0.0)};
-    if (!(rectangle.length > 0.0)) r.fail("length", "must be > 0");
-    if (!(rectangle.width > 0.0)) r.fail("width", "must be > 0");
+    const Rectangle rectangle{
+        {r.finite("x"), r.finite("y")}, r.positive("length"), r.positive("width"), r.finite("yaw", 0.0)};
     r.no_other_keys();
     shape.no_other_keys();
     return rectangle;
@@ -272,8 +275,9 @@ Robot read_robot(Section& top) {
     section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
   if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
   if (rectangle) {
-    robot.footprint = rectangle_footprint(section.finite("length"), section.finite("width"),
-                                          section.finite("axle_from_centre", 0.0));
+    const double length = section.positive("length"), width = section.positive("width");
+    const double axle_from_centre = section.finite("axle_from_centre", 0.0);
+    section.check_fields([&] { robot.footprint = rectangle_footprint(length, width, axle_from_centre); });
   } else {
     const YAML::Node vertices = section.node("footprint");
     if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
