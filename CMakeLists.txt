@@ -17,8 +17,9 @@ option(TENTACLES_BUILD_ROS "Build the ROS 1 nodes when roscpp is found" ON)
 option(TENTACLES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TENTACLES_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
-# The sanitizers of the CI's sanitizer build and of the fuzzers.
-set(TENTACLES_SANITIZERS address,undefined)
+# The sanitizers of the CI's sanitizer build and of the fuzzers. UBSan's default set leaves out float-to-int casts
+# out of range and float division by zero; both hide silent wrong answers, so they are on too.
+set(TENTACLES_SANITIZERS address,undefined,float-cast-overflow,float-divide-by-zero)
 if(TENTACLES_SANITIZE OR TENTACLES_BUILD_FUZZERS)
   add_compile_options(-fsanitize=${TENTACLES_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TENTACLES_SANITIZERS})

@@ -249,6 +249,8 @@ bool CollisionChecker::footprint_hits_obstacle(const Pose& pose, const Footprint
     // A vertex strictly inside a row counts for that row; one on a level counts for neither (open squares).
     if (p.y != std::floor(p.y)) widen(static_cast<int>(std::floor(p.y)), p.x);
     const double lo = std::min(p.y, q.y), hi = std::max(p.y, q.y);
+    // A horizontal edge crosses no level strictly inside it; its ends count as vertices.
+    if (!(lo < hi)) continue;
     const double slope = (q.x - p.x) / (q.y - p.y);
     for (double level = std::floor(lo) + 1.0; level < hi; level += 1.0) {
       const double x = p.x + (level - p.y) * slope;
