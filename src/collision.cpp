@@ -25,8 +25,9 @@ std::string_view to_string(Elimination reason) {
 
 CollisionMap::CollisionMap(std::shared_ptr<const World> world) : world_(std::move(world)) {
   if (!world_) throw InvalidArgument("world: must not be null");
+  validate(*world_);
   const OccupancyGrid& g = world_->grid;
-  const std::int8_t threshold = static_cast<std::int8_t>(std::clamp(world_->occupied_threshold, 0, 100));
+  const auto threshold = static_cast<std::int8_t>(world_->occupied_threshold);
   const bool unknown_blocks = !world_->unknown_is_free;
   const std::vector<std::int8_t>& cells = g.data();
   // The same rule as is_obstacle(), over the whole grid at once: a byte a cell for the distance field, then
@@ -128,6 +129,12 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
   // Samples at most 0.9 cells apart (see sample_spacing), so every point of the footprint is, between two
   // samples, within 0.45 cells of where it is at one of them.
   swept_ = inflate(robot_.footprint, 0.45 * map_->grid().resolution());
+  // A corner far sharper than any robot's would mitre out of all proportion, and with it the work per sample.
+  for (const Vec2& v : swept_.vertices)
+    if (!(std::max(std::abs(v.x), std::abs(v.y)) <= 2.0 * kMaxFootprintExtent))
+      detail::fail("robot.footprint's margin-grown corner", std::max(std::abs(v.x), std::abs(v.y)),
+                   "at most " + detail::format_number(2.0 * kMaxFootprintExtent) +
+                       " m from the axle: a corner of the footprint is too sharp");
   circumscribed_radius_ = swept_.circumscribed_radius();
   // Cover the footprint's body-frame bounding box with a row of discs, one per near-square piece along its
   // long side: for Norma, three discs of 0.35 m instead of one of 0.56 m, so the certificate fails only close
@@ -140,8 +147,10 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
     }
     const bool along_x = x1 - x0 >= y1 - y0;
     const double long_side = along_x ? x1 - x0 : y1 - y0, short_side = along_x ? y1 - y0 : x1 - x0;
-    const int pieces =
-        std::max(1, static_cast<int>(std::ceil(long_side / std::max(short_side, 1e-9) - 1e-9)));
+    // At most kMaxDiscs: a footprint thinner than that gets larger discs, a weaker but still sound
+    // certificate.
+    const int pieces = static_cast<int>(
+        std::clamp(std::ceil(long_side / std::max(short_side, 1e-9) - 1e-9), 1.0, double(kMaxDiscs)));
     const double piece = long_side / pieces;
     const double radius = 0.5 * std::hypot(piece, short_side);
     for (int i = 0; i < pieces; ++i) {
@@ -271,6 +280,9 @@ bool CollisionChecker::footprint_hits_obstacle(const Pose& pose, const Footprint
 }
 
 Elimination CollisionChecker::check_pose(const Pose& pose) const {
+  detail::require_coordinate("pose.x", pose.x);
+  detail::require_coordinate("pose.y", pose.y);
+  detail::require_finite("pose.theta", pose.theta);
   return verdict(pose, robot_.footprint);
 }
 
@@ -317,6 +329,10 @@ double CollisionChecker::outline_clearance(const Pose& pose) const {
 }
 
 double CollisionChecker::free_arc_length(const Pose& pose, double max_curvature) const {
+  detail::require_coordinate("pose.x", pose.x);
+  detail::require_coordinate("pose.y", pose.y);
+  detail::require_finite("pose.theta", pose.theta);
+  detail::require_non_negative("max_curvature", max_curvature);
   const double resolution = map_->grid().resolution();
   const GridFrame frame(map_->grid(), pose);
   double free = INFINITY;
@@ -341,11 +357,26 @@ double largest_curvature(const Tentacle& tentacle) {
 }  // namespace
 
 double CollisionChecker::sample_spacing(const Tentacle& tentacle) const {
+  return sample_spacing(largest_curvature(tentacle));
+}
+
+double CollisionChecker::sample_spacing(double max_curvature) const {
   // Between samples a footprint point moves at most Δs (1 + r_c |κ|max); keep that under 0.9 cells, and never
   // coarser than 2 cm.
-  const double max_curvature = largest_curvature(tentacle);
   const double spacing = 0.9 * map_->grid().resolution() / (1.0 + circumscribed_radius_ * max_curvature);
   return std::min(spacing, 0.02);
+}
+
+namespace {
+
+double lattice_steps(double end, double spacing) {
+  return std::ceil(end / spacing - 1e-9);
+}
+
+}  // namespace
+
+double CollisionChecker::sweep_samples(double length, double max_curvature) const {
+  return lattice_steps(length, sample_spacing(max_curvature)) + 1.0;
 }
 
 CollisionChecker::Lattice CollisionChecker::lattice(const Tentacle& tentacle, double up_to) const {
@@ -353,7 +384,15 @@ CollisionChecker::Lattice CollisionChecker::lattice(const Tentacle& tentacle, do
   Lattice lattice;
   lattice.end = std::min(up_to, tentacle.length());
   lattice.spacing = sample_spacing(tentacle);
-  lattice.last = static_cast<long>(std::ceil(lattice.end / lattice.spacing - 1e-9));
+  const double steps = lattice_steps(lattice.end, lattice.spacing);
+  if (!(steps + 1.0 <= kMaxSweepSamples))
+    detail::fail("sweep samples", steps + 1.0,
+                 "at most " + detail::format_number(kMaxSweepSamples) + " (" +
+                     detail::format_number(lattice.end) + " m of tentacle every " +
+                     detail::format_number(lattice.spacing) + " m: a curvature of up to " +
+                     detail::format_number(largest_curvature(tentacle)) + " 1/m on " +
+                     detail::format_number(map_->grid().resolution()) + " m cells)");
+  lattice.last = static_cast<long>(steps);
   return lattice;
 }
 
@@ -382,6 +421,7 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
   while (n <= last) {
     const double s = samples.at(n);
     cursor = tentacle.step(cursor, s);
+    ++result.visited;
     if (mode_ == CheckMode::fast) {
       // Far from everything, discs that hold the footprint prove it free; closer in, points along its outline
       // do, given that the previous sample was free: an obstacle square cannot get inside the footprint

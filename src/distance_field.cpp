@@ -3,11 +3,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "tentacles/error.hpp"
 
 namespace tentacles {
 
 DistanceField::DistanceField(const std::vector<std::uint8_t>& obstacle, int width, int height)
-    : width_(width), height_(height), cells_(static_cast<std::size_t>(width) * height) {
+    : width_(width), height_(height) {
+  if (width < 1 || height < 1 ||
+      obstacle.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw InvalidArgument("distance field: " + std::to_string(obstacle.size()) + " cells given for " +
+                          std::to_string(width) + " x " + std::to_string(height) +
+                          ": must be width x height >= 1");
+  cells_.resize(obstacle.size());
   // Pass 1, per column: the distance to the nearest obstacle in the same column, in whole cells (kFar for
   // none). Swept a row at a time (all columns together) so that memory is read in order.
   const std::uint16_t far = kFar;

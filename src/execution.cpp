@@ -9,15 +9,35 @@
 namespace tentacles {
 
 void validate(const ExecutionParams& p) {
-  detail::require_positive("control_rate", p.control_rate);
-  if (p.substeps < 1) detail::fail("substeps", p.substeps, ">= 1");
+  detail::require_in("control_rate", p.control_rate, kMinControlRate, kMaxControlRate, "Hz");
+  detail::require_count("substeps", p.substeps, 1, kMaxSubsteps);
 }
+
+namespace {
+
+// The ticks a segment is driven for: its duration in whole control periods, at least one.
+long segment_ticks(const Segment& segment, double dt) {
+  detail::require_in("segment length", segment.length, 0.0, segment.tentacle.length(), "m");
+  // At most kMaxTentacleLength / kMinSpeed / dt = 1e8 ticks, in range of long.
+  return std::max(1L, std::lround(segment.length / segment.tentacle.speed() / dt));
+}
+
+}  // namespace
 
 Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
                             DifferentialDriveSimulator& simulator, const ExecutionParams& params) {
   validate(params);
   Execution execution;
   const double dt = 1.0 / params.control_rate;
+  double total_ticks = 0.0;
+  for (const Segment& segment : plan.segments) total_ticks += static_cast<double>(segment_ticks(segment, dt));
+  detail::require_at_most("recorded poses", (total_ticks + 1.0) * params.substeps, kMaxExecutionPoses,
+                          detail::format_number(total_ticks) + " control ticks of " +
+                              std::to_string(params.substeps) +
+                              " sub-steps: a lower control rate or fewer sub-steps");
+  execution.ticks.reserve(static_cast<std::size_t>(total_ticks) + 1);
+  execution.commands.reserve(static_cast<std::size_t>(total_ticks));
+  execution.fine.reserve(static_cast<std::size_t>(total_ticks) * params.substeps + 1);
   const double initial_speed = plan.segments.empty() ? 0.0 : plan.segments.front().tentacle.speed();
   simulator.reset(start, initial_speed);
   auto record = [&] {
@@ -28,8 +48,7 @@ Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
   execution.fine.push_back(simulator.state().pose);
   long tick = 0;
   for (const Segment& segment : plan.segments) {
-    const double duration = segment.length / segment.tentacle.speed();
-    const long ticks = std::max(1L, std::lround(duration / dt));
+    const long ticks = segment_ticks(segment, dt);
     const VelocityCommand command{segment.tentacle.speed(), segment.tentacle.yaw_rate()};
     for (long n = 0; n < ticks; ++n, ++tick) {
       simulator.command(command);
@@ -47,6 +66,7 @@ Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
 }
 
 MotionState planned_state_at(const PlanResult& plan, const MotionState& start, double time) {
+  detail::require_finite("time", time);
   if (plan.segments.empty()) return start;
   double t0 = 0.0;
   for (std::size_t i = 0; i < plan.segments.size(); ++i) {
@@ -76,27 +96,41 @@ class PolylineIndex {
     }
   }
 
-  /// The exact distance to the polyline, searching rings of cells outward until no nearer chord can exist.
+  /// The exact distance to the polyline, searching rings of cells outward until no nearer chord can exist, or
+  /// every chord when that is cheaper than the next ring (a point far from the path).
   double distance(Vec2 p) const {
     if (points_.size() == 1) return norm(p - points_[0]);
     const long cx = key(p.x), cy = key(p.y);
     double best = INFINITY;
+    auto visit = [&](long x, long y) {
+      const auto it = cells_.find(pack(x, y));
+      if (it == cells_.end()) return;
+      for (std::size_t i : it->second)
+        best = std::min(best, distance_to_segment(p, points_[i], points_[i + 1]));
+    };
+    const double chords = static_cast<double>(points_.size() - 1);
+    double cells_visited = 0.0;
     for (long ring = 0;; ++ring) {
-      for (long y = cy - ring; y <= cy + ring; ++y)
-        for (long x = cx - ring; x <= cx + ring; ++x) {
-          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring) continue;
-          const auto it = cells_.find(pack(x, y));
-          if (it == cells_.end()) continue;
-          for (std::size_t i : it->second)
-            best = std::min(best, distance_to_segment(p, points_[i], points_[i + 1]));
-        }
+      cells_visited += ring == 0 ? 1.0 : 8.0 * static_cast<double>(ring);
+      if (ring == 0) {
+        visit(cx, cy);
+      } else if (cells_visited > chords) {
+        for (std::size_t i = 0; i + 1 < points_.size(); ++i)
+          best = std::min(best, distance_to_segment(p, points_[i], points_[i + 1]));
+        return best;
+      } else {
+        // The ring's border: its top and bottom rows, then the columns between them.
+        for (long x = cx - ring; x <= cx + ring; ++x) visit(x, cy - ring), visit(x, cy + ring);
+        for (long y = cy - ring + 1; y <= cy + ring - 1; ++y) visit(cx - ring, y), visit(cx + ring, y);
+      }
       // Every chord not yet seen lies at least `ring` whole cells away.
-      if (best <= static_cast<double>(ring) * cell_ || ring > 100000) return best;
+      if (best <= static_cast<double>(ring) * cell_) return best;
     }
   }
 
  private:
-  long key(double v) const { return static_cast<long>(std::floor(v / cell_)); }
+  // Clamped (no position in range comes near it), so that the conversion stays defined.
+  long key(double v) const { return static_cast<long>(std::clamp(std::floor(v / cell_), -1e15, 1e15)); }
   static std::int64_t pack(long x, long y) {
     return (static_cast<std::int64_t>(x) << 32) ^ (y & 0xffffffffL);
   }
@@ -136,6 +170,7 @@ Deviation measure_deviation(const PlanResult& plan, const MotionState& start, co
 
 std::optional<TruePathCollision> find_collision(const Execution& execution, const CollisionChecker& checker,
                                                 const ExecutionParams& params) {
+  validate(params);
   const double dt = 1.0 / params.control_rate / params.substeps;
   for (std::size_t i = 0; i < execution.fine.size(); ++i) {
     const Pose& pose = execution.fine[i];

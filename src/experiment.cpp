@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <string>
 #include <thread>
 
 #include "check.hpp"
@@ -24,6 +25,9 @@ Spread spread(std::vector<double> values) {
   Spread s;
   s.count = values.size();
   if (values.empty()) return s;
+  // A NaN has no rank (and would break the sort's ordering).
+  for (std::size_t i = 0; i < values.size(); ++i)
+    detail::require_finite("values[" + std::to_string(i) + "]", values[i]);
   std::sort(values.begin(), values.end());
   auto rank = [&](double p) {
     const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(values.size())));
@@ -36,6 +40,7 @@ Spread spread(std::vector<double> values) {
 }
 
 std::uint64_t sweep_map_seed(std::uint64_t seed, int index) {
+  detail::require_count("map index", index, 0, kMaxSweepMaps - 1);
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(index) + 1);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
@@ -44,11 +49,26 @@ std::uint64_t sweep_map_seed(std::uint64_t seed, int index) {
 
 std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<void(int done)>& progress,
                                 const std::atomic<bool>* cancel) {
-  if (params.maps < 1) detail::fail("maps", params.maps, ">= 1");
-  if (params.jobs < 1) detail::fail("jobs", params.jobs, ">= 1");
+  detail::require_count("maps", params.maps, 1, kMaxSweepMaps);
+  detail::require_count("jobs", params.jobs, 1, kMaxSweepJobs);
   if (params.speed_sets.empty()) throw InvalidArgument("speed_sets: must name at least one set");
-  for (int k : params.speed_sets) validate_speed_set(params.planner.pattern, k);
+  detail::require_at_most("runs", 2.0 * params.maps * static_cast<double>(params.speed_sets.size()),
+                          kMaxSweepRuns, "maps x speed sets x 2 methods");
   validate(params.map);
+  // Every planner the workers will build, on a one-cell map of the sweep's resolution: the config, the robot
+  // and the work bound that depends on the cell size, before any map is made.
+  const auto probe = std::make_shared<const CollisionMap>(std::make_shared<const World>(
+      empty_world(params.map.resolution, params.map.resolution, params.map.resolution)));
+  for (int k : params.speed_sets)
+    for (Method method : {Method::modified, Method::classic}) {
+      PlannerConfig config = params.planner;
+      config.speed_set = k;
+      config.method = method;
+      const Planner planner(probe, params.robot, config);
+    }
+  validate(params.start, "start");
+  detail::require_coordinate("destination.x", params.destination.x);
+  detail::require_coordinate("destination.y", params.destination.y);
   validate(params.model);
   validate(params.execution);
 

@@ -1,6 +1,8 @@
 #include "tentacles/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "check.hpp"
 
@@ -9,16 +11,27 @@ namespace tentacles {
 OccupancyGrid::OccupancyGrid(const GridInfo& info, std::int8_t fill) : info_(info) {
   if (info.width < 1) detail::fail("width", info.width, ">= 1 cell");
   if (info.height < 1) detail::fail("height", info.height, ">= 1 cell");
-  detail::require_positive("resolution", info.resolution);
-  detail::require_finite("origin.x", info.origin.x);
-  detail::require_finite("origin.y", info.origin.y);
+  detail::require_in("resolution", info.resolution, kMinResolution, kMaxResolution, "m/cell");
+  detail::require_coordinate("origin.x", info.origin.x);
+  detail::require_coordinate("origin.y", info.origin.y);
   detail::require_finite("origin.theta", info.origin.theta);
-  constexpr double kMaxCells = 1e9;
-  if (static_cast<double>(info.width) * info.height > kMaxCells)
-    detail::fail("cells", static_cast<double>(info.width) * info.height, "at most 1e9");
-  data_.assign(static_cast<std::size_t>(info.width) * info.height, fill);
+  const double cells = static_cast<double>(info.width) * info.height;
+  detail::require_at_most("cells", cells, kMaxCells,
+                          std::to_string(info.width) + " x " + std::to_string(info.height) + " cells");
   cos_ = std::cos(info.origin.theta);
   sin_ = std::sin(info.origin.theta);
+  // Every point of the map in range, so that every position on it is one.
+  for (const GridPoint corner :
+       {GridPoint{0.0, 0.0}, GridPoint{double(info.width), 0.0}, GridPoint{0.0, double(info.height)},
+        GridPoint{double(info.width), double(info.height)}}) {
+    double x, y;
+    to_world(corner, x, y);
+    if (!(std::max(std::abs(x), std::abs(y)) <= kMaxCoordinate))
+      detail::fail(
+          "map corner", std::max(std::abs(x), std::abs(y)),
+          "at most " + detail::format_number(kMaxCoordinate) + " m from the world origin in x and y");
+  }
+  data_.assign(static_cast<std::size_t>(cells), fill);
 }
 
 GridPoint OccupancyGrid::to_grid(double world_x, double world_y) const {

@@ -30,8 +30,9 @@ std::vector<Tentacle> make_pattern(const PatternParams& params, Method method, c
 }
 
 double zoom_in_rate(double distance_to_goal, double total_distance, double sigma) {
-  if (!(sigma > 0.0 && sigma <= 1.0)) detail::fail("sigma", sigma, "in (0, 1]");
+  detail::require_in("sigma", sigma, kMinZoom, 1.0);
   detail::require_non_negative("distance_to_goal", distance_to_goal);
+  detail::require_finite("total_distance", total_distance);
   if (!(total_distance > 0.0)) return 1.0;
   return std::clamp(sigma + (1.0 - sigma) * distance_to_goal / total_distance, sigma, 1.0);
 }

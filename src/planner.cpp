@@ -28,17 +28,48 @@ std::string_view to_string(PlanStatus status) {
   return "unknown";
 }
 
+namespace {
+
+// What make_tentacle() does to a length when the control period is set: whole periods, at least one.
+double quantised_length(double length, double speed, double control_period) {
+  if (control_period <= 0.0) return length;
+  const double period_length = speed * control_period;
+  return std::max(1.0, std::round(length / period_length)) * period_length;
+}
+
+}  // namespace
+
 void validate(const PlannerConfig& c) {
   validate(c.pattern);
   validate_speed_set(c.pattern, c.speed_set);
-  if (!(c.sigma > 0.0 && c.sigma <= 1.0)) detail::fail("sigma", c.sigma, "in (0, 1]");
-  detail::require_non_negative("goal_weight", c.goal_weight);
-  detail::require_non_negative("time_weight", c.time_weight);
-  detail::require_positive("arrival_tolerance", c.arrival_tolerance);
-  if (c.max_iterations < 1) detail::fail("max_iterations", c.max_iterations, ">= 1");
-  if (c.progress_window < 1) detail::fail("progress_window", c.progress_window, ">= 1");
-  detail::require_non_negative("min_progress", c.min_progress);
-  detail::require_non_negative("control_period", c.control_period);
+  detail::require_in("sigma", c.sigma, kMinZoom, 1.0);
+  detail::require_in("goal_weight", c.goal_weight, 0.0, kMaxWeight, "1/m");
+  detail::require_in("time_weight", c.time_weight, 0.0, kMaxWeight, "1/s");
+  detail::require_above("arrival_tolerance", c.arrival_tolerance, 0.0, kMaxArrivalTolerance, "m");
+  detail::require_count("max_iterations", c.max_iterations, 1, kMaxIterations);
+  detail::require_count("progress_window", c.progress_window, 1, kMaxIterations);
+  // No step can bring the robot nearer by more than a tentacle's length.
+  detail::require_in("min_progress", c.min_progress, 0.0, kMaxTentacleLength, "m");
+  if (!(c.control_period == 0.0 ||
+        (c.control_period >= kMinControlPeriod && c.control_period <= kMaxControlPeriod)))
+    detail::fail("control_period", c.control_period,
+                 "0 (off) or in " + detail::interval(kMinControlPeriod, kMaxControlPeriod, "s"));
+  // What the chosen set implies: its tightest tentacle at the smallest zoom turns within the model's yaw
+  // rate, and its longest one, rounded to whole control periods, stays within the longest tentacle.
+  const SpeedSet set(c.pattern, c.speed_set);
+  const double tightest = set.speed() * std::abs(set.curvature(0)) / c.sigma;
+  if (!(tightest <= kMaxYawRate))
+    detail::fail("sigma", c.sigma,
+                 "at least " + detail::format_rounded_up(c.sigma * tightest / kMaxYawRate) + ": speed set " +
+                     std::to_string(c.speed_set) + "'s tightest tentacle turns at " +
+                     detail::format_number(tightest) + " rad/s at zoom sigma, at most " +
+                     detail::format_number(kMaxYawRate));
+  const double longest = quantised_length(set.length(set.straight_index()), set.speed(), c.control_period);
+  if (!(longest <= kMaxTentacleLength))
+    detail::fail("control_period", c.control_period,
+                 "shorter: speed set " + std::to_string(c.speed_set) + "'s longest tentacle is " +
+                     detail::format_number(longest) + " m in whole control periods, at most " +
+                     detail::format_number(kMaxTentacleLength) + " m");
 }
 
 double PlanResult::length() const {
@@ -60,13 +91,21 @@ MotionState PlanResult::end_state() const {
 
 std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& start, double spacing) {
   detail::require_positive("spacing", spacing);
+  double count = 1.0, length = 0.0;
+  for (const auto& segment : plan.segments) {
+    count += detail::sample_steps(segment.length, spacing);
+    length += segment.length;
+  }
+  detail::require_points(spacing, count, length, static_cast<double>(plan.segments.size()), kMaxPathPoints,
+                         "path");
   std::vector<PathPoint> points;
+  points.reserve(static_cast<std::size_t>(count));
   points.push_back({start.pose.x, start.pose.y, start.pose.theta, 0.0});
   double t0 = 0.0;
   for (const auto& segment : plan.segments) {
     const Tentacle& t = segment.tentacle;
     TentacleSample cursor{0.0, 0.0, t.start()};
-    const auto steps = static_cast<long>(std::ceil(segment.length / spacing - 1e-9));
+    const auto steps = static_cast<long>(detail::sample_steps(segment.length, spacing));
     for (long n = 1; n <= steps; ++n) {
       cursor = t.step(cursor, n == steps ? segment.length : static_cast<double>(n) * spacing);
       points.push_back({cursor.state.pose.x, cursor.state.pose.y, cursor.state.pose.theta, t0 + cursor.time});
@@ -77,9 +116,11 @@ std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& st
 }
 
 std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, double tolerance) {
+  detail::require_coordinate("destination.x", destination.x);
+  detail::require_coordinate("destination.y", destination.y);
+  detail::require_in("arrival tolerance", tolerance, 0.0, kMaxArrivalTolerance, "m");
   // Sphere tracing: the distance to the destination changes by at most Δs over Δs of arc, so stepping by the
   // excess distance can never step over the first entry.
-  constexpr double kMinStep = 1e-4;  // [m]
   const Pose& start = tentacle.start().pose;
   // Out of reach: the whole tentacle stays farther than the tolerance (with a margin far above round-off).
   if (std::hypot(start.x - destination.x, start.y - destination.y) - tolerance > tentacle.length() + 1e-6)
@@ -90,7 +131,8 @@ std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, 
     const double d = std::hypot(cursor.state.pose.x - destination.x, cursor.state.pose.y - destination.y);
     if (d <= tolerance) return cursor.arc_length;
     if (cursor.arc_length >= tentacle.length()) return std::nullopt;
-    const double next = std::min(tentacle.length(), cursor.arc_length + std::max(d - tolerance, kMinStep));
+    const double next =
+        std::min(tentacle.length(), cursor.arc_length + std::max(d - tolerance, kMinArrivalStep));
     cursor = tentacle.step(cursor, next);
   }
 }
@@ -101,15 +143,44 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
       set_(config.pattern, config.speed_set),
       checker_(std::move(map), std::move(robot), config.check_mode),
       critics_(critics.empty() ? thesis_critics(config.goal_weight, config.time_weight)
-                               : std::move(critics)) {}
+                               : std::move(critics)) {
+  for (std::size_t i = 0; i < critics_.size(); ++i) {
+    if (!critics_[i].critic) throw InvalidArgument("critics[" + std::to_string(i) + "]: must not be null");
+    detail::require_in("critics[" + std::to_string(i) + "].weight", critics_[i].weight, 0.0, kMaxWeight);
+  }
+  const double worst = worst_sweep_samples();
+  detail::require_at_most(
+      "sweep samples", worst, kMaxSweepSamples,
+      "the worst sweep of speed set " + std::to_string(config_.speed_set) + " at start yaw rates up to " +
+          detail::format_number(kMaxYawRate) + " rad/s on " +
+          detail::format_number(checker_.map().grid().resolution()) +
+          " m cells: use a coarser map, shorter tentacles (length_scale) or a faster speed set");
+}
+
+double Planner::worst_sweep_samples() const {
+  // A sweep at zoom β of tentacle j covers at most β l_j, rounded to whole periods (at most half a period
+  // more, or one period), and its curvature peaks at most at max(ω_max / v for the transient, |κ_j| / σ): the
+  // spacing shrinks and the count grows with both, so their bounds bound it.
+  const double v = set_.speed();
+  const double period_length = v * config_.control_period;
+  const double start_curvature = config_.method == Method::modified ? kMaxYawRate / v : 0.0;
+  double worst = 0.0;
+  for (int j = 0; j < set_.tentacle_count(); ++j) {
+    const double length = config_.control_period > 0.0
+                              ? std::max(set_.length(j) + 0.5 * period_length, period_length)
+                              : set_.length(j);
+    // A margin over the round-off of the curvatures that tentacles compute.
+    const double curvature =
+        std::max(start_curvature, std::abs(set_.curvature(j)) / config_.sigma) * (1.0 + 1e-9);
+    worst = std::max(worst, checker_.sweep_samples(length * (1.0 + 1e-12), curvature));
+  }
+  return worst;
+}
 
 Tentacle Planner::make_tentacle(const MotionState& state, int index, double zoom) const {
   TentacleSpec spec = tentacle_spec(config_.pattern, set_, index, zoom);
-  if (config_.control_period > 0.0) {
-    // Whole control periods, so that a controller switching on its ticks drives exactly this length.
-    const double period_length = spec.speed * config_.control_period;
-    spec.length = std::max(1.0, std::round(spec.length / period_length)) * period_length;
-  }
+  // Whole control periods, so that a controller switching on its ticks drives exactly this length.
+  spec.length = quantised_length(spec.length, spec.speed, config_.control_period);
   return Tentacle(config_.method, state, spec);
 }
 
@@ -122,6 +193,12 @@ std::vector<Tentacle> Planner::generate(const MotionState& state, double zoom) c
 
 StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom,
                          double travelled_length) const {
+  validate(state, "state");
+  detail::require_coordinate("destination.x", destination.x);
+  detail::require_coordinate("destination.y", destination.y);
+  // Below sigma, the work bound checked when the planner was built would not hold.
+  detail::require_in("zoom", zoom, config_.sigma, 1.0);
+  detail::require_non_negative("travelled_length", travelled_length);
   StepResult result;
   result.state = state;
   result.zoom = zoom;
@@ -249,6 +326,7 @@ std::string counts_text(const EliminationCounts& counts) {
 }  // namespace
 
 PlanResult Planner::plan(const MotionState& start, Vec2 destination) const {
+  validate(start, "start");
   PlanResult result;
   const DestinationCheck destination_check = check_destination(destination);
   if (!destination_check.valid) {

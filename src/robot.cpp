@@ -21,27 +21,42 @@ std::vector<Vec2> Footprint::at(const Pose& pose) const {
   return world;
 }
 
-void validate(const Robot& robot) {
-  detail::require_positive("robot.track_width", robot.track_width);
-  for (std::size_t i = 0; i < robot.footprint.vertices.size(); ++i) {
-    detail::require_finite("robot.footprint[" + std::to_string(i) + "].x", robot.footprint.vertices[i].x);
-    detail::require_finite("robot.footprint[" + std::to_string(i) + "].y", robot.footprint.vertices[i].y);
+namespace {
+
+void validate_footprint(const Footprint& footprint, const std::string& name) {
+  const std::size_t n = footprint.vertices.size();
+  if (n != 0 && !(n >= 3 && n <= static_cast<std::size_t>(kMaxFootprintVertices)))
+    detail::fail(name + " vertices", static_cast<double>(n),
+                 "0 (a point robot) or in 3.." + std::to_string(kMaxFootprintVertices));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string field = name + "[" + std::to_string(i) + "]";
+    detail::require_in(field + ".x", footprint.vertices[i].x, -kMaxFootprintExtent, kMaxFootprintExtent, "m");
+    detail::require_in(field + ".y", footprint.vertices[i].y, -kMaxFootprintExtent, kMaxFootprintExtent, "m");
   }
-  if (!robot.footprint.is_point() && !is_convex_ccw(robot.footprint.vertices))
-    throw InvalidArgument("robot.footprint: must be a convex polygon with its vertices counter-clockwise (" +
-                          std::to_string(robot.footprint.vertices.size()) + " vertices given)");
+  if (!footprint.is_point() && !is_convex_ccw(footprint.vertices))
+    throw InvalidArgument(name + ": must be a convex polygon with its vertices counter-clockwise (" +
+                          std::to_string(n) + " vertices given)");
+}
+
+}  // namespace
+
+void validate(const Robot& robot) {
+  detail::require_in("robot.track_width", robot.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
+  validate_footprint(robot.footprint, "robot.footprint");
 }
 
 Footprint rectangle_footprint(double length, double width, double axle_from_centre) {
-  detail::require_positive("footprint length", length);
-  detail::require_positive("footprint width", width);
+  detail::require_above("footprint length", length, 0.0, 2.0 * kMaxFootprintExtent, "m");
+  detail::require_above("footprint width", width, 0.0, 2.0 * kMaxFootprintExtent, "m");
+  detail::require_in("axle_from_centre", axle_from_centre, -kMaxFootprintExtent, kMaxFootprintExtent, "m");
   const double front = length / 2.0 - axle_from_centre, back = -length / 2.0 - axle_from_centre;
   const double side = width / 2.0;
   return {{{back, -side}, {front, -side}, {front, side}, {back, side}}};
 }
 
 Footprint inflate(const Footprint& footprint, double margin) {
-  detail::require_non_negative("margin", margin);
+  validate_footprint(footprint, "footprint");
+  detail::require_in("margin", margin, 0.0, kMaxFootprintExtent, "m");
   if (margin == 0.0) return footprint;
   if (footprint.is_point()) return rectangle_footprint(2.0 * margin, 2.0 * margin);
   const auto& v = footprint.vertices;

@@ -21,19 +21,22 @@ RobotModelKind parse_robot_model(std::string_view text) {
 }
 
 void validate(const RobotModelParams& p) {
-  detail::require_positive("track_width", p.track_width);
-  detail::require_positive("rotational_acceleration", p.rotational_acceleration);
-  detail::require_non_negative("command_latency", p.command_latency);
-  detail::require_non_negative("motor_time_constant", p.motor_time_constant);
-  detail::require_non_negative("wheel_acceleration_limit", p.wheel_acceleration_limit);
-  detail::require_non_negative("wheel_speed_noise", p.wheel_speed_noise);
+  detail::require_in("track_width", p.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
+  detail::require_in("rotational_acceleration", p.rotational_acceleration, kMinRotationalAcceleration,
+                     kMaxRotationalAcceleration, "rad/s^2");
+  detail::require_in("command_latency", p.command_latency, 0.0, kMaxDelay, "s");
+  detail::require_in("motor_time_constant", p.motor_time_constant, 0.0, kMaxDelay, "s");
+  detail::require_in("wheel_acceleration_limit", p.wheel_acceleration_limit, 0.0, kMaxWheelAcceleration,
+                     "m/s^2");
+  detail::require_in("wheel_speed_noise", p.wheel_speed_noise, 0.0, kMaxWheelSpeedNoise, "m/s");
 }
 
 DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
     : params_((validate(params), params)), rng_(params.seed) {}
 
 void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
-  detail::require_finite("speed", speed);
+  validate(state, "state");
+  detail::require_in("speed", speed, -kMaxSpeed, kMaxSpeed, "m/s");
   state_ = RobotState{};
   state_.pose = state.pose;
   state_.speed = speed;
@@ -47,8 +50,8 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
 }
 
 void DifferentialDriveSimulator::command(const VelocityCommand& command) {
-  detail::require_finite("command.speed", command.speed);
-  detail::require_finite("command.yaw_rate", command.yaw_rate);
+  detail::require_in("command.speed", command.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("command.yaw_rate", command.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
   if (params_.kind == RobotModelKind::realistic && params_.wheel_speed_noise > 0.0) {
     std::normal_distribution<double> noise(0.0, params_.wheel_speed_noise);
     left_noise_ = noise(rng_);
@@ -67,7 +70,7 @@ void DifferentialDriveSimulator::apply_due_commands() {
 }
 
 void DifferentialDriveSimulator::advance(double duration) {
-  detail::require_non_negative("duration", duration);
+  detail::require_in("duration", duration, 0.0, kMaxAdvance, "s");
   double remaining = duration;
   // Split where a delayed command takes effect.
   while (remaining > 0.0) {
@@ -93,7 +96,10 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
   const double ramp_time = std::min(duration, std::abs(target - w0) / alpha);
   const double slope = target > w0 ? alpha : -alpha;
   const double w_ramp_end = ramp_time < std::abs(target - w0) / alpha ? w0 + slope * ramp_time : target;
-  if (v != 0.0) {
+  // Below this speed the robot moves less than 1e-99 m in the at most kMaxAdvance seconds of an advance, far
+  // below the round-off of any position, while the curvature and its rate, ω / v and α / v², would overflow.
+  constexpr double kStill = 1e-100;  // [m/s]
+  if (std::abs(v) >= kStill) {
     // In arc length: κ = ω / v, dκ/ds = (dω/dt) / v^2; a reverse speed runs the same curve backwards.
     const double length_ramp = std::abs(v) * ramp_time;
     Pose pose = state_.pose;

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "check.hpp"
 
 namespace tentacles {
 
@@ -18,6 +21,12 @@ SpeedSet::SpeedSet(const PatternParams& p, int index) : index_(index), count_(p.
   seed_radius_ = bend > 0.0 ? base_length_ / bend : std::numeric_limits<double>::infinity();
   radius_growth_ = p.radius_growth;
   length_spread_ = p.length_scale * p.length_spread;
+  // Its tightest tentacle turns within the model's yaw rate.
+  const double tightest = count_ > 1 ? speed_ * inverse_seed_radius_ : 0.0;
+  if (!(tightest <= kMaxYawRate))
+    detail::fail("speed set " + std::to_string(index) + " tightest yaw rate", tightest,
+                 "at most " + detail::format_number(kMaxYawRate) +
+                     " rad/s: a smaller sweep_angle or speed_scale, or a larger base_length or length_scale");
 }
 
 void SpeedSet::check_index(int j) const {

@@ -14,6 +14,14 @@ namespace tentacles {
 using detail::require_finite;
 using detail::require_positive;
 
+void validate(const MotionState& state, std::string_view name) {
+  const std::string prefix(name);
+  detail::require_coordinate(prefix + ".x", state.pose.x);
+  detail::require_coordinate(prefix + ".y", state.pose.y);
+  require_finite(prefix + ".theta", state.pose.theta);
+  detail::require_in(prefix + ".yaw_rate", state.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
+}
+
 std::string_view to_string(Method method) {
   return method == Method::modified ? "modified" : "classic";
 }
@@ -68,7 +76,27 @@ Vec2 clothoid_chord(const std::array<double, N>& nodes, const std::array<double,
   return {0.5 * panel_length * sum_x, 0.5 * panel_length * sum_y};
 }
 
+// The phase that sets a clothoid's panels: the integrand's derivatives of order m are about this to the m.
+double clothoid_phase(double curvature, double curvature_rate, double length) {
+  const double end_curvature = curvature + curvature_rate * length;
+  const double max_curvature = std::max(std::abs(curvature), std::abs(end_curvature));
+  return (max_curvature + std::sqrt(std::abs(curvature_rate))) * length;
+}
+
+constexpr double kMaxPhase = kMaxQuadraturePanels * kPhasePerPanel;
+
+int panels_for_phase(double phase) {
+  if (!(phase <= kMaxPhase)) return kMaxQuadraturePanels + 1;
+  if (phase <= kSmallPhase) return 1;
+  return std::max(1, static_cast<int>(std::ceil(phase / kPhasePerPanel)));
+}
+
 }  // namespace
+
+int clothoid_panels(double curvature, double curvature_rate, double length) {
+  if (curvature_rate == 0.0) return 0;
+  return panels_for_phase(clothoid_phase(curvature, curvature_rate, length));
+}
 
 Pose advance(const Pose& pose, double curvature, double curvature_rate, double length) {
   Pose out = pose;
@@ -79,14 +107,15 @@ Pose advance(const Pose& pose, double curvature, double curvature_rate, double l
     out.x += chord * std::cos(pose.theta + half_turn);
     out.y += chord * std::sin(pose.theta + half_turn);
   } else {
-    const double end_curvature = curvature + curvature_rate * length;
-    const double max_curvature = std::max(std::abs(curvature), std::abs(end_curvature));
-    const double phase_scale = (max_curvature + std::sqrt(std::abs(curvature_rate))) * length;
-    const Vec2 chord =
-        phase_scale <= kSmallPhase
-            ? clothoid_chord(kNodes4, kWeights4, pose, curvature, curvature_rate, length, 1)
-            : clothoid_chord(kNodes, kWeights, pose, curvature, curvature_rate, length,
-                             std::max(1, static_cast<int>(std::ceil(phase_scale / kPhasePerPanel))));
+    const double phase = clothoid_phase(curvature, curvature_rate, length);
+    if (!(phase <= kMaxPhase))
+      detail::fail("clothoid phase", phase,
+                   "at most " + detail::format_number(kMaxPhase) + " rad (" +
+                       std::to_string(kMaxQuadraturePanels) + " quadrature panels)");
+    const Vec2 chord = phase <= kSmallPhase
+                           ? clothoid_chord(kNodes4, kWeights4, pose, curvature, curvature_rate, length, 1)
+                           : clothoid_chord(kNodes, kWeights, pose, curvature, curvature_rate, length,
+                                            panels_for_phase(phase));
     out.x += chord.x;
     out.y += chord.y;
   }
@@ -96,14 +125,18 @@ Pose advance(const Pose& pose, double curvature, double curvature_rate, double l
 
 Tentacle::Tentacle(Method method, const MotionState& start, const TentacleSpec& spec)
     : method_(method), start_(start), spec_(spec) {
-  require_finite("start.x", start.pose.x);
-  require_finite("start.y", start.pose.y);
-  require_finite("start.theta", start.pose.theta);
-  require_finite("start.yaw_rate", start.yaw_rate);
-  require_positive("speed", spec.speed);
-  require_finite("curvature", spec.curvature);
-  require_positive("length", spec.length);
-  require_positive("rotational_acceleration", spec.rotational_acceleration);
+  validate(start, "start");
+  detail::require_in("speed", spec.speed, kMinSpeed, kMaxSpeed, "m/s");
+  // Its steady yaw rate in range; at the least speed that is a radius of 1 mm.
+  const double max_curvature = kMaxYawRate / spec.speed;
+  if (!(std::abs(spec.curvature) <= max_curvature))
+    detail::fail("curvature", spec.curvature,
+                 "in " + detail::interval(-max_curvature, max_curvature, "1/m") +
+                     ", a steady yaw rate of at most " + detail::format_number(kMaxYawRate) + " rad/s at " +
+                     detail::format_number(spec.speed) + " m/s");
+  detail::require_above("length", spec.length, 0.0, kMaxTentacleLength, "m");
+  detail::require_in("rotational_acceleration", spec.rotational_acceleration, kMinRotationalAcceleration,
+                     kMaxRotationalAcceleration, "rad/s^2");
   start_.pose.theta = detail::wrap_angle(start.pose.theta);
 
   const double v = spec.speed;
@@ -176,7 +209,9 @@ TentacleSample Tentacle::step(const TentacleSample& from, double to) const {
 
 std::vector<TentacleSample> Tentacle::sample(double spacing) const {
   require_positive("spacing", spacing);
-  const auto steps = static_cast<std::size_t>(std::ceil(spec_.length / spacing - 1e-9));
+  const double points = detail::sample_steps(spec_.length, spacing) + 1.0;
+  detail::require_points(spacing, points, spec_.length, 1, kMaxTentacleSamples, "tentacle");
+  const auto steps = static_cast<std::size_t>(points - 1.0);
   std::vector<TentacleSample> samples;
   samples.reserve(steps + 1);
   TentacleSample previous{0.0, 0.0, start_};

@@ -26,10 +26,12 @@ using EliminationCounts = std::array<int, kEliminationKinds>;
 /// checkers and threads.
 class CollisionMap {
  public:
+  /// Validates the world (see validate(World)).
   explicit CollisionMap(std::shared_ptr<const World> world);
 
   const World& world() const { return *world_; }
   const OccupancyGrid& grid() const { return world_->grid; }
+  /// Whether cell (x, y), which must be on the grid, is an obstacle.
   bool obstacle(int x, int y) const {
     const std::size_t word = static_cast<std::size_t>(y) * words_per_row_ + (static_cast<unsigned>(x) >> 6);
     return (mask_[word] >> (x & 63)) & 1u;
@@ -53,8 +55,9 @@ enum class CheckMode { fast, reference };
 struct SweepResult {
   Elimination reason = Elimination::none;
   double arc_length = 0.0;  // where the first failing sample lies; the checked length when none failed [m]
-  int samples = 0;          // samples on the lattice
+  int samples = 0;          // samples on the lattice, at most kMaxSweepSamples
   int exact_checks = 0;     // samples checked cell by cell
+  int visited = 0;  // samples the sweep stepped to (exact checks plus those proven free by a certificate)
 };
 
 /// The footprint swept along tentacles, against one prepared world (spec §6 prerequisite selection).
@@ -63,23 +66,36 @@ struct SweepResult {
 /// (boundary), or overlaps an obstacle cell's square (obstacle). The sweep samples the tentacle on a lattice
 /// of arc lengths fine enough that no footprint point moves a whole cell between samples, so it cannot
 /// tunnel.
+///
+/// Cost: a sweep visits at most its lattice's samples, sweep_samples(), at most kMaxSweepSamples (1e6); each
+/// costs one Tentacle::step and either a certificate (a few distance-field lookups per disc and outline
+/// point) or an exact check, which reads the footprint's rows of cells (fast) or every cell of its bounding
+/// box (reference).
 class CollisionChecker {
  public:
+  /// Validates the robot (see validate(Robot)).
   CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode = CheckMode::fast);
 
   const Robot& robot() const { return robot_; }
   const CollisionMap& map() const { return *map_; }
   CheckMode mode() const { return mode_; }
 
-  /// The exact verdict for one pose.
+  /// The exact verdict for one pose (|x|, |y| <= kMaxCoordinate, a finite heading).
   Elimination check_pose(const Pose& pose) const;
-  /// Sweeps the footprint along the tentacle from s = 0 to `up_to` (at most the tentacle's length).
+  /// Sweeps the footprint along the tentacle from s = 0 to `up_to` (at most the tentacle's length). Throws
+  /// InvalidArgument when the lattice would have more than kMaxSweepSamples samples.
   SweepResult sweep(const Tentacle& tentacle, double up_to) const;
   /// The exact verdict at one sample of the lattice that sweep(tentacle, up_to) checks: the one nearest to
   /// `near_arc_length`. When it fails, so does that sweep (though perhaps earlier, and for another reason).
   Elimination check_sample(const Tentacle& tentacle, double up_to, double near_arc_length) const;
   /// The lattice spacing used for this tentacle [m].
   double sample_spacing(const Tentacle& tentacle) const;
+  /// The lattice spacing for a tentacle whose |curvature| peaks at `max_curvature` [m]: at most 0.9 cells of
+  /// movement of any footprint point between samples, and at most 2 cm.
+  double sample_spacing(double max_curvature) const;
+  /// The samples of a sweep over `length` metres of a tentacle whose |curvature| peaks at `max_curvature`;
+  /// grows with both, so a bound on them bounds it.
+  double sweep_samples(double length, double max_curvature) const;
   /// How far the robot may drive from this pose, along any curve whose |curvature| stays at most
   /// `max_curvature`, before any check could fail [m]; 0 when that is not proven. Positive means the pose is
   /// free.
@@ -126,6 +142,7 @@ class CollisionChecker {
     int begin, end;
   };
   static constexpr int kMaxOutlineChunks = 32;
+  static constexpr int kMaxDiscs = 64;
   std::vector<OutlineChunk> outline_chunks_;
 };
 

@@ -15,7 +15,8 @@ class DistanceField {
   static constexpr int kSubdivisions = 16;  // per cell
 
   DistanceField() = default;
-  /// `obstacle` is row-major, width x height, non-zero for obstacle cells.
+  /// `obstacle` is row-major, width x height (each >= 1), non-zero for obstacle cells; throws InvalidArgument
+  /// when its size is not width x height.
   DistanceField(const std::vector<std::uint8_t>& obstacle, int width, int height);
 
   int width() const { return width_; }

@@ -11,8 +11,8 @@ namespace tentacles {
 
 /// How the chosen tentacles are driven (thesis ch. 6: no re-planning).
 struct ExecutionParams {
-  double control_rate = 30.0;  // commands per second [Hz]
-  int substeps = 8;            // poses recorded per tick for the collision check of the true path
+  double control_rate = 30.0;  // commands per second [Hz], in [1, 1000]
+  int substeps = 8;            // poses recorded per tick for the collision check of the true path, 1..100000
 };
 
 void validate(const ExecutionParams& params);
@@ -34,11 +34,13 @@ struct Execution {
 /// Sends each chosen tentacle's command (v_k, ω_j) for round(duration · rate) ticks (at least one), one
 /// tentacle after another, and records the true path. When the planner rounded its lengths to whole control
 /// periods (PlannerConfig::control_period = 1 / rate), every switch falls on a tick and nothing is lost to
-/// rounding.
+/// rounding. Throws InvalidArgument, before driving, when the ticks times the sub-steps would record more
+/// than kMaxExecutionPoses (1e7) poses; each pose costs one simulator advance of 1 / (rate · substeps)
+/// seconds.
 Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
                             DifferentialDriveSimulator& simulator, const ExecutionParams& params);
 
-/// The planned state at time t along the chain of segments; t is clamped to [0, plan duration].
+/// The planned state at time t (finite) along the chain of segments; t is clamped to [0, plan duration].
 MotionState planned_state_at(const PlanResult& plan, const MotionState& start, double time);
 
 /// How far the true path strays from the planned one (spec §9).
@@ -52,6 +54,8 @@ struct Deviation {
   double rms_cross_track = 0.0;
 };
 
+/// Samples the planned path every 2 cm (path_points: at most 1e7 points, so plans up to 200 km) and measures
+/// each tick against it, each in at most twice the path's chords of work.
 Deviation measure_deviation(const PlanResult& plan, const MotionState& start, const Execution& execution);
 
 /// Where the footprint, swept along the true path, first collides; empty when it never does.

@@ -23,7 +23,8 @@ struct Run {
 Run plan_and_drive(const Planner& planner, const MotionState& start, Vec2 destination,
                    const RobotModelParams& model, const ExecutionParams& execution);
 
-/// Median, 95th percentile and maximum of a sample (nearest-rank percentiles); zeros when empty.
+/// Median, 95th percentile and maximum of a sample of finite values (nearest-rank percentiles); zeros when
+/// empty.
 struct Spread {
   double median = 0.0, p95 = 0.0, max = 0.0;
   std::size_t count = 0;
@@ -33,11 +34,11 @@ Spread spread(std::vector<double> values);
 /// A Monte-Carlo sweep over random maps (thesis §5.1.2 maps, chapter 6 setting), both methods on the same
 /// maps.
 struct SweepParams {
-  int maps = 100;
-  std::uint64_t seed = 1;
-  std::vector<int> speed_sets = {0, 4, 8};
-  int jobs = 2;         // worker threads
-  RandomMapParams map;  // per map, its seed is derived from `seed` and the map's number
+  int maps = 100;                           // in 1..100000; maps x speed sets x 2 at most 1e6 runs
+  std::uint64_t seed = 1;                   // any
+  std::vector<int> speed_sets = {0, 4, 8};  // at least one, each valid for `planner`
+  int jobs = 2;                             // worker threads, in 1..256
+  RandomMapParams map;                      // per map, its seed is derived from `seed` and the map's number
   MotionState start{{20.0, 25.0, 0.6}, 0.0};
   Vec2 destination{65.0, 55.0};
   Robot robot;            // default: Norma
@@ -60,8 +61,8 @@ struct SweepRow {
   bool collided = false;
 };
 
-/// The seed of map number `index` in a sweep seeded with `seed` (splitmix64, so neighbouring maps are
-/// unrelated).
+/// The seed of map number `index` (in 0..99999) in a sweep seeded with `seed` (splitmix64, so neighbouring
+/// maps are unrelated).
 std::uint64_t sweep_map_seed(std::uint64_t seed, int index);
 
 /// Runs the sweep; rows come back sorted by map, speed set and method. `progress` (may be empty) is called

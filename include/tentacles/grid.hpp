@@ -10,10 +10,11 @@ namespace tentacles {
 /// Where a grid lies in the world, with map_server's conventions: cell (0, 0) is the lower-left one, its
 /// lower-left corner is at `origin`, and the grid's x axis points along origin.theta.
 struct GridInfo {
-  int width = 0;             // cells along the grid's x axis
-  int height = 0;            // cells along the grid's y axis
-  double resolution = 0.02;  // cell side [m/cell]; the thesis's 50 cells/m
-  Pose origin;               // pose of the lower-left corner of cell (0, 0) in the world frame
+  int width = 0;             // cells along the grid's x axis, >= 1; width x height at most 1e9 cells
+  int height = 0;            // cells along the grid's y axis, >= 1
+  double resolution = 0.02;  // cell side [m/cell], in [0.001, 10]; the thesis's 50 cells/m
+  Pose origin;  // pose of the lower-left corner of cell (0, 0) in the world frame; every corner of the map
+                // within 1e8 m of the world origin in x and y, a finite heading
 };
 
 /// A grid coordinate in cells, continuous: cell (i, j) spans [i, i+1) x [j, j+1).
@@ -31,7 +32,7 @@ class OccupancyGrid {
   static constexpr std::int8_t kOccupied = 100;
 
   OccupancyGrid() = default;
-  /// Validates the info (positive size and resolution, finite origin); every cell starts at `fill`.
+  /// Validates the info (the ranges beside its fields); every cell starts at `fill`.
   explicit OccupancyGrid(const GridInfo& info, std::int8_t fill = kFree);
 
   const GridInfo& info() const { return info_; }

@@ -8,14 +8,16 @@
 
 namespace tentacles {
 
-/// The steady spec of tentacle j in a speed set under zoom β (spec §3, §5): radius β r_j, length β l_k^j.
+/// The steady spec of tentacle j in a speed set under zoom β in [0.01, 1] (spec §3, §5): radius β r_j, length
+/// β l_k^j.
 TentacleSpec tentacle_spec(const PatternParams& params, const SpeedSet& set, int index, double zoom = 1.0);
 
 /// All tentacles of one speed set from one state, indexed 0..n-1 (spec §3-§5).
 std::vector<Tentacle> make_pattern(const PatternParams& params, Method method, const MotionState& start,
                                    int speed_set, double zoom = 1.0);
 
-/// The zoom-in rate β = σ + (1 − σ) d_g / d_total, clamped to [σ, 1] (spec §5). d_total ≤ 0 gives 1.
+/// The zoom-in rate β = σ + (1 − σ) d_g / d_total, clamped to [σ, 1] (spec §5), for σ in [0.01, 1], a finite
+/// d_g >= 0 and a finite d_total; d_total ≤ 0 gives 1.
 double zoom_in_rate(double distance_to_goal, double total_distance, double sigma = 0.4);
 
 }  // namespace tentacles

@@ -22,18 +22,20 @@ enum class CandidateChecks {
 /// The planner's settings (spec §5-§7), with the thesis's defaults.
 struct PlannerConfig {
   Method method = Method::modified;
-  int speed_set = 0;
-  PatternParams pattern;           // includes α, the rotational acceleration
-  double sigma = 0.4;              // σ, the smallest zoom-in rate [-]
-  double goal_weight = 4.0;        // α1, weight of d_g [1/m]
-  double time_weight = 1.0;        // α2, weight of t_path [1/s]
-  double arrival_tolerance = 5.0;  // arrived within this distance of the destination [m]
-  int max_iterations = 500;        // the loop always ends after this many tentacles
-  int progress_window = 30;        // stop with no_progress when this many tentacles in a row ...
-  double min_progress = 0.25;      // ... bring the robot no nearer than this to the destination [m]
-  double control_period = 0.0;  // > 0: lengths rounded to whole control periods, L = v n Δt (spec §8) [s]
-  bool dead_end_check = true;   // beyond the thesis: never choose a tentacle from whose end every tentacle is
-                                // blocked, when another candidate has a way on
+  int speed_set = 0;         // in 0..pattern.speed_set_count - 1
+  PatternParams pattern;     // includes α, the rotational acceleration
+  double sigma = 0.4;        // σ, the smallest zoom-in rate [-], in [0.01, 1]; the set's tightest tentacle
+                             // at zoom σ turns at most at 10 rad/s
+  double goal_weight = 4.0;  // α1, weight of d_g [1/m], in [0, 1e6]
+  double time_weight = 1.0;  // α2, weight of t_path [1/s], in [0, 1e6]
+  double arrival_tolerance = 5.0;  // arrived within this distance of the destination [m], in (0, 100]
+  int max_iterations = 500;        // the loop always ends after this many tentacles, in 1..10000
+  int progress_window = 30;        // stop with no_progress when this many tentacles in a row (1..10000) ...
+  double min_progress = 0.25;   // ... bring the robot no nearer than this to the destination [m], [0, 1000]
+  double control_period = 0.0;  // > 0: lengths rounded to whole control periods, L = v n Δt (spec §8) [s]; 0
+                                // or in [0.001, 1], and the set's longest tentacle so rounded at most 1000 m
+  bool dead_end_check = true;  // beyond the thesis: never choose a tentacle from whose end every tentacle is
+                               // blocked, when another candidate has a way on
   CheckMode check_mode = CheckMode::fast;
   CandidateChecks candidate_checks = CandidateChecks::until_chosen;
 };
@@ -91,7 +93,7 @@ struct PlanResult {
 };
 
 /// The planned path as rows (x, y, theta, t), every `spacing` metres along each segment and at each segment's
-/// end.
+/// end. Throws InvalidArgument when that is more than kMaxPathPoints (1e7), naming the least spacing.
 struct PathPoint {
   double x, y, theta, t;
 };
@@ -105,8 +107,17 @@ struct DestinationCheck {
 
 /// The planner of thesis Fig. 5.6. Immutable once built; step() and plan() may run in several threads at
 /// once.
+///
+/// Cost: with n tentacles per set and N = worst_sweep_samples(), one step builds at most n + n² tentacles
+/// (the candidates, then at most n look-ahead tentacles from each feasible candidate it passes over) and
+/// sweeps each once over at most N samples, with one first_arrival each (at most L / kMinArrivalStep + 2
+/// states) and one check_sample per look-ahead tentacle. In the default `until_chosen` mode with a free way
+/// on, that is n tentacles, one sweep and one look-ahead tentacle. A plan is at most max_iterations steps,
+/// and keeps every step's n tentacles and verdicts.
 class Planner {
  public:
+  /// Validates the config, the critics' weights (in [0, 1e6]) and, through the checker, the robot; and that
+  /// worst_sweep_samples() is at most kMaxSweepSamples, so that no step can exceed it.
   Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerConfig config,
           std::vector<WeightedCritic> critics = {});
 
@@ -116,11 +127,15 @@ class Planner {
 
   /// The candidate tentacles from a state at a zoom-in rate.
   std::vector<Tentacle> generate(const MotionState& state, double zoom) const;
-  /// One step: generate, prerequisite selection, final selection.
+  /// One step: generate, prerequisite selection, final selection. The state as validate(MotionState) takes
+  /// it, the destination in range (|x|, |y| <= 1e8 m), zoom in [sigma, 1], travelled_length finite and >= 0.
   StepResult step(const MotionState& state, Vec2 destination, double zoom, double travelled_length) const;
   DestinationCheck check_destination(Vec2 destination) const;
-  /// The whole loop from a start state.
+  /// The whole loop from a start state (as validate(MotionState) takes it).
   PlanResult plan(const MotionState& start, Vec2 destination) const;
+  /// The most lattice samples that one sweep of any step can have, over every tentacle of the set at every
+  /// zoom in [sigma, 1] and start yaw rate up to kMaxYawRate.
+  double worst_sweep_samples() const;
 
  private:
   PlannerConfig config_;
@@ -132,8 +147,8 @@ class Planner {
   std::vector<WeightedCritic> critics_;
 };
 
-/// Where a tentacle first comes within `tolerance` of `destination`, searched up to its length; empty if
-/// never.
+/// Where a tentacle first comes within `tolerance` (in [0, 100] m) of `destination` (|x|, |y| <= 1e8 m),
+/// searched up to its length; empty if never. At most L / kMinArrivalStep + 2 states.
 std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, double tolerance);
 
 }  // namespace tentacles

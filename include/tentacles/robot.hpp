@@ -10,7 +10,7 @@ namespace tentacles {
 /// The robot's outline in its body frame, about the drive-axle midpoint (x forward, y left). Convex and
 /// counter-clockwise; an empty outline is a point robot.
 struct Footprint {
-  std::vector<Vec2> vertices;
+  std::vector<Vec2> vertices;  // none (a point robot) or 3..64; |x|, |y| <= 50 m
 
   bool is_point() const { return vertices.empty(); }
   /// The largest distance of a vertex from the axle midpoint [m]: a disc of this radius holds the robot.
@@ -22,19 +22,20 @@ struct Footprint {
 struct Robot {
   std::string name = "norma";
   Footprint footprint;
-  double track_width = 0.54;  // ℓ, distance between the drive wheels [m]
+  double track_width = 0.54;  // ℓ, distance between the drive wheels [m], in [0.01, 10]
 };
 
-/// Throws InvalidArgument naming the field: a footprint that is not convex and counter-clockwise, a vertex
-/// that is not finite, a non-positive track width.
+/// Throws InvalidArgument naming the field: a footprint that is not convex and counter-clockwise, with a
+/// vertex count or a vertex out of range, a track width out of range.
 void validate(const Robot& robot);
 
-/// A rectangle of `length` x `width` metres; the axle midpoint sits `axle_from_centre` metres ahead of its
-/// centre.
+/// A rectangle of `length` x `width` metres, each in (0, 100]; the axle midpoint sits `axle_from_centre`
+/// metres (|.| <= 50) ahead of its centre.
 Footprint rectangle_footprint(double length, double width, double axle_from_centre = 0.0);
 
-/// The footprint grown by `margin` metres on every side: a polygon holding every point within `margin` of the
-/// original (edges pushed out, corners mitred). A point robot becomes a square of half-side `margin`.
+/// The footprint grown by `margin` metres (in [0, 50]) on every side: a polygon holding every point within
+/// `margin` of the original (edges pushed out, corners mitred). A point robot becomes a square of half-side
+/// `margin`.
 Footprint inflate(const Footprint& footprint, double margin);
 
 /// Norma, the thesis's Permobil C300 (spec §8): 0.915 x 0.635 m, centred on the axle midpoint. The track

@@ -11,8 +11,8 @@ namespace tentacles {
 
 /// A velocity command, as a controller sends it each tick.
 struct VelocityCommand {
-  double speed = 0.0;     // v [m/s]
-  double yaw_rate = 0.0;  // ω [rad/s]
+  double speed = 0.0;     // v [m/s], in [-50, 50]
+  double yaw_rate = 0.0;  // ω [rad/s], in [-10, 10]
 };
 
 enum class RobotModelKind {
@@ -25,13 +25,14 @@ RobotModelKind parse_robot_model(std::string_view text);
 /// The differential-drive robot's dynamics. Every realistic effect is off (0) by default.
 struct RobotModelParams {
   RobotModelKind kind = RobotModelKind::thesis;
-  double track_width = 0.54;              // ℓ [m]
-  double rotational_acceleration = 0.2;   // α, the yaw-rate slew limit [rad/s^2]
-  double command_latency = 0.0;           // a command takes effect this much later [s]
-  double motor_time_constant = 0.0;       // first-order lag of each wheel's speed [s]
-  double wheel_acceleration_limit = 0.0;  // largest |dV/dt| of a wheel, 0 = none [m/s^2]
-  double wheel_speed_noise = 0.0;         // standard deviation of Gaussian noise on each wheel's speed [m/s]
-  std::uint64_t seed = 1;                 // of the noise
+  double track_width = 0.54;              // ℓ [m], in [0.01, 10]
+  double rotational_acceleration = 0.2;   // α, the yaw-rate slew limit [rad/s^2], in [0.01, 100]
+  double command_latency = 0.0;           // a command takes effect this much later [s], in [0, 10]
+  double motor_time_constant = 0.0;       // first-order lag of each wheel's speed [s], in [0, 10]
+  double wheel_acceleration_limit = 0.0;  // largest |dV/dt| of a wheel, 0 = none [m/s^2], in [0, 1000]
+  double wheel_speed_noise =
+      0.0;                 // standard deviation of Gaussian noise on each wheel's speed [m/s], [0, 10]
+  std::uint64_t seed = 1;  // of the noise, any
 };
 
 /// Throws InvalidArgument naming the field.
@@ -53,16 +54,20 @@ struct RobotState {
 /// The thesis model is integrated in closed form: within an interval the yaw rate ramps linearly, then holds,
 /// at a constant speed, so the pose follows the same clothoid-then-arc formulas as a modified tentacle. The
 /// realistic model is integrated with 1 ms RK4 steps; its noise is drawn once per command.
+///
+/// Cost of one advance: the thesis model, at most two clothoid-or-arc advances per command taking effect
+/// within it (each of phase at most (10 + √α) 10 s, 200 rad: at most 400 quadrature panels); the realistic
+/// model, ceil(duration / 1 ms) RK4 steps, at most 10,000, plus one per command taking effect within it.
 class DifferentialDriveSimulator {
  public:
   explicit DifferentialDriveSimulator(RobotModelParams params);
 
-  /// Puts the robot at a state, moving at `speed` with yaw rate state.yaw_rate, as if it had been for a
-  /// while.
+  /// Puts the robot at a state (as validate(MotionState) takes it), moving at `speed` (in [-50, 50] m/s) with
+  /// yaw rate state.yaw_rate, as if it had been for a while.
   void reset(const MotionState& state, double speed);
   /// The command that takes effect now (or after the latency), until the next one.
   void command(const VelocityCommand& command);
-  /// Advances time by `duration` seconds under the current command.
+  /// Advances time by `duration` seconds, in [0, 10], under the current command.
   void advance(double duration);
 
   const RobotState& state() const { return state_; }

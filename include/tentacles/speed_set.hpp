@@ -9,7 +9,8 @@ namespace tentacles {
 /// sees infinity.
 class SpeedSet {
  public:
-  /// Validates the parameters and k.
+  /// Validates the parameters and k, and that the set's tightest tentacle turns at most at kMaxYawRate (10
+  /// rad/s) at zoom 1.
   SpeedSet(const PatternParams& params, int index);
 
   int index() const { return index_; }

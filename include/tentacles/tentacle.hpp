@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tentacles/limits.hpp"
 #include "tentacles/state.hpp"
 
 namespace tentacles {
@@ -18,22 +19,33 @@ std::string_view to_string(Method method);
 /// Parses "modified" or "classic"; throws InvalidArgument naming the text otherwise.
 Method parse_method(std::string_view text);
 
+/// Checks a state that a tentacle or a plan starts from: |x|, |y| <= kMaxCoordinate (1e7 m), a finite heading
+/// (any, wrapped), |yaw rate| <= kMaxYawRate (10 rad/s). Throws InvalidArgument naming `name`.field.
+void validate(const MotionState& state, std::string_view name = "start");
+
 /// What a tentacle is asked to be, before it knows where it starts.
 struct TentacleSpec {
   int index = -1;                        // j in its pattern, or -1 when it belongs to none
-  double speed = 0.0;                    // v [m/s], > 0
-  double curvature = 0.0;                // steady κ_j, zoom already applied [1/m]
-  double length = 0.0;                   // L, zoom already applied [m], > 0
-  double rotational_acceleration = 0.2;  // α [rad/s^2], > 0; unused by the classic method
+  double speed = 0.0;                    // v [m/s], in [0.01, 50]
+  double curvature = 0.0;                // steady κ_j, zoom already applied [1/m]; |v κ_j| <= 10 rad/s
+  double length = 0.0;                   // L, zoom already applied [m], in (0, 1000]
+  double rotational_acceleration = 0.2;  // α [rad/s^2], in [0.01, 100]; unused by the classic method
 };
 
 /// One tentacle: a curve of piecewise-linear curvature in arc length. The modified kind is a clothoid (the
 /// yaw rate ramps at α from ω0 to ω_j) followed by the circle of curvature κ_j; the classic kind is the
 /// circle alone. The description is analytic, so any state along it is exact (to quadrature round-off), not
 /// interpolated.
+///
+/// Cost: the model's range bounds the transient to |ω_j − ω0| / α <= 2 kMaxYawRate /
+/// kMinRotationalAcceleration = 2000 s and its phase to (kMaxYawRate + √α) times that, 20,200 rad, so one
+/// advance over it, the most that building a tentacle or any state_at() costs, takes at most 40,400
+/// quadrature panels of 8 nodes, below kMaxQuadraturePanels (65,536); the thesis's pattern needs at most a
+/// few dozen. step() between neighbouring samples costs a few panels; sample() returns at most
+/// kMaxTentacleSamples (1e6) points.
 class Tentacle {
  public:
-  /// Validates the spec and the start state (finite numbers, v > 0, L > 0, α > 0).
+  /// Validates the start state (see validate(MotionState)) and the spec (the ranges beside its fields).
   Tentacle(Method method, const MotionState& start, const TentacleSpec& spec);
 
   Method method() const { return method_; }
@@ -63,7 +75,8 @@ class Tentacle {
   /// state_at for a short step inside the transient). Throws InvalidArgument unless from.arc_length <= to <=
   /// L.
   TentacleSample step(const TentacleSample& from, double to) const;
-  /// Samples from s = 0 to L, every `spacing` metres, the last one exactly at L.
+  /// Samples from s = 0 to L, every `spacing` metres, the last one exactly at L: ceil(L / spacing) + 1 of
+  /// them. Throws InvalidArgument when that is more than kMaxTentacleSamples (1e6), naming the least spacing.
   std::vector<TentacleSample> sample(double spacing = 0.02) const;
 
   /// Curvature at arc length s [1/m].
@@ -82,7 +95,14 @@ class Tentacle {
 
 /// Advances a pose along a curve whose curvature starts at `curvature` and changes at `curvature_rate` per
 /// metre, for `length` metres. Exact for circles and lines; Gauss-Legendre quadrature, accurate to round-off,
-/// for clothoids.
+/// for clothoids, on clothoid_panels() panels. Throws InvalidArgument when a clothoid would need more than
+/// kMaxQuadraturePanels (its phase above 32,768 rad), which no tentacle or simulator input in range reaches.
 Pose advance(const Pose& pose, double curvature, double curvature_rate, double length);
+
+/// The quadrature panels that advance() integrates a clothoid on: 0 for a circle or a line (closed form), 1
+/// four-point panel below a phase (max |κ| + √|κ'|) L of 0.05 rad, else one eight-point panel per 0.5 rad of
+/// phase; more than kMaxQuadraturePanels (also for a phase that is not a number) is returned as
+/// kMaxQuadraturePanels + 1, which advance() refuses.
+int clothoid_panels(double curvature, double curvature_rate, double length);
 
 }  // namespace tentacles

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 #include "tentacles/geometry.hpp"
@@ -16,17 +17,28 @@ struct World {
   std::vector<Shape> obstacles;  // exact geometry behind the grid; empty for a map loaded from a file
   std::vector<Boundary> boundaries;
   bool unknown_is_free = false;  // unknown cells (-1) count as occupied unless this is set
-  int occupied_threshold = 50;   // a cell with a value at or above this is an obstacle [0..100]
+  int occupied_threshold = 50;   // a cell with a value at or above this is an obstacle, in 0..100
 };
 
-/// True when the cell counts as an obstacle in this world.
+/// Checks a shape: its centre within kMaxCoordinate (1e8 m) of the origin in x and y, its radius or sides in
+/// [0, kMaxShapeSize] (1e9 m), a finite yaw. Throws InvalidArgument naming `name`.field.
+void validate(const Shape& shape, std::string_view name);
+
+/// Checks a world: a grid with a value per cell, occupied_threshold in 0..100, every obstacle shape (see
+/// validate(Shape)), and every boundary with at least two points in range, no two consecutive ones equal.
+void validate(const World& world);
+
+/// True when cell (x, y), which must be on the grid, counts as an obstacle in this world.
 bool is_obstacle(const World& world, int x, int y);
 
 /// Marks occupied every cell whose square meets the shape: a conservative rasterisation, so a footprint that
-/// the grid finds free is free of the shape too.
+/// the grid finds free is free of the shape too. A shape larger than the map, or reaching it from far off it,
+/// marks the cells of the map that it meets. Validates the shape; visits at most the cells of its bounding
+/// box that lie on the map.
 void rasterize(OccupancyGrid& grid, const Shape& shape);
 
-/// An empty world of `width` x `height` metres with its lower-left corner at the world origin.
+/// An empty world of `width` x `height` metres (each in (0, 1e8]) with its lower-left corner at the world
+/// origin, at `resolution` m/cell (in [0.001, 10]); at most kMaxCells (1e9) cells.
 World empty_world(double width, double height, double resolution);
 
 /// Exact distance from a point to a shape's outline or interior: 0 inside [m].
@@ -34,16 +46,16 @@ double distance_to(const Shape& shape, Vec2 point);
 
 /// The thesis's random obstacle maps (§5.1.2): circles of radius 5-10 m and rectangles with sides 5-10 m.
 struct RandomMapParams {
-  int obstacle_count = 10;
-  double width = 100.0;       // [m]
-  double height = 100.0;      // [m]
-  double resolution = 0.02;   // [m/cell]; the thesis's 50 cells/m
-  double min_size = 5.0;      // smallest circle radius and rectangle side [m]
-  double max_size = 10.0;     // largest circle radius and rectangle side [m]
-  double circle_share = 0.5;  // probability that an obstacle is a circle [-]
+  int obstacle_count = 10;    // in 0..1000
+  double width = 100.0;       // [m], in (0, 1e8]; with height, at most 1e9 cells
+  double height = 100.0;      // [m], in (0, 1e8]
+  double resolution = 0.02;   // [m/cell], in [0.001, 10]; the thesis's 50 cells/m
+  double min_size = 5.0;      // smallest circle radius and rectangle side [m], in (0, 1e9]
+  double max_size = 10.0;     // largest circle radius and rectangle side [m], in [min_size, 1e9]
+  double circle_share = 0.5;  // probability that an obstacle is a circle [-], in [0, 1]
   bool rotate_rectangles = false;
-  double keep_clear = 3.0;  // no obstacle comes closer than this to a kept-free point [m]
-  std::uint64_t seed = 1;
+  double keep_clear = 3.0;  // no obstacle comes closer than this to a kept-free point [m], in [0, 1e8]
+  std::uint64_t seed = 1;   // any
 };
 
 /// Throws InvalidArgument naming the field.

@@ -1,0 +1,66 @@
+#pragma once
+
+// The library's range: every numeric input is checked against these before any work starts, and the sizes
+// that inputs imply (panels, samples, points, poses, cells, runs) against the work bounds, so that no input
+// can make the library hang, exhaust memory or wrap an integer. docs/limits.md explains each choice.
+
+namespace tentacles {
+
+// Motion: what a wheelchair, a robot or a car can do, with room to spare.
+inline constexpr double kMaxCoordinate = 1e8;  // |x|, |y| of any position, pose or map corner [m] (UTM fits)
+inline constexpr double kMinSpeed = 0.01;      // the slowest tentacle or speed set [m/s]
+inline constexpr double kMaxSpeed = 50.0;      // the fastest tentacle, speed set or command [m/s]
+inline constexpr double kMaxYawRate = 10.0;    // |ω| of any state, tentacle or command [rad/s]
+inline constexpr double kMinRotationalAcceleration = 0.01;   // α [rad/s^2]
+inline constexpr double kMaxRotationalAcceleration = 100.0;  // α [rad/s^2]
+inline constexpr double kMaxTentacleLength = 1000.0;         // [m]
+inline constexpr double kMinZoom = 0.01;                     // β and σ [-]
+
+// The pattern and the planner.
+inline constexpr int kMaxSpeedSets = 100;
+inline constexpr int kMaxTentaclesPerSet =
+    201;  // odd; beyond ~100 a side the radii only repeat the straight one
+inline constexpr double kMaxExponent = 10.0;           // speed_exponent, seed_radius_exponent [-]
+inline constexpr double kMaxRadiusGrowth = 10.0;       // ρ [-]
+inline constexpr double kMaxScale = 100.0;             // speed_scale, length_scale [-]
+inline constexpr double kMaxArrivalTolerance = 100.0;  // [m]
+inline constexpr int kMaxIterations = 10000;           // tentacles in one plan (and the progress window)
+inline constexpr double kMinControlPeriod = 0.001;     // [s], when quantising lengths (0 = off)
+inline constexpr double kMaxControlPeriod = 1.0;       // [s]
+inline constexpr double kMaxWeight = 1e6;              // of a critic
+
+// The robot.
+inline constexpr int kMaxFootprintVertices = 64;
+inline constexpr double kMaxFootprintExtent = 50.0;  // |x|, |y| of a footprint vertex in the body frame [m]
+inline constexpr double kMinTrackWidth = 0.01;       // [m]
+inline constexpr double kMaxTrackWidth = 10.0;       // [m]
+
+// The map.
+inline constexpr double kMinResolution = 0.001;  // [m/cell]
+inline constexpr double kMaxResolution = 10.0;   // [m/cell]
+inline constexpr double kMaxCells = 1e9;         // width x height of one grid
+inline constexpr double kMaxShapeSize = 1e9;     // a circle's radius, a rectangle's sides [m]
+inline constexpr int kMaxRandomObstacles = 1000;
+
+// The simulator and the experiments.
+inline constexpr double kMinControlRate = 1.0;           // [Hz]
+inline constexpr double kMaxControlRate = 1000.0;        // [Hz]
+inline constexpr int kMaxSubsteps = 100000;              // recorded poses per control tick
+inline constexpr double kMaxAdvance = 10.0;              // one DifferentialDriveSimulator::advance [s]
+inline constexpr double kMaxDelay = 10.0;                // command latency and motor time constant [s]
+inline constexpr double kMaxWheelAcceleration = 1000.0;  // [m/s^2]
+inline constexpr double kMaxWheelSpeedNoise = 10.0;      // standard deviation [m/s]
+inline constexpr int kMaxSweepMaps = 100000;
+inline constexpr int kMaxSweepJobs = 256;
+inline constexpr double kMaxSweepRuns = 1e6;  // maps x speed sets x 2 methods
+
+// Work bounds: what one call may cost at most; a request beyond them is an InvalidArgument.
+inline constexpr int kMaxQuadraturePanels = 65536;  // of one clothoid advance (8 nodes each)
+inline constexpr double kMaxSweepSamples = 1e6;     // lattice samples of one collision sweep
+inline constexpr double kMaxTentacleSamples = 1e6;  // points of one Tentacle::sample
+inline constexpr double kMaxPathPoints = 1e7;       // points of one path_points
+inline constexpr double kMaxExecutionPoses = 1e7;   // recorded poses (ticks x sub-steps) of one execution
+inline constexpr double kMinArrivalStep =
+    1e-4;  // first_arrival's least step: <= L / 1e-4 + 2 evaluations [m]
+
+}  // namespace tentacles
