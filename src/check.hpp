@@ -81,7 +81,9 @@ inline void require_coordinate(std::string_view field, double value) {
 inline std::string format_rounded_up(double value) {
   if (!(value > 0.0) || !std::isfinite(value)) return format_number(value);
   const double unit = std::pow(10.0, std::floor(std::log10(value)) - 2.0);
-  return format_number(std::ceil(value / unit) * unit);
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", std::ceil(value / unit) * unit);
+  return buffer;
 }
 
 /// The steps of sampling `length` every `spacing` metres with the last sample at the end: ceil(length /

@@ -223,6 +223,8 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   auto check = [&](int i) {
     CandidateVerdict& verdict = result.verdicts[i];
     const SweepResult sweep = checker_.sweep(result.tentacles[i], verdict.checked_length);
+    ++result.sweeps;
+    result.samples_visited += sweep.visited;
     verdict.reason = sweep.reason;
     if (sweep.reason != Elimination::none) verdict.blocked_at = sweep.arc_length;
     ++result.counts[static_cast<std::size_t>(sweep.reason)];
@@ -244,7 +246,7 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     if (verdict.reason != Elimination::none) continue;
     // One that does not arrive counts whole, so its way on starts at its end.
     if (config_.dead_end_check && !verdict.arrives &&
-        !has_way_on(result.tentacles[i].end(), destination, zoom, verdict.index)) {
+        !has_way_on(result.tentacles[i].end(), destination, zoom, verdict.index, result)) {
       verdict.dead_end = true;
       ++result.dead_ends;
       continue;
@@ -260,7 +262,8 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   return result;
 }
 
-bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom, int index) const {
+bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom, int index,
+                         StepResult& work) const {
   // Try the tentacle that keeps the current turn first, then its neighbours outward: in the common case the
   // first one is free and the check costs one tentacle and one sweep. Proving a dead end needs every
   // tentacle blocked, but not where first: neighbours tend to be blocked where the last one was, so one
@@ -268,10 +271,13 @@ bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom
   std::optional<double> last_blocked_at;
   auto free = [&](int j) {
     const Tentacle next = make_tentacle(state, j, zoom);
+    ++work.look_ahead_tentacles;
     const double up_to = first_arrival(next, destination, config_.arrival_tolerance).value_or(next.length());
     if (last_blocked_at && checker_.check_sample(next, up_to, *last_blocked_at) != Elimination::none)
       return false;
     const SweepResult sweep = checker_.sweep(next, up_to);
+    ++work.sweeps;
+    work.samples_visited += sweep.visited;
     if (sweep.reason == Elimination::none) return true;
     last_blocked_at = sweep.arc_length;
     return false;

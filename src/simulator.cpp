@@ -47,6 +47,7 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   active_ = {speed, state.yaw_rate};
   pending_.clear();
   left_noise_ = right_noise_ = 0.0;
+  integration_steps_ = 0;
 }
 
 void DifferentialDriveSimulator::command(const VelocityCommand& command) {
@@ -105,6 +106,7 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
     Pose pose = state_.pose;
     const double direction = v > 0.0 ? 1.0 : -1.0;
     auto move = [&](double curvature, double curvature_rate, double length) {
+      ++integration_steps_;
       if (direction > 0.0) {
         pose = tentacles::advance(pose, curvature, curvature_rate, length);
       } else {
@@ -119,6 +121,7 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
     if (rest > 0.0) move(w_ramp_end / v, 0.0, std::abs(v) * rest);
     state_.pose = pose;
   } else {
+    ++integration_steps_;
     const double turned =
         w0 * ramp_time + 0.5 * slope * ramp_time * ramp_time + w_ramp_end * (duration - ramp_time);
     state_.pose.theta = detail::wrap_angle(state_.pose.theta + turned);
@@ -137,6 +140,7 @@ void DifferentialDriveSimulator::advance_realistic(double duration) {
   const double alpha = params_.rotational_acceleration;
   const auto steps = std::max<long>(1, static_cast<long>(std::ceil(duration / kStep - 1e-9)));
   const double h = duration / static_cast<double>(steps);
+  integration_steps_ += steps;
   for (long n = 0; n < steps; ++n) {
     // The slew-limited reference yaw rate, exact over the step.
     const double w_ref0 = state_.reference_yaw_rate;

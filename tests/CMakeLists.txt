@@ -8,6 +8,7 @@ add_executable(tentacles_tests
   test_collision.cpp
   test_planner.cpp
   test_simulator.cpp
+  test_limits.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

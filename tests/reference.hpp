@@ -58,6 +58,26 @@ inline Pose integrate_reference(const ReferenceCase& c, double steps_per_second)
   return p;
 }
 
+/// The pose after `duration` seconds at speed v with the yaw rate ramping linearly from ω0 at `slope`
+/// [rad/s^2]: the heading in closed form, the position by composite Boole's rule (sixth order) on `intervals`
+/// equal steps in time (a multiple of 4). Another rule in another variable than the library's.
+inline Pose integrate_in_time(const Pose& start, double v, double yaw_rate0, double slope, double duration,
+                              long intervals) {
+  auto heading = [&](double t) { return start.theta + t * (yaw_rate0 + 0.5 * slope * t); };
+  const double h = duration / static_cast<double>(intervals);
+  double sum_x = 0.0, sum_y = 0.0;
+  for (long i = 0; i <= intervals; ++i) {
+    // Boole's weights 7, 32, 12, 32, 14, ..., 32, 7 (times 2h / 45).
+    const long phase = i % 4;
+    double w = phase == 0 ? 14.0 : phase == 2 ? 12.0 : 32.0;
+    if (i == 0 || i == intervals) w = 7.0;
+    const double theta = heading(static_cast<double>(i) * h);
+    sum_x += w * std::cos(theta);
+    sum_y += w * std::sin(theta);
+  }
+  return {start.x + v * 2.0 * h / 45.0 * sum_x, start.y + v * 2.0 * h / 45.0 * sum_y, heading(duration)};
+}
+
 /// A circle of curvature κ from `start`, `length` metres, in closed form about its centre.
 inline Pose circle_end(const Pose& start, double curvature, double length) {
   if (curvature == 0.0)

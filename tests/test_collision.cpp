@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
+#include <tuple>
+#include <utility>
 
 #include "exact_geometry.hpp"
 #include "random_worlds.hpp"
@@ -88,6 +91,98 @@ TEST(Rasterize, MarksCellsThatMeetTheShapeAndNoFarOnes) {
           ASSERT_EQ(world.grid.at(x, y), OccupancyGrid::kFree) << "far cell marked";
       }
   }
+}
+
+// Whether the open square of cell (i, j) meets a shape, and by how much (its least overlap along the
+// separating axes, in cells: positive when they meet, negative when they are apart), worked out in the grid's
+// frame in long double: a disc by the nearest point of the square, a rectangle by the four axes of the two.
+struct CellOverlap {
+  bool meets;
+  long double margin;
+};
+
+CellOverlap cell_overlap(const GridInfo& info, int i, int j, const Shape& shape) {
+  using L = long double;
+  const L c = std::cos(static_cast<L>(info.origin.theta)), s = std::sin(static_cast<L>(info.origin.theta));
+  auto to_grid = [&](Vec2 p) {
+    const L dx = static_cast<L>(p.x) - info.origin.x, dy = static_cast<L>(p.y) - info.origin.y;
+    return std::pair<L, L>{(c * dx + s * dy) / info.resolution, (-s * dx + c * dy) / info.resolution};
+  };
+  if (const auto* circle = std::get_if<Circle>(&shape)) {
+    const auto [x, y] = to_grid(circle->centre);
+    const L r = static_cast<L>(circle->radius) / info.resolution;
+    const L nx = std::clamp<L>(x, i, i + 1), ny = std::clamp<L>(y, j, j + 1);
+    const L margin = r - std::hypot(x - nx, y - ny);
+    return {margin > 0, margin};
+  }
+  const auto& rectangle = std::get<Rectangle>(shape);
+  const auto [x, y] = to_grid(rectangle.centre);
+  const L yaw = static_cast<L>(rectangle.yaw) - info.origin.theta;
+  const L ux = std::cos(yaw), uy = std::sin(yaw);
+  const L hx = rectangle.length / (2 * static_cast<L>(info.resolution)),
+          hy = rectangle.width / (2 * static_cast<L>(info.resolution));
+  // The cell's axes: the rectangle's extent about its centre against the cell's side.
+  const L ex = std::abs(hx * ux) + std::abs(hy * uy), ey = std::abs(hx * uy) + std::abs(hy * ux);
+  L margin = std::min({x + ex - i, i + 1 - (x - ex), y + ey - j, j + 1 - (y - ey)});
+  // The rectangle's axes: the cell's corners about the rectangle's centre against its half sides.
+  for (const auto [ax, ay, half] : {std::tuple<L, L, L>{ux, uy, hx}, std::tuple<L, L, L>{-uy, ux, hy}}) {
+    L lo = INFINITY, hi = -INFINITY;
+    for (const auto [cx, cy] : {std::pair<L, L>{i, j}, {i + 1, j}, {i, j + 1}, {i + 1, j + 1}}) {
+      const L projection = ax * (cx - x) + ay * (cy - y);
+      lo = std::min(lo, projection), hi = std::max(hi, projection);
+    }
+    margin = std::min({margin, hi + half, half - lo});
+  }
+  return {margin > 0, margin};
+}
+
+// Walls a billion metres long and discs of a billion metres radius, centred up to 1e8 m away, on a map of 20
+// x 10 m (rotated in half the cases): every cell that the shape meets is marked and no other, as the exact
+// overlap on the map's own cells says. Cells within 1e-6 cells of touching could go either way in floating
+// point.
+TEST(Rasterize, HugeAndFarOffShapesMarkExactlyTheCellsTheyMeet) {
+  std::mt19937_64 rng(71);
+  int marked = 0, unmarked = 0, borderline = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    GridInfo info{200, 100, 0.1, {uniform(rng, -50, 50), uniform(rng, -50, 50), 0.0}};
+    if (trial % 2) info.origin.theta = uniform(rng, -3.2, 3.2);
+    OccupancyGrid grid(info);
+    // A point on the map the shape's edge passes near, and a direction to put the shape's centre in.
+    double px, py;
+    grid.to_world({uniform(rng, 0, 200), uniform(rng, 0, 100)}, px, py);
+    const double size = std::pow(10.0, uniform(rng, 1.0, 9.0));
+    const double direction = uniform(rng, -3.2, 3.2);
+    Shape shape;
+    if (trial % 3 == 0) {
+      // The circle's edge passes within a few metres of the point, its centre up to 1e8 m off.
+      const double radius = std::min(size, 9e7);
+      const double off = radius + uniform(rng, -5.0, 5.0);
+      shape = Circle{{px + off * std::cos(direction), py + off * std::sin(direction)}, radius};
+    } else {
+      // A wall through the point, its centre up to 1e8 m along it.
+      const double along = uniform(rng, -0.5, 0.5) * std::min(size, 1.8e8);
+      shape = Rectangle{{px + along * std::cos(direction), py + along * std::sin(direction)},
+                        size,
+                        uniform(rng, 0.05, 3.0),
+                        direction};
+    }
+    rasterize(grid, shape);
+    for (int j = 0; j < info.height; ++j)
+      for (int i = 0; i < info.width; ++i) {
+        const CellOverlap exact = cell_overlap(info, i, j, shape);
+        const bool is_marked = grid.at(i, j) == OccupancyGrid::kOccupied;
+        if (std::abs(exact.margin) < 1e-6) {
+          ++borderline;
+          continue;
+        }
+        ASSERT_EQ(is_marked, exact.meets) << "trial " << trial << " cell " << i << "," << j << " margin "
+                                          << static_cast<double>(exact.margin);
+        (is_marked ? marked : unmarked)++;
+      }
+  }
+  EXPECT_GT(marked, 50000);
+  EXPECT_GT(unmarked, 50000);
+  EXPECT_LT(borderline, 10);
 }
 
 TEST(CollisionChecker, AgreesWithExactGeometryWithinOneCell) {

@@ -206,6 +206,23 @@ double closest_approach(const Segment& segment, const Robot& robot, const std::v
   return closest;
 }
 
+// A wall a billion metres long across the map: its cells are marked (no longer left off by an int conversion
+// out of range), and no plan crosses it.
+TEST(Planner, DoesNotPlanThroughAWallLongerThanTheMap) {
+  World world = with_shapes(empty_world(40.0, 40.0, 0.05), {Rectangle{{20.0, 20.0}, 1e9, 1.0, 0.0}});
+  for (int x = 0; x < world.grid.width(); ++x)
+    for (int y = static_cast<int>(19.5 / 0.05); y < static_cast<int>(20.5 / 0.05); ++y)
+      ASSERT_EQ(world.grid.at(x, y), OccupancyGrid::kOccupied) << x << "," << y;
+  PlannerConfig config = thesis_config(0);
+  config.pattern.length_scale = 0.3;
+  config.arrival_tolerance = 1.0;
+  const Planner planner(prepare(world), norma(), config);
+  const PlanResult plan = planner.plan({{20.0, 5.0, 1.5}, 0.0}, {20.0, 35.0});
+  EXPECT_NE(plan.status, PlanStatus::arrived) << plan.message;
+  for (const Segment& segment : plan.segments)
+    ASSERT_GT(closest_approach(segment, norma(), world.obstacles), 0.0);
+}
+
 TEST(Planner, NoChosenTentacleCollidesOnAThousandRandomMaps) {
   std::mt19937_64 rng(2017);
   int arrived = 0, segments = 0;

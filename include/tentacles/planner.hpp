@@ -68,6 +68,11 @@ struct StepResult {
                                // every candidate is checked when nothing is chosen
   int unchecked = 0;           // candidates left unchecked (candidate_checks = until_chosen)
   int dead_ends = 0;           // feasible candidates passed over because they lead into a dead end
+  // The work it took: at most n + n² sweeps and n² look-ahead tentacles for n tentacles per set, and at most
+  // Planner::worst_sweep_samples() samples visited per sweep.
+  int sweeps = 0;                // the candidates' and the look-ahead's
+  int look_ahead_tentacles = 0;  // built by the dead-end look-ahead
+  long samples_visited = 0;      // by all the sweeps
   int feasible() const { return counts[0]; }
 };
 
@@ -142,7 +147,7 @@ class Planner {
   SpeedSet set_;
   CollisionChecker checker_;
   Tentacle make_tentacle(const MotionState& state, int index, double zoom) const;
-  bool has_way_on(const MotionState& state, Vec2 destination, double zoom, int index) const;
+  bool has_way_on(const MotionState& state, Vec2 destination, double zoom, int index, StepResult& work) const;
 
   std::vector<WeightedCritic> critics_;
 };

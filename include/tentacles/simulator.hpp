@@ -72,6 +72,9 @@ class DifferentialDriveSimulator {
 
   const RobotState& state() const { return state_; }
   const RobotModelParams& params() const { return params_; }
+  /// The work done since the last reset: closed-form pieces (a clothoid or an arc each) for the thesis model,
+  /// RK4 steps for the realistic one.
+  long integration_steps() const { return integration_steps_; }
 
  private:
   void advance_thesis(double duration);
@@ -84,6 +87,7 @@ class DifferentialDriveSimulator {
   std::deque<std::pair<double, VelocityCommand>> pending_;  // (time it takes effect, command)
   std::mt19937_64 rng_;
   double left_noise_ = 0.0, right_noise_ = 0.0;
+  long integration_steps_ = 0;
 };
 
 }  // namespace tentacles
