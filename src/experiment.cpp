@@ -47,6 +47,17 @@ std::uint64_t sweep_map_seed(std::uint64_t seed, int index) {
   return z ^ (z >> 31);
 }
 
+namespace {
+
+PlannerConfig run_config(const SweepParams& params, int speed_set, Method method) {
+  PlannerConfig config = params.planner;
+  config.speed_set = speed_set;
+  config.method = method;
+  return config;
+}
+
+}  // namespace
+
 std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<void(int done)>& progress,
                                 const std::atomic<bool>* cancel) {
   detail::require_count("maps", params.maps, 1, kMaxSweepMaps);
@@ -60,12 +71,8 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
   const auto probe = std::make_shared<const CollisionMap>(std::make_shared<const World>(
       empty_world(params.map.resolution, params.map.resolution, params.map.resolution)));
   for (int k : params.speed_sets)
-    for (Method method : {Method::modified, Method::classic}) {
-      PlannerConfig config = params.planner;
-      config.speed_set = k;
-      config.method = method;
-      const Planner planner(probe, params.robot, config);
-    }
+    for (Method method : {Method::modified, Method::classic})
+      const Planner planner(probe, params.robot, run_config(params, k, method));
   validate(params.start, "start");
   detail::require_coordinate("destination.x", params.destination.x);
   detail::require_coordinate("destination.y", params.destination.y);
@@ -90,10 +97,7 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
         auto map = std::make_shared<const CollisionMap>(world);
         for (int k : params.speed_sets)
           for (Method method : {Method::modified, Method::classic}) {
-            PlannerConfig config = params.planner;
-            config.speed_set = k;
-            config.method = method;
-            const Planner planner(map, params.robot, config);
+            const Planner planner(map, params.robot, run_config(params, k, method));
             const Run run =
                 plan_and_drive(planner, params.start, params.destination, params.model, params.execution);
             SweepRow row;

@@ -15,11 +15,13 @@ using detail::require_finite;
 using detail::require_positive;
 
 void validate(const MotionState& state, std::string_view name) {
-  const std::string prefix(name);
-  detail::require_coordinate(prefix + ".x", state.pose.x);
-  detail::require_coordinate(prefix + ".y", state.pose.y);
-  require_finite(prefix + ".theta", state.pose.theta);
-  detail::require_in(prefix + ".yaw_rate", state.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
+  // Checked on every tentacle: the field's name is only put together for the message.
+  auto field = [&](std::string_view part) { return std::string(name) + std::string(part); };
+  if (!(std::abs(state.pose.x) <= kMaxCoordinate)) detail::require_coordinate(field(".x"), state.pose.x);
+  if (!(std::abs(state.pose.y) <= kMaxCoordinate)) detail::require_coordinate(field(".y"), state.pose.y);
+  if (!std::isfinite(state.pose.theta)) require_finite(field(".theta"), state.pose.theta);
+  if (!(std::abs(state.yaw_rate) <= kMaxYawRate))
+    detail::require_in(field(".yaw_rate"), state.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
 }
 
 std::string_view to_string(Method method) {

@@ -55,28 +55,11 @@ void expect_range(const RangeCase& c) {
   }
 }
 
-template <typename T>
-std::function<void(double)> planner_config(T PlannerConfig::*field) {
+// Sets one field of a default S, then validates it.
+template <typename S, typename T>
+std::function<void(double)> field_of(T S::*field) {
   return [field](double value) {
-    PlannerConfig config;
-    config.*field = static_cast<T>(value);
-    validate(config);
-  };
-}
-
-template <typename T>
-std::function<void(double)> pattern(T PatternParams::*field) {
-  return [field](double value) {
-    PatternParams params;
-    params.*field = static_cast<T>(value);
-    validate(params);
-  };
-}
-
-template <typename T>
-std::function<void(double)> model(T RobotModelParams::*field) {
-  return [field](double value) {
-    RobotModelParams params;
+    S params;
     params.*field = static_cast<T>(value);
     validate(params);
   };
@@ -85,38 +68,38 @@ std::function<void(double)> model(T RobotModelParams::*field) {
 TEST(Limits, PlannerAndPatternRangesAcceptTheirEdgesAndRefuseBeyond) {
   const double int_max = INT_MAX;
   for (const RangeCase& c : {
-           RangeCase{"control_period", planner_config(&PlannerConfig::control_period), 1.0, 1e300,
+           RangeCase{"control_period", field_of(&PlannerConfig::control_period), 1.0, 1e300,
                      "control_period = 1e+300: must be 0 (off) or in [0.001, 1] s"},
-           RangeCase{"control_period low", planner_config(&PlannerConfig::control_period), 0.001, 1e-9,
+           RangeCase{"control_period low", field_of(&PlannerConfig::control_period), 0.001, 1e-9,
                      "control_period = 1e-09: must be 0 (off) or in [0.001, 1] s"},
-           RangeCase{"arrival_tolerance", planner_config(&PlannerConfig::arrival_tolerance), 100.0, 1e300,
+           RangeCase{"arrival_tolerance", field_of(&PlannerConfig::arrival_tolerance), 100.0, 1e300,
                      "arrival_tolerance = 1e+300: must be in (0, 100] m"},
-           RangeCase{"sigma", planner_config(&PlannerConfig::sigma), 0.01, 0.001,
+           RangeCase{"sigma", field_of(&PlannerConfig::sigma), 0.01, 0.001,
                      "sigma = 0.001: must be in [0.01, 1]"},
-           RangeCase{"goal_weight", planner_config(&PlannerConfig::goal_weight), 1e6, 1e7,
+           RangeCase{"goal_weight", field_of(&PlannerConfig::goal_weight), 1e6, 1e7,
                      "goal_weight = 10000000: must be in [0, 1000000] 1/m"},
-           RangeCase{"max_iterations", planner_config(&PlannerConfig::max_iterations), 10000, int_max,
+           RangeCase{"max_iterations", field_of(&PlannerConfig::max_iterations), 10000, int_max,
                      "max_iterations = 2147483647: must be in 1..10000"},
-           RangeCase{"progress_window", planner_config(&PlannerConfig::progress_window), 10000, 10001,
+           RangeCase{"progress_window", field_of(&PlannerConfig::progress_window), 10000, 10001,
                      "progress_window = 10001: must be in 1..10000"},
-           RangeCase{"min_progress", planner_config(&PlannerConfig::min_progress), 1000.0, 1e300,
+           RangeCase{"min_progress", field_of(&PlannerConfig::min_progress), 1000.0, 1e300,
                      "min_progress = 1e+300: must be in [0, 1000] m"},
-           RangeCase{"end_speed", pattern(&PatternParams::end_speed), 50.0, 50.5,
+           RangeCase{"end_speed", field_of(&PatternParams::end_speed), 50.0, 50.5,
                      "end_speed = 50.5: must be in (0, 50] m/s"},
-           RangeCase{"rotational_acceleration", pattern(&PatternParams::rotational_acceleration), 0.01, 0.005,
-                     "rotational_acceleration = 0.005: must be in [0.01, 100] rad/s^2"},
-           RangeCase{"rotational_acceleration high", pattern(&PatternParams::rotational_acceleration), 100.0,
+           RangeCase{"rotational_acceleration", field_of(&PatternParams::rotational_acceleration), 0.01,
+                     0.005, "rotational_acceleration = 0.005: must be in [0.01, 100] rad/s^2"},
+           RangeCase{"rotational_acceleration high", field_of(&PatternParams::rotational_acceleration), 100.0,
                      1e4, "rotational_acceleration = 10000: must be in [0.01, 100] rad/s^2"},
-           RangeCase{"tentacles_per_set", pattern(&PatternParams::tentacles_per_set), 201, 203,
+           RangeCase{"tentacles_per_set", field_of(&PatternParams::tentacles_per_set), 201, 203,
                      "tentacles_per_set = 203: must be odd and in 1..201"},
-           RangeCase{"speed_set_count", pattern(&PatternParams::speed_set_count), 100, int_max,
+           RangeCase{"speed_set_count", field_of(&PatternParams::speed_set_count), 100, int_max,
                      "speed_set_count = 2147483647: must be in 1..100"},
            RangeCase{
-               "speed_scale", pattern(&PatternParams::speed_scale), 5.0, 5.1,
+               "speed_scale", field_of(&PatternParams::speed_scale), 5.0, 5.1,
                "speed_scale = 5.1: must be such that the speed sets' speeds, 1.275 to 51 m/s here, lie in "
                "[0.01, 50] m/s"},
            RangeCase{
-               "length_scale", pattern(&PatternParams::length_scale), 16.0, 17.0,
+               "length_scale", field_of(&PatternParams::length_scale), 16.0, 17.0,
                "length_scale = 17: must be such that the longest tentacle, 1045.5 m here, is at most 1000 m"},
        })
     expect_range(c);
@@ -176,26 +159,16 @@ TEST(Limits, MotionRobotAndModelRangesAcceptTheirEdgesAndRefuseBeyond) {
                        tentacle({}, {0, 1.0, 0.0, l, 0.2});
                      },
                      1000.0, 1000.5, "length = 1000.5: must be in (0, 1000] m"},
-           RangeCase{"track_width", model(&RobotModelParams::track_width), 10.0, 11.0,
+           RangeCase{"track_width", field_of(&RobotModelParams::track_width), 10.0, 11.0,
                      "track_width = 11: must be in [0.01, 10] m"},
-           RangeCase{"command_latency", model(&RobotModelParams::command_latency), 10.0, 1e300,
+           RangeCase{"command_latency", field_of(&RobotModelParams::command_latency), 10.0, 1e300,
                      "command_latency = 1e+300: must be in [0, 10] s"},
-           RangeCase{"wheel_speed_noise", model(&RobotModelParams::wheel_speed_noise), 10.0, 11.0,
+           RangeCase{"wheel_speed_noise", field_of(&RobotModelParams::wheel_speed_noise), 10.0, 11.0,
                      "wheel_speed_noise = 11: must be in [0, 10] m/s"},
-           RangeCase{"control_rate",
-                     [](double rate) {
-                       ExecutionParams params;
-                       params.control_rate = rate;
-                       validate(params);
-                     },
-                     1.0, 1e-9, "control_rate = 1e-09: must be in [1, 1000] Hz"},
-           RangeCase{"substeps",
-                     [](double substeps) {
-                       ExecutionParams params;
-                       params.substeps = static_cast<int>(substeps);
-                       validate(params);
-                     },
-                     100000, 100001, "substeps = 100001: must be in 1..100000"},
+           RangeCase{"control_rate", field_of(&ExecutionParams::control_rate), 1.0, 1e-9,
+                     "control_rate = 1e-09: must be in [1, 1000] Hz"},
+           RangeCase{"substeps", field_of(&ExecutionParams::substeps), 100000, 100001,
+                     "substeps = 100001: must be in 1..100000"},
            RangeCase{"footprint vertex",
                      [](double x) {
                        Robot robot = norma();
@@ -256,13 +229,8 @@ TEST(Limits, MapRangesNameTheRealProblem) {
                        OccupancyGrid(GridInfo{10, 10, 1.0, {x, 0.0, 0.0}});
                      },
                      1e8 - 10.0, 1e9, "origin.x = 1000000000: must be in [-100000000, 100000000] m"},
-           RangeCase{"random obstacles",
-                     [](double n) {
-                       RandomMapParams params;
-                       params.obstacle_count = static_cast<int>(n);
-                       validate(params);
-                     },
-                     1000, INT_MAX, "obstacles = 2147483647: must be in 0..1000"},
+           RangeCase{"random obstacles", field_of(&RandomMapParams::obstacle_count), 1000, INT_MAX,
+                     "obstacles = 2147483647: must be in 0..1000"},
            RangeCase{"shape size",
                      [](double length) {
                        OccupancyGrid grid(GridInfo{10, 10, 1.0, {}});

@@ -41,6 +41,7 @@ class OccupancyGrid {
   double resolution() const { return info_.resolution; }
   bool contains_cell(int x, int y) const { return x >= 0 && y >= 0 && x < info_.width && y < info_.height; }
 
+  /// Cell (x, y), which must be on the grid (contains_cell); unchecked, for the inner loops.
   std::int8_t at(int x, int y) const { return data_[index(x, y)]; }
   void set(int x, int y, std::int8_t value) { data_[index(x, y)] = value; }
   const std::vector<std::int8_t>& data() const { return data_; }
