@@ -237,7 +237,7 @@ TEST(ScenarioWholeNumbers, OnlyDecimalWholeNumbersAreRead) {
   EXPECT_EQ(read("speed_set", "-0").planner.speed_set, 0);
   EXPECT_EQ(read("speed_set", "0").planner.speed_set, 0);
   EXPECT_EQ(read("speed_set", "\"7\"").planner.speed_set, 7);  // quoted, like the numbers of other keys
-  EXPECT_EQ(read("max_iterations", "2147483647").planner.max_iterations, 2147483647);
+  EXPECT_EQ(read("max_iterations", "10000").planner.max_iterations, 10000);  // the core's largest
   EXPECT_EQ(read("seed", "0").map.random.seed, 0u);
   EXPECT_EQ(read("obstacles", "0").map.random.obstacle_count, 0);
 }
