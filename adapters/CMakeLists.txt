@@ -2,6 +2,7 @@
 
 add_library(tentacles_io
   io/src/files.cpp
+  io/src/output_files.cpp
   io/src/pattern_io.cpp
   io/src/scenario.cpp
   io/src/plan_io.cpp

@@ -2,16 +2,18 @@
 
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "tentacles/io/files.hpp"
+#include "model_options.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/io/scenario.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
+#include "work_bounds.hpp"
 
 namespace tentacles::cli {
 
@@ -31,10 +33,27 @@ struct CorridorOptions {
   std::string out;
 };
 
-void run_corridor(const CorridorOptions& o, int& exit_code) {
-  if (o.runs < 1 || o.runs > 100) throw UsageError(fmt::format("--runs = {}: must be in 1..100", o.runs));
+constexpr int kMaxRuns = 100;
+constexpr double kControlRate = 30.0;  // [Hz], as the thesis's chair
+
+std::vector<std::string> corridor_files(int runs) {
+  std::vector<std::string> names;
+  for (Method method : {Method::modified, Method::classic})
+    for (int test = 1; test <= runs; ++test)
+      names.push_back(fmt::format("{}-test{}.png", to_string(method), test));
+  names.push_back("corridor.md");
+  names.push_back("corridor.json");
+  return names;
+}
+
+void run_corridor(const CorridorOptions& o, Context& context) {
+  // Run N uses seed + N - 1, which must not wrap.
+  if (o.seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.runs - 1))
+    throw UsageError(fmt::format(
+        "--seed = {}: must be <= {} for {} runs (run N uses seed + N - 1)", o.seed,
+        std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.runs - 1), o.runs));
   io::Scenario scenario = io::read_scenario(o.scenario);
-  scenario.planner.control_period = 1.0 / 30.0;
+  scenario.planner.control_period = 1.0 / kControlRate;
   RobotModelParams model;
   model.kind = RobotModelKind::realistic;
   model.track_width = scenario.robot.track_width;
@@ -42,10 +61,17 @@ void run_corridor(const CorridorOptions& o, int& exit_code) {
   model.command_latency = o.latency;
   model.motor_time_constant = o.motor_lag;
   model.wheel_speed_noise = o.wheel_noise;
-  validate(model);
+  validate_model(model);
+  io::OutputSet out = output_directory(o.out, corridor_files(o.runs));
   const auto world = io::build_world(scenario);
-  // Only once the inputs have loaded: a bad map must not leave an empty output directory behind.
-  const std::filesystem::path out = prepare_output_directory(o.out);
+  ExecutionParams execution;
+  execution.control_rate = kControlRate;
+  execution.substeps =
+      recorded_substeps(SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(), kControlRate,
+                        world->grid.resolution(), scenario.path.string() + ": map resolution");
+  check_run_size(scenario.planner, execution);
+  if (context.check_only()) return;
+
   const auto map = std::make_shared<const CollisionMap>(world);
 
   std::vector<std::vector<double>> deviations(2);
@@ -56,14 +82,11 @@ void run_corridor(const CorridorOptions& o, int& exit_code) {
     config.method = method;
     config.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
     const Planner planner(map, scenario.robot, config);
-    ExecutionParams execution;
-    execution.substeps = std::max(1, static_cast<int>(std::ceil(planner.speed_set().speed() / 30.0 /
-                                                                (0.5 * world->grid.resolution()))));
     for (int test = 1; test <= o.runs; ++test) {
       model.seed = o.seed + static_cast<std::uint64_t>(test) - 1;
       const Run run = plan_and_drive(planner, scenario.start, scenario.destination, model, execution);
       if (run.plan.status != PlanStatus::arrived)
-        throw std::runtime_error(fmt::format("{}: the {} plan did not arrive: {}", o.scenario,
+        throw std::runtime_error(fmt::format("{}: the {} plan did not arrive: {}", scenario.path.string(),
                                              to_string(method), run.plan.message));
       collisions += run.collision.has_value();
       deviations[method == Method::classic].push_back(run.deviation.max_time_aligned);
@@ -77,14 +100,14 @@ void run_corridor(const CorridorOptions& o, int& exit_code) {
       picture.destination = scenario.destination;
       picture.arrival_tolerance = config.arrival_tolerance;
       const std::string stem = fmt::format("{}-test{}", to_string(method), test);
-      plot::draw_simulation(picture, out / (stem + ".png"), plot::ImageFormat::png);
+      out.add(stem + ".png", plot::draw_simulation(picture, plot::ImageFormat::png));
       runs.push_back({{"method", std::string(to_string(method))},
                       {"test", test},
                       {"seed", model.seed},
                       {"metrics", io::metrics_to_json(run)}});
-      std::cerr << fmt::format("corridor: {} test {}: biggest deviation {:.3f} m{}\n", to_string(method),
-                               test, run.deviation.max_time_aligned,
-                               run.collision ? " (the true path collides)" : "");
+      context.err << fmt::format("corridor: {} test {}: biggest deviation {:.3f} m{}\n", to_string(method),
+                                 test, run.deviation.max_time_aligned,
+                                 run.collision ? " (the true path collides)" : "");
     }
   }
   std::string header = "| biggest deviation [m] |", rule = "|---|";
@@ -110,35 +133,43 @@ void run_corridor(const CorridorOptions& o, int& exit_code) {
       "speed noise {} m/s, seeds {}..{}).\n\n{}",
       scenario.name, o.runs, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
       o.latency, o.motor_lag, o.wheel_noise, o.seed, o.seed + o.runs - 1, table);
-  io::write_file_atomically(out / "corridor.md", markdown);
-  io::write_file_atomically(out / "corridor.json", nlohmann::json{{"runs", runs}}.dump(1) + "\n");
-  std::cout << table;
-  std::cout << fmt::format(
-      "corridor: figures (<method>-test<N>.png), corridor.md and corridor.json are in {}/\n", out.string());
-  exit_code = collisions > 0 ? kExitTruePathCollided : kExitOk;
+  out.add("corridor.md", markdown);
+  out.add("corridor.json", json_text(nlohmann::json{{"runs", runs}}, 1) + "\n");
+  out.commit();
+  context.out << table;
+  print_line(context.out,
+             fmt::format("corridor: figures (<method>-test<N>.png), corridor.md and corridor.json are in {}/",
+                         out.directory().string()));
+  context.exit_code = collisions > 0 ? kExitTruePathCollided : kExitOk;
 }
 
 }  // namespace
 
-void add_corridor_command(CLI::App& app, int& exit_code) {
+void add_corridor_command(CLI::App& app, Context& context) {
   auto o = std::make_shared<CorridorOptions>();
   CLI::App* cmd = app.add_subcommand("corridor",
                                      "The thesis's corridor experiment (Table 7.1): 4 runs per method with "
                                      "the realistic robot model");
   cmd->add_option("--scenario", o->scenario, "The corridor scenario (scenarios/corridor.yaml)")->required();
-  cmd->add_option("--runs", o->runs, "Runs per method")->capture_default_str();
+  cmd->add_option("--runs", o->runs, "Runs per method")
+      ->transform(whole_number_in("--runs", 1, kMaxRuns))
+      ->capture_default_str();
   cmd->add_option("--latency", o->latency, "Command latency [s]")
-      ->check(finite_number())
+      ->transform(number_in("--latency"))
       ->capture_default_str();
   cmd->add_option("--motor-lag", o->motor_lag, "Wheel time constant [s]")
-      ->check(finite_number())
+      ->transform(number_in("--motor-lag"))
       ->capture_default_str();
   cmd->add_option("--wheel-noise", o->wheel_noise, "Wheel speed noise [m/s]")
-      ->check(finite_number())
+      ->transform(number_in("--wheel-noise"))
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the first run; run N uses seed + N - 1")->capture_default_str();
-  cmd->add_option("--out", o->out, "Output directory (created if missing)")->required();
-  cmd->callback([o, &exit_code] { run_corridor(*o, exit_code); });
+  cmd->add_option("--seed", o->seed, "Seed of the first run; run N uses seed + N - 1")
+      ->transform(seed_number("--seed"))
+      ->capture_default_str();
+  cmd->add_option("--out", o->out,
+                  "Output directory (created if missing); its files are written all together or not at all")
+      ->required();
+  cmd->callback([o, &context] { run_corridor(*o, context); });
 }
 
 }  // namespace tentacles::cli

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <climits>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -10,10 +11,10 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
-#include "tentacles/io/files.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/plot/plan_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
+#include "work_bounds.hpp"
 
 namespace tentacles::cli {
 
@@ -37,12 +38,25 @@ struct DemoRow {
   Run realistic_model;
 };
 
-void run_demo(const DemoOptions& o, int& exit_code) {
+// The files of one run of the demo, and of the summary.
+std::vector<std::string> demo_files(const std::vector<int>& speed_sets) {
+  std::vector<std::string> names;
+  for (int k : speed_sets)
+    for (Method method : {Method::modified, Method::classic})
+      for (const char* suffix : {".png", ".svg", "-realistic.png", ".json"})
+        names.push_back(fmt::format("set{}-{}{}", k, to_string(method), suffix));
+  names.push_back("summary.md");
+  names.push_back("summary.json");
+  return names;
+}
+
+void run_demo(const DemoOptions& o, Context& context) {
   const auto started = std::chrono::steady_clock::now();
   PlannerConfig base;
   base.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
-  for (int k : o.speed_sets) validate_speed_set(base.pattern, k);
-  const std::filesystem::path out = prepare_output_directory(o.out);
+  check_speed_sets(base.pattern, o.speed_sets);
+  io::OutputSet out = output_directory(o.out, demo_files(o.speed_sets));
+  if (context.check_only()) return;
 
   // The chapter 6 setting: one seeded random map, 100 x 100 m at 50 cells/m, start (20, 25), destination (65,
   // 55).
@@ -54,7 +68,7 @@ void run_demo(const DemoOptions& o, int& exit_code) {
       std::make_shared<const World>(random_obstacle_world(map_params, {{20.0, 25.0}, destination}));
   const auto map = std::make_shared<const CollisionMap>(world);
   const Robot robot = norma();
-  std::cout << fmt::format(
+  context.out << fmt::format(
       "demo: map seed {}, 100 x 100 m at 50 cells/m, {} obstacles, Norma, start (20, 25), "
       "destination (65, 55)\n",
       o.seed, world->obstacles.size());
@@ -79,8 +93,9 @@ void run_demo(const DemoOptions& o, int& exit_code) {
       config.control_period = 1.0 / 30.0;
       const Planner planner(map, robot, config);
       ExecutionParams execution;
-      execution.substeps =
-          std::max(1, static_cast<int>(std::ceil(planner.speed_set().speed() / 30.0 / 0.01)));
+      execution.control_rate = 30.0;
+      execution.substeps = recorded_substeps(planner.speed_set().speed(), execution.control_rate,
+                                             map_params.resolution, "demo map");
       DemoRow row{k, method, plan_and_drive(planner, start, destination, thesis_model, execution),
                   plan_and_drive(planner, start, destination, realistic, execution)};
       const std::string stem = fmt::format("set{}-{}", k, to_string(method));
@@ -94,21 +109,21 @@ void run_demo(const DemoOptions& o, int& exit_code) {
       picture.start = start;
       picture.destination = destination;
       picture.arrival_tolerance = config.arrival_tolerance;
-      plot::draw_simulation(picture, out / (stem + ".png"), plot::ImageFormat::png);
-      plot::draw_simulation(picture, out / (stem + ".svg"), plot::ImageFormat::svg);
+      out.add(stem + ".png", plot::draw_simulation(picture, plot::ImageFormat::png));
+      out.add(stem + ".svg", plot::draw_simulation(picture, plot::ImageFormat::svg));
       picture.title = fmt::format(
           "{} tentacles, speed set {}: driven by the realistic model (latency 0.05 s, lag 0.1 s, "
           "noise 0.005 m/s)",
           to_string(method), k);
       picture.run = &row.realistic_model;
-      plot::draw_simulation(picture, out / (stem + "-realistic.png"), plot::ImageFormat::png);
+      out.add(stem + "-realistic.png", plot::draw_simulation(picture, plot::ImageFormat::png));
       const auto& d = row.thesis_model.deviation;
-      std::cout << fmt::format(
+      context.out << fmt::format(
           "demo: set {} {:8}: {}, {} tentacles, biggest deviation {:.3g} m ({:.3g} m realistic)\n", k,
           to_string(method), to_string(row.thesis_model.plan.status), row.thesis_model.plan.segments.size(),
           d.max_time_aligned, row.realistic_model.deviation.max_time_aligned);
       auto run_json = io::run_to_json(row.thesis_model, planner, start, destination, thesis_model, execution);
-      io::write_file_atomically(out / (stem + ".json"), run_json.dump() + "\n");
+      out.add(stem + ".json", json_text(run_json) + "\n");
       const auto thesis = kThesis.find({k, method});
       json_rows.push_back({{"speed_set", k},
                            {"speed", planner.speed_set().speed()},
@@ -143,30 +158,38 @@ void run_demo(const DemoOptions& o, int& exit_code) {
       "adds 0.05 s latency, a 0.1 s motor lag, a 1 m/s² wheel acceleration limit and 0.005 m/s wheel "
       "speed noise (seeded). Open loop, those errors are never corrected, so they grow with the path.\n\n{}",
       o.seed, table);
-  io::write_file_atomically(out / "summary.md", markdown);
+  out.add("summary.md", markdown);
   nlohmann::json summary = {{"map_seed", o.seed}, {"rows", json_rows}};
-  io::write_file_atomically(out / "summary.json", summary.dump(1) + "\n");
-  std::cout << "\n" << table;
+  out.add("summary.json", json_text(summary, 1) + "\n");
+  out.commit();
+  context.out << "\n" << table;
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::cout << fmt::format(
-      "\ndemo: done in {:.1f} s. Figures (set<K>-<method>.png/.svg: map, paths, X(t), Y(t)), "
-      "runs (.json) and the summary (summary.md, summary.json) are in {}/\n",
-      seconds, out.string());
-  exit_code = kExitOk;
+  context.out << "\n";
+  print_line(context.out,
+             fmt::format("demo: done in {:.1f} s. Figures (set<K>-<method>.png/.svg: map, paths, X(t), "
+                         "Y(t)), runs (.json) and the summary (summary.md, summary.json) are in {}/",
+                         seconds, out.directory().string()));
+  context.exit_code = kExitOk;
 }
 
 }  // namespace
 
-void add_demo_command(CLI::App& app, int& exit_code) {
+void add_demo_command(CLI::App& app, Context& context) {
   auto o = std::make_shared<DemoOptions>();
   CLI::App* cmd =
       app.add_subcommand("demo",
                          "The thesis's chapter 6 experiment on a built-in map: both methods, sets "
                          "0, 4 and 8, planned once and driven");
-  cmd->add_option("--out", o->out, "Output directory")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the random map")->capture_default_str();
-  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated")->delimiter(',');
-  cmd->callback([o, &exit_code] { run_demo(*o, exit_code); });
+  cmd->add_option("--out", o->out,
+                  "Output directory (created if missing); its files are written all together or not at all")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the random map")
+      ->transform(seed_number("--seed"))
+      ->capture_default_str();
+  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated, each once (0..15)")
+      ->transform(whole_number_in("--speed-sets", INT_MIN, INT_MAX))
+      ->delimiter(',');
+  cmd->callback([o, &context] { run_demo(*o, context); });
 }
 
 }  // namespace tentacles::cli

@@ -1,8 +1,7 @@
 #include "model_options.hpp"
 
-#include <cmath>
-
 #include "cli_common.hpp"
+#include "work_bounds.hpp"
 
 namespace tentacles::cli {
 
@@ -12,37 +11,38 @@ void add_model_options(CLI::App& command, ModelOptions& o) {
       ->check(CLI::IsMember({"thesis", "realistic"}))
       ->capture_default_str();
   command.add_option("--latency", o.latency, "realistic: command latency [s]")
-      ->check(finite_number())
+      ->transform(number_in("--latency"))
       ->capture_default_str();
   command.add_option("--motor-lag", o.motor_lag, "realistic: first-order wheel time constant [s]")
-      ->check(finite_number())
+      ->transform(number_in("--motor-lag"))
       ->capture_default_str();
   command
       .add_option("--wheel-accel", o.wheel_acceleration,
                   "realistic: wheel acceleration limit, 0 = none [m/s²]")
-      ->check(finite_number())
+      ->transform(number_in("--wheel-accel"))
       ->capture_default_str();
   command
       .add_option("--wheel-noise", o.wheel_noise, "realistic: wheel speed noise, standard deviation [m/s]")
-      ->check(finite_number())
+      ->transform(number_in("--wheel-noise"))
       ->capture_default_str();
-  command.add_option("--noise-seed", o.noise_seed, "realistic: seed of the noise")->capture_default_str();
+  command.add_option("--noise-seed", o.noise_seed, "realistic: seed of the noise")
+      ->transform(seed_number("--noise-seed"))
+      ->capture_default_str();
   command.add_option("--control-rate", o.control_rate, "commands per second [Hz]")
-      ->check(finite_number())
+      ->transform(number_in("--control-rate", Range{kMinControlRate, kMaxControlRate, false, false, "Hz"}))
       ->capture_default_str();
 }
 
-namespace {
-
-void check_control_rate(double rate) {
-  if (!(rate > 0.0 && rate <= 1000.0))
-    throw UsageError("--control-rate = " + std::to_string(rate) + ": must be in (0, 1000] Hz");
+void validate_model(const RobotModelParams& model, std::string_view latency_option,
+                    std::string_view motor_lag_option, std::string_view wheel_noise_option) {
+  naming_options({{"command_latency", latency_option},
+                  {"motor_time_constant", motor_lag_option},
+                  {"wheel_acceleration_limit", "--wheel-accel"},
+                  {"wheel_speed_noise", wheel_noise_option}},
+                 [&] { validate(model); });
 }
-
-}  // namespace
 
 RobotModelParams robot_model(const ModelOptions& o, double track_width, double rotational_acceleration) {
-  check_control_rate(o.control_rate);
   RobotModelParams p;
   p.kind = parse_robot_model(o.model);
   p.track_width = track_width;
@@ -56,16 +56,15 @@ RobotModelParams robot_model(const ModelOptions& o, double track_width, double r
   p.wheel_acceleration_limit = o.wheel_acceleration;
   p.wheel_speed_noise = o.wheel_noise;
   p.seed = o.noise_seed;
-  validate(p);
+  validate_model(p);
   return p;
 }
 
-ExecutionParams execution_params(const ModelOptions& o, double max_speed, double resolution) {
+ExecutionParams execution_params(const ModelOptions& o, double max_speed, double resolution,
+                                 std::string_view resolution_source) {
   ExecutionParams e;
-  check_control_rate(o.control_rate);
   e.control_rate = o.control_rate;
-  // Record the true path finely enough that its collision check cannot step over a cell.
-  e.substeps = std::max(1, static_cast<int>(std::ceil(max_speed / o.control_rate / (0.5 * resolution))));
+  e.substeps = recorded_substeps(max_speed, o.control_rate, resolution, resolution_source);
   return e;
 }
 

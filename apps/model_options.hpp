@@ -1,8 +1,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <memory>
+#include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "tentacles/execution.hpp"
 #include "tentacles/simulator.hpp"
@@ -20,10 +21,24 @@ struct ModelOptions {
   double control_rate = 30.0;
 };
 
+/// Commands per second [Hz]: a slower controller would stretch each tentacle to whole periods of seconds, a
+/// faster one records more than a run can hold.
+inline constexpr double kMinControlRate = 1.0, kMaxControlRate = 1000.0;
+
 void add_model_options(CLI::App& command, ModelOptions& options);
 
-/// The model's parameters for a robot of this track width and a planner of this α; throws on bad values.
+/// The model's parameters for a robot of this track width and a planner of this α; throws UsageError naming
+/// the option of a bad value.
 RobotModelParams robot_model(const ModelOptions& options, double track_width, double rotational_acceleration);
-ExecutionParams execution_params(const ModelOptions& options, double max_speed, double resolution);
+
+/// The control rate, and enough recorded poses per tick for the fastest speed on a map of this resolution
+/// (which came from `resolution_source`, named if it is too fine).
+ExecutionParams execution_params(const ModelOptions& options, double max_speed, double resolution,
+                                 std::string_view resolution_source);
+
+/// The core's names of the realistic model's fields, and the options that set them.
+void validate_model(const RobotModelParams& model, std::string_view latency_option = "--latency",
+                    std::string_view motor_lag_option = "--motor-lag",
+                    std::string_view wheel_noise_option = "--wheel-noise");
 
 }  // namespace tentacles::cli

@@ -1,9 +1,8 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
+#include <climits>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -14,18 +13,17 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "model_options.hpp"
-#include "tentacles/io/files.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
+#include "work_bounds.hpp"
 
 namespace tentacles::cli {
 
 namespace {
 
-std::atomic<bool> interrupted{false};
-extern "C" void on_interrupt(int) {
-  interrupted = true;
-}
+// Map resolution [m/cell]: a 100 x 100 m map of 10^4 to 10^8 cells, one per worker at a time.
+constexpr Range kResolution{0.01, 1.0, false, false, "m/cell"};
+constexpr int kMaxMaps = 100000, kMaxJobs = 64;
 
 struct SweepOptions {
   int maps = 100;
@@ -43,28 +41,39 @@ std::string clock_text(double seconds) {
   return fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
-void run_sweep_command(const SweepOptions& o, int& exit_code) {
+void run_sweep_command(const SweepOptions& o, Context& context) {
   SweepParams params;
-  if (o.maps < 1) throw UsageError(fmt::format("--maps = {}: must be >= 1", o.maps));
   params.maps = o.maps;
   params.seed = o.seed;
   params.speed_sets = o.speed_sets;
+  check_speed_sets(params.planner.pattern, o.speed_sets);
+  const double runs = 2.0 * o.maps * static_cast<double>(o.speed_sets.size());
+  if (runs > kMaxSweepRuns)
+    throw UsageError(
+        fmt::format("--maps = {}: must be <= {} with {} speed sets: {} maps x {} sets x 2 methods "
+                    "make {} runs, more than {}",
+                    o.maps, static_cast<long long>(kMaxSweepRuns / (2.0 * o.speed_sets.size())),
+                    o.speed_sets.size(), o.maps, o.speed_sets.size(), runs, kMaxSweepRuns));
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  if (o.jobs < 0) throw UsageError(fmt::format("--jobs = {}: must be >= 1, or 0 for one per core", o.jobs));
-  params.jobs = o.jobs == 0 ? static_cast<int>(hardware) : o.jobs;
+  params.jobs = o.jobs == 0 ? static_cast<int>(std::min<unsigned>(hardware, kMaxJobs)) : o.jobs;
   params.robot = o.robot == "point" ? point_robot() : norma();
   params.map.resolution = o.resolution;
   params.planner.control_period = 1.0 / o.model.control_rate;
+  naming_options({{"control_period", "--control-rate"}}, [&] { validate(params.planner); });
   params.model =
       robot_model(o.model, params.robot.track_width, params.planner.pattern.rotational_acceleration);
   double fastest = 0.0;
+  for (int k : o.speed_sets) fastest = std::max(fastest, SpeedSet(params.planner.pattern, k).speed());
+  naming_options({{"resolution", "--resolution"}}, [&] { validate(params.map); });
+  params.execution = execution_params(o.model, fastest, o.resolution, "--resolution");
   for (int k : o.speed_sets) {
-    validate_speed_set(params.planner.pattern, k);
-    fastest = std::max(fastest, SpeedSet(params.planner.pattern, k).speed());
+    PlannerConfig config = params.planner;
+    config.speed_set = k;
+    check_run_size(config, params.execution);
   }
-  validate(params.map);
-  params.execution = execution_params(o.model, fastest, o.resolution);
-  const std::filesystem::path out = prepare_output_directory(o.out);
+  io::OutputSet out =
+      output_directory(o.out, {"sweep.csv", "summary.json", "summary.md", "sweep.png", "sweep.svg"});
+  if (context.check_only()) return;
 
   const bool terminal = ::isatty(STDERR_FILENO) != 0;
   const auto started = std::chrono::steady_clock::now();
@@ -79,27 +88,21 @@ void run_sweep_command(const SweepOptions& o, int& exit_code) {
                                          100.0 * done / o.maps, clock_text(elapsed), clock_text(left));
     if (terminal) {
       if (done == o.maps || now - last_report > std::chrono::milliseconds(250)) {
-        std::cerr << "\r" << line << std::flush;
+        context.err << "\r" << line << std::flush;
         last_report = now;
       }
     } else if (decile > last_decile || done == o.maps) {
-      std::cerr << line << "\n";
+      context.err << line << "\n";
       last_decile = decile;
     }
   };
-  auto previous = std::signal(SIGINT, on_interrupt);
-  std::vector<SweepRow> rows = run_sweep(params, progress, &interrupted);
-  std::signal(SIGINT, previous);
-  if (terminal) std::cerr << "\n";
-  if (interrupted) {
-    std::cerr << "sweep: interrupted; nothing written\n";
-    exit_code = kExitInterrupted;
-    return;
-  }
+  // Ctrl-C ends the tool at once, with nothing written (main.cpp).
+  const std::vector<SweepRow> rows = run_sweep(params, progress);
+  if (terminal) context.err << "\n";
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   const auto summary = io::summarize(rows, o.speed_sets);
-  io::write_file_atomically(out / "sweep.csv", io::sweep_to_csv(rows));
+  out.add("sweep.csv", io::sweep_to_csv(rows));
   nlohmann::json json = {{"maps", o.maps},
                          {"seed", o.seed},
                          {"speed_sets", o.speed_sets},
@@ -109,46 +112,56 @@ void run_sweep_command(const SweepOptions& o, int& exit_code) {
                          {"jobs", params.jobs},
                          {"seconds", seconds},
                          {"summary", io::summary_to_json(summary)}};
-  io::write_file_atomically(out / "summary.json", json.dump(1) + "\n");
+  out.add("summary.json", json_text(json, 1) + "\n");
   const std::string table = io::summary_to_markdown(summary);
-  io::write_file_atomically(
-      out / "summary.md",
-      fmt::format(
-          "# Sweep: {} random maps, seed {}, {} robot, {} model\n\n{}\nTook {:.1f} s on {} threads.\n",
-          o.maps, o.seed, params.robot.name, to_string(params.model.kind), table, seconds, params.jobs));
+  out.add("summary.md",
+          fmt::format(
+              "# Sweep: {} random maps, seed {}, {} robot, {} model\n\n{}\nTook {:.1f} s on {} threads.\n",
+              o.maps, o.seed, params.robot.name, to_string(params.model.kind), table, seconds, params.jobs));
   std::vector<plot::DeviationBox> boxes;
   for (const auto& s : summary) boxes.push_back({s.speed_set, s.method, s.deviation});
   const std::string title =
       fmt::format("Modified against classic: {} random maps, planned once, driven open loop", o.maps);
-  plot::draw_sweep(title, boxes, out / "sweep.png", plot::ImageFormat::png);
-  plot::draw_sweep(title, boxes, out / "sweep.svg", plot::ImageFormat::svg);
-  std::cout << table;
-  std::cout << fmt::format(
-      "sweep: {} runs in {:.1f} s on {} threads; wrote sweep.csv, summary.json, summary.md, "
-      "sweep.png and sweep.svg in {}/\n",
-      rows.size(), seconds, params.jobs, out.string());
-  exit_code = kExitOk;
+  out.add("sweep.png", plot::draw_sweep(title, boxes, plot::ImageFormat::png));
+  out.add("sweep.svg", plot::draw_sweep(title, boxes, plot::ImageFormat::svg));
+  out.commit();
+  context.out << table;
+  print_line(context.out,
+             fmt::format("sweep: {} runs in {:.1f} s on {} threads; wrote sweep.csv, summary.json, "
+                         "summary.md, sweep.png and sweep.svg in {}/",
+                         rows.size(), seconds, params.jobs, out.directory().string()));
+  context.exit_code = kExitOk;
 }
 
 }  // namespace
 
-void add_sweep_command(CLI::App& app, int& exit_code) {
+void add_sweep_command(CLI::App& app, Context& context) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* cmd =
       app.add_subcommand("sweep", "Monte-Carlo over random maps: both methods, each planned once and driven");
-  cmd->add_option("--maps", o->maps, "Number of random maps")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the sweep")->capture_default_str();
-  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated")->delimiter(',');
-  cmd->add_option("--jobs,-j", o->jobs, "Worker threads (0: one per core)")->capture_default_str();
+  cmd->add_option("--maps", o->maps, "Number of random maps")
+      ->transform(whole_number_in("--maps", 1, kMaxMaps))
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the sweep")
+      ->transform(seed_number("--seed"))
+      ->capture_default_str();
+  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated, each once (0..15)")
+      ->transform(whole_number_in("--speed-sets", INT_MIN, INT_MAX))
+      ->delimiter(',');
+  cmd->add_option("--jobs,-j", o->jobs, "Worker threads (0: one per core)")
+      ->transform(whole_number_in("--jobs", 0, kMaxJobs))
+      ->capture_default_str();
   cmd->add_option("--robot", o->robot, "Robot footprint")
       ->check(CLI::IsMember({"norma", "point"}))
       ->capture_default_str();
   cmd->add_option("--resolution", o->resolution, "Map resolution [m/cell]")
-      ->check(finite_number())
+      ->transform(number_in("--resolution", kResolution))
       ->capture_default_str();
   add_model_options(*cmd, o->model);
-  cmd->add_option("--out", o->out, "Output directory (created if missing)")->required();
-  cmd->callback([o, &exit_code] { run_sweep_command(*o, exit_code); });
+  cmd->add_option("--out", o->out,
+                  "Output directory (created if missing); its files are written all together or not at all")
+      ->required();
+  cmd->callback([o, &context] { run_sweep_command(*o, context); });
 }
 
 }  // namespace tentacles::cli

@@ -2,14 +2,14 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
-#include <system_error>
+#include <string>
+#include <vector>
 
 namespace tentacles::plot {
 
@@ -66,6 +66,20 @@ double nice_step(double span, int target_ticks) {
   for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
     if (m * magnitude >= raw) return m * magnitude;
   return 10.0 * magnitude;
+}
+
+// The multiples of `step` in [lo, hi] (a hair beyond hi, for round-off). None when they would be more than a
+// picture can show: a step too small for the box, or a box so far from 0 (a map whose origin lies at 1e20 m)
+// that adding the step no longer changes a coordinate.
+std::vector<double> ticks(double lo, double hi, double step) {
+  std::vector<double> values;
+  if (!(step > 0.0) || !std::isfinite(lo) || !std::isfinite(hi)) return values;
+  const double first = std::ceil(lo / step);
+  const double count = std::floor(hi / step + 1e-9) - first + 1.0;
+  constexpr double kMaxTicks = 100.0;
+  if (!(count >= 1.0 && count <= kMaxTicks) || first + 1.0 == first) return values;
+  for (int i = 0; i < static_cast<int>(count); ++i) values.push_back((first + i) * step);
+  return values;
 }
 
 std::string tick_label(double value, double step) {
@@ -189,7 +203,7 @@ Panel Figure::add_panel(double left, double top, double width, double height, co
   const double step_y = nice_step(b.max_y - b.min_y, std::max(3, static_cast<int>(plot_height / 70.0)));
   font(cr, 11.0);
   cairo_set_line_width(cr, 1.0);
-  for (double x = std::ceil(b.min_x / step_x) * step_x; x <= b.max_x + 1e-9 * step_x; x += step_x) {
+  for (double x : ticks(b.min_x, b.max_x, step_x)) {
     const auto [px, unused] = panel.to_pixels({x, b.min_y});
     set_color(cr, colors::light_gray);
     cairo_move_to(cr, px, plot_top);
@@ -198,7 +212,7 @@ Panel Figure::add_panel(double left, double top, double width, double height, co
     set_color(cr, colors::black);
     if (axes.x_ticks) anchored_text(cr, tick_label(x, step_x), px, plot_top + plot_height + 5.0, 0.5, 0.0);
   }
-  for (double y = std::ceil(b.min_y / step_y) * step_y; y <= b.max_y + 1e-9 * step_y; y += step_y) {
+  for (double y : ticks(b.min_y, b.max_y, step_y)) {
     const auto [unused, py] = panel.to_pixels({b.min_x, y});
     set_color(cr, colors::light_gray);
     cairo_move_to(cr, plot_left, py);
@@ -225,37 +239,36 @@ Panel Figure::add_panel(double left, double top, double width, double height, co
   return panel;
 }
 
-void Figure::save(const std::filesystem::path& path, ImageFormat format) const {
-  const std::filesystem::path temporary = path.string() + ".tmp-" + std::to_string(::getpid());
-  cairo_surface_t* target = nullptr;
-  if (format == ImageFormat::png) {
-    target = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, canvas_->width, canvas_->height);
-  } else {
-    target = cairo_svg_surface_create(temporary.c_str(), canvas_->width, canvas_->height);
-  }
+namespace {
+
+cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+std::string Figure::encode(ImageFormat format) const {
+  std::string bytes;
+  cairo_surface_t* target =
+      format == ImageFormat::png
+          ? cairo_image_surface_create(CAIRO_FORMAT_ARGB32, canvas_->width, canvas_->height)
+          : cairo_svg_surface_create_for_stream(append_to_string, &bytes, canvas_->width, canvas_->height);
   cairo_t* cr = cairo_create(target);
   cairo_set_source_surface(cr, canvas_->surface, 0.0, 0.0);
   cairo_paint(cr);
   cairo_destroy(cr);
   cairo_status_t status = CAIRO_STATUS_SUCCESS;
   if (format == ImageFormat::png) {
-    status = cairo_surface_write_to_png(target, temporary.c_str());
+    status = cairo_surface_write_to_png_stream(target, append_to_string, &bytes);
   } else {
     cairo_surface_finish(target);
     status = cairo_surface_status(target);
   }
   cairo_surface_destroy(target);
-  std::error_code ignored;
-  if (status != CAIRO_STATUS_SUCCESS) {
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error(path.string() + ": cannot write image: " + cairo_status_to_string(status));
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error(path.string() + ": cannot write image: " + error.message());
-  }
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error(std::string("cannot draw the image: ") + cairo_status_to_string(status));
+  return bytes;
 }
 
 Panel::Panel(std::shared_ptr<Canvas> canvas, double left, double top, double width, double height,

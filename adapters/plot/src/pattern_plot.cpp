@@ -20,7 +20,7 @@ std::string method_label(const std::vector<Tentacle>& pattern) {
 
 }  // namespace
 
-void draw_pattern(const PatternPicture& picture, const std::filesystem::path& path, ImageFormat format) {
+std::string draw_pattern(const PatternPicture& picture, ImageFormat format) {
   Bounds bounds;
   bounds.include(0.0, 0.0);
   std::vector<std::vector<Point>> primary, comparison;
@@ -58,7 +58,7 @@ void draw_pattern(const PatternPicture& picture, const std::filesystem::path& pa
     legend.push_back({"previous tentacle " + std::to_string(*picture.highlighted_index), highlight_style});
   legend.push_back({"start, heading +x", LineStyle{colors::black, 1.0, false}, true, Marker::circle});
   panel.legend(legend);
-  figure.save(path, format);
+  return figure.encode(format);
 }
 
 }  // namespace tentacles::plot

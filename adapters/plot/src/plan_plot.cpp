@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace tentacles::plot {
 
@@ -82,23 +83,60 @@ void draw_candidates(Panel& panel, const PlanResult& plan) {
     panel.polyline(tentacle_polyline(segment.tentacle, segment.length), LineStyle{colors::blue, 2.6, false});
 }
 
-void draw_endpoints(Panel& panel, const MotionState& start, Vec2 destination, double arrival_tolerance) {
-  std::vector<Point> circle;
-  for (int i = 0; i <= 120; ++i) {
-    const double a = 2.0 * 3.14159265358979 * i / 120;
-    circle.push_back(
-        {destination.x + arrival_tolerance * std::cos(a), destination.y + arrival_tolerance * std::sin(a)});
+namespace {
+
+// The part of the circle about `centre` of radius `radius` that can cross the box, as 121 points; none when
+// it cannot cross it (the box lies inside the circle, or wholly outside it). A dashed circle is stroked dash
+// by dash, so one far larger than the picture (an arrival tolerance of 1e300 m) must not be stroked whole.
+std::vector<Point> visible_circle(Point centre, double radius, const Bounds& box) {
+  const double nearest_x = std::clamp(centre.x, box.min_x, box.max_x);
+  const double nearest_y = std::clamp(centre.y, box.min_y, box.max_y);
+  const double nearest = std::hypot(nearest_x - centre.x, nearest_y - centre.y);
+  double farthest = 0.0;
+  const Point corners[4] = {
+      {box.min_x, box.min_y}, {box.max_x, box.min_y}, {box.max_x, box.max_y}, {box.min_x, box.max_y}};
+  for (const Point& c : corners) farthest = std::max(farthest, std::hypot(c.x - centre.x, c.y - centre.y));
+  if (!(radius >= nearest && radius < farthest)) return {};
+  double from = 0.0, to = 2.0 * std::numbers::pi;
+  if (nearest > 0.0) {
+    // From outside, the box spans less than a half turn: the angles of its corners bound the arc.
+    const double middle =
+        std::atan2(0.5 * (box.min_y + box.max_y) - centre.y, 0.5 * (box.min_x + box.max_x) - centre.x);
+    double low = 0.0, high = 0.0;
+    for (const Point& c : corners) {
+      const double offset =
+          std::remainder(std::atan2(c.y - centre.y, c.x - centre.x) - middle, 2.0 * std::numbers::pi);
+      low = std::min(low, offset);
+      high = std::max(high, offset);
+    }
+    from = middle + low;
+    to = middle + high;
   }
-  panel.polyline(circle, LineStyle{colors::red, 1.2, true});
+  std::vector<Point> points;
+  constexpr int kPieces = 120;
+  for (int i = 0; i <= kPieces; ++i) {
+    const double a = from + (to - from) * i / kPieces;
+    points.push_back({centre.x + radius * std::cos(a), centre.y + radius * std::sin(a)});
+  }
+  return points;
+}
+
+}  // namespace
+
+void draw_endpoints(Panel& panel, const MotionState& start, Vec2 destination, double arrival_tolerance) {
+  panel.polyline(visible_circle({destination.x, destination.y}, arrival_tolerance, panel.bounds()),
+                 LineStyle{colors::red, 1.2, true});
   panel.marker({start.pose.x, start.pose.y}, Marker::star, 20.0, colors::blue);
   panel.marker({destination.x, destination.y}, Marker::star, 20.0, colors::red);
 }
 
-void draw_plan(const PlanPicture& picture, const std::filesystem::path& path, ImageFormat format) {
+std::string draw_plan(const PlanPicture& picture, ImageFormat format) {
   const Bounds bounds = world_bounds(*picture.world).padded(0.02);
   const double aspect = (bounds.max_y - bounds.min_y) / (bounds.max_x - bounds.min_x);
   const int width = 1100;
-  const int height = std::clamp(static_cast<int>(std::round(1000.0 * aspect)) + 120, 500, 1600);
+  // Clamped before the cast: a map 1 cell wide and a million tall has an aspect no int can hold.
+  const int height = static_cast<int>(
+      std::clamp(std::isfinite(aspect) ? std::round(1000.0 * aspect) + 120.0 : 500.0, 500.0, 1600.0));
   Figure figure(width, height);
   figure.title(picture.title);
   Axes axes;
@@ -113,7 +151,7 @@ void draw_plan(const PlanPicture& picture, const std::filesystem::path& path, Im
                 {"obstacle / boundary", LineStyle{colors::black, 5.0, false}},
                 {"start", LineStyle{colors::blue, 1.0, false}, true, Marker::star},
                 {"destination", LineStyle{colors::red, 1.0, false}, true, Marker::star}});
-  figure.save(path, format);
+  return figure.encode(format);
 }
 
 }  // namespace tentacles::plot

@@ -16,8 +16,7 @@ const LineStyle kTrue{colors::blue, 1.6, true};
 
 }  // namespace
 
-void draw_simulation(const SimulationPicture& picture, const std::filesystem::path& path,
-                     ImageFormat format) {
+std::string draw_simulation(const SimulationPicture& picture, ImageFormat format) {
   const Run& run = *picture.run;
   const World& world = *picture.world;
   const int width = 1500, height = 1300;
@@ -80,11 +79,10 @@ void draw_simulation(const SimulationPicture& picture, const std::filesystem::pa
     panel.polyline(truth, kTrue);
     panel.legend({{"planned", kPlanned}, {"true", kTrue}});
   }
-  figure.save(path, format);
+  return figure.encode(format);
 }
 
-void draw_sweep(const std::string& title, const std::vector<DeviationBox>& boxes,
-                const std::filesystem::path& path, ImageFormat format) {
+std::string draw_sweep(const std::string& title, const std::vector<DeviationBox>& boxes, ImageFormat format) {
   std::vector<int> sets;
   for (const auto& box : boxes)
     if (std::find(sets.begin(), sets.end(), box.speed_set) == sets.end()) sets.push_back(box.speed_set);
@@ -126,7 +124,7 @@ void draw_sweep(const std::string& title, const std::vector<DeviationBox>& boxes
   }
   panel.legend({{"modified", LineStyle{colors::blue, 6.0, false}},
                 {"classic", LineStyle{colors::orange, 6.0, false}}});
-  figure.save(path, format);
+  return figure.encode(format);
 }
 
 }  // namespace tentacles::plot

@@ -6,8 +6,8 @@
 
 namespace tentacles::io {
 
-/// Writes `content` to a temporary file beside `path` and renames it into place, so that a reader never sees
-/// a half-written file. Throws std::runtime_error naming the path on failure.
+/// Writes one whole file: an OutputSet of one (output_files.hpp) in the file's directory, which must exist.
+/// Throws std::runtime_error naming the path on failure, and leaves nothing behind then.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 /// Reads a whole file; throws std::runtime_error naming the path when it cannot.

@@ -1,10 +1,10 @@
 #pragma once
 
-// A small plotting layer over cairo: panels with metric axes, polylines, markers and legends, saved as PNG or
-// SVG. It knows nothing about tentacles; the drawings of patterns and plans are built on it.
+// A small plotting layer over cairo: panels with metric axes, polylines, markers and legends, encoded as PNG
+// or SVG bytes. It knows nothing about tentacles, nor about files: the drawings of patterns and plans are
+// built on it, and the caller writes the bytes (tentacles/io/output_files.hpp writes them whole).
 
 #include <cstdint>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -108,9 +108,8 @@ class Figure {
   Panel add_panel(double left, double top, double width, double height, const Bounds& data, const Axes& axes);
   /// A title across the top of the figure.
   void title(const std::string& text);
-  /// Writes the figure atomically: a temporary file beside `path`, then a rename. Throws std::runtime_error
-  /// naming the path on failure, and leaves no partial file behind.
-  void save(const std::filesystem::path& path, ImageFormat format) const;
+  /// The figure as a PNG or SVG file's bytes. Throws std::runtime_error with cairo's reason on failure.
+  std::string encode(ImageFormat format) const;
 
  private:
   std::shared_ptr<Canvas> canvas_;

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +20,7 @@ struct PatternPicture {
 };
 
 /// Draws the pattern in the ego frame, on equal metric axes, with the start marked.
-void draw_pattern(const PatternPicture& picture, const std::filesystem::path& path, ImageFormat format);
+/// The picture's PNG or SVG bytes.
+std::string draw_pattern(const PatternPicture& picture, ImageFormat format);
 
 }  // namespace tentacles::plot

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <filesystem>
 #include <string>
 
 #include "tentacles/planner.hpp"
@@ -31,7 +30,7 @@ struct PlanPicture {
   double arrival_tolerance = 5.0;
 };
 
-void draw_plan(const PlanPicture& picture, const std::filesystem::path& path, ImageFormat format);
+std::string draw_plan(const PlanPicture& picture, ImageFormat format);
 
 /// A curve of a tentacle for drawing, at most a few hundred vertices, up to `length`.
 std::vector<Point> tentacle_polyline(const Tentacle& tentacle, double length);

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -20,7 +19,7 @@ struct SimulationPicture {
   double arrival_tolerance = 5.0;
 };
 
-void draw_simulation(const SimulationPicture& picture, const std::filesystem::path& path, ImageFormat format);
+std::string draw_simulation(const SimulationPicture& picture, ImageFormat format);
 
 /// One box per (speed set, method): the median, the 95th percentile and the maximum of the biggest deviation,
 /// on a logarithmic axis, modified and classic side by side.
@@ -29,7 +28,6 @@ struct DeviationBox {
   Method method = Method::modified;
   Spread spread;
 };
-void draw_sweep(const std::string& title, const std::vector<DeviationBox>& boxes,
-                const std::filesystem::path& path, ImageFormat format);
+std::string draw_sweep(const std::string& title, const std::vector<DeviationBox>& boxes, ImageFormat format);
 
 }  // namespace tentacles::plot
