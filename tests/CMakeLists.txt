@@ -17,9 +17,13 @@ if(TENTACLES_BUILD_APPS)
     test_cli_pattern.cpp
     test_cli_plan.cpp
     test_cli_simulate.cpp
+    test_cli_outputs.cpp
+    test_cli_limits.cpp
+    test_cli_errors.cpp
   )
-  target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io nlohmann_json::nlohmann_json
-                        GTest::gtest GTest::gtest_main)
+  # The real binary for most tests; the commands library for the in-process checks (check-only mode).
+  target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io tentacles_cli_commands
+                        nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_compile_definitions(tentacles_cli_tests PRIVATE TENTACLES_CLI_PATH="$<TARGET_FILE:tentacles_cli>"
                              TENTACLES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(tentacles_cli_tests tentacles_cli)

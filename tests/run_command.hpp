@@ -3,6 +3,7 @@
 // Runs the `tentacles` binary as a user would, capturing its exit code, standard output and standard error.
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -27,12 +28,14 @@ inline std::string shell_quote(const std::string& word) {
   return quoted + "'";
 }
 
-inline CommandResult run_tentacles(const std::vector<std::string>& args) {
+/// Runs the tool through /bin/sh; `shell_prefix` (e.g. "ulimit -f 64; ") comes before it.
+inline CommandResult run_tentacles_in_shell(const std::string& shell_prefix,
+                                            const std::vector<std::string>& args) {
   static int counter = 0;
   const auto err_path =
       std::filesystem::temp_directory_path() /
       ("tentacles-test-stderr-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::string command = shell_quote(TENTACLES_CLI_PATH);
+  std::string command = shell_prefix + "exec " + shell_quote(TENTACLES_CLI_PATH);
   for (const auto& arg : args) command += " " + shell_quote(arg);
   command += " 2>" + shell_quote(err_path.string()) + " </dev/null";
   CommandResult result;
@@ -49,6 +52,10 @@ inline CommandResult run_tentacles(const std::vector<std::string>& args) {
   result.err = text.str();
   std::filesystem::remove(err_path);
   return result;
+}
+
+inline CommandResult run_tentacles(const std::vector<std::string>& args) {
+  return run_tentacles_in_shell("", args);
 }
 
 /// A fresh, empty directory under the system's temporary directory.

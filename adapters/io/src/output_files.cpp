@@ -190,8 +190,9 @@ OutputSet::OutputSet(std::filesystem::path directory, std::vector<std::string> n
       if (!S_ISDIR(info.st_mode)) throw fault(p, "not a directory");
       break;
     }
-    if (errno != ENOENT) throw fault(p, errno_text());
-    if (missing == MissingDirectory::refuse) throw fault(p, "no such directory");
+    // ENOTDIR: a part further up is a file, which the next turns name.
+    if (errno != ENOENT && errno != ENOTDIR) throw fault(p, errno_text());
+    if (errno == ENOENT && missing == MissingDirectory::refuse) throw fault(p, "no such directory");
     p = p.has_parent_path() && p.parent_path() != p ? p.parent_path() : std::filesystem::path(".");
   }
   if (::access(p.c_str(), W_OK | X_OK) != 0) throw fault(p, errno_text());
