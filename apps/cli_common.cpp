@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <limits>
 
@@ -211,6 +212,18 @@ void apply_overrides(io::Scenario& scenario, const std::optional<std::string>& m
       throw UsageError("--seed: scenario " + scenario.path.string() + " has no random map");
     scenario.map.random.seed = *seed;
   }
+}
+
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed, const std::string& description) {
+  return command.add_option("--seed", seed, description)
+      ->transform(seed_number("--seed"))
+      ->capture_default_str();
+}
+
+CLI::Option* add_speed_sets_option(CLI::App& command, std::vector<int>& speed_sets) {
+  return command.add_option("--speed-sets", speed_sets, "Speed sets, comma-separated, each once (0..15)")
+      ->transform(whole_number_in("--speed-sets", INT_MIN, INT_MAX))
+      ->delimiter(',');
 }
 
 void check_speed_sets(const PatternParams& pattern, const std::vector<int>& speed_sets) {

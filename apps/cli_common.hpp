@@ -98,6 +98,10 @@ std::string json_text(const nlohmann::json& json, int indent = -1);
 void apply_overrides(io::Scenario& scenario, const std::optional<std::string>& method,
                      const std::optional<int>& speed_set, const std::optional<std::uint64_t>& seed);
 
+/// Registers --seed (0..2^64-1) and --speed-sets (a comma-separated list, checked by check_speed_sets).
+CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed, const std::string& description);
+CLI::Option* add_speed_sets_option(CLI::App& command, std::vector<int>& speed_sets);
+
 /// Checks a --speed-sets list: each a valid set, none twice.
 void check_speed_sets(const PatternParams& pattern, const std::vector<int>& speed_sets);
 

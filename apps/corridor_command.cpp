@@ -163,9 +163,7 @@ void add_corridor_command(CLI::App& app, Context& context) {
   cmd->add_option("--wheel-noise", o->wheel_noise, "Wheel speed noise [m/s]")
       ->transform(number_in("--wheel-noise"))
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the first run; run N uses seed + N - 1")
-      ->transform(seed_number("--seed"))
-      ->capture_default_str();
+  add_seed_option(*cmd, o->seed, "Seed of the first run; run N uses seed + N - 1");
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); its files are written all together or not at all")
       ->required();

@@ -1,7 +1,6 @@
 #include <fmt/format.h>
 
 #include <chrono>
-#include <climits>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -183,12 +182,8 @@ void add_demo_command(CLI::App& app, Context& context) {
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); its files are written all together or not at all")
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the random map")
-      ->transform(seed_number("--seed"))
-      ->capture_default_str();
-  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated, each once (0..15)")
-      ->transform(whole_number_in("--speed-sets", INT_MIN, INT_MAX))
-      ->delimiter(',');
+  add_seed_option(*cmd, o->seed, "Seed of the random map");
+  add_speed_sets_option(*cmd, o->speed_sets);
   cmd->callback([o, &context] { run_demo(*o, context); });
 }
 

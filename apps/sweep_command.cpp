@@ -2,7 +2,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <climits>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -142,12 +141,8 @@ void add_sweep_command(CLI::App& app, Context& context) {
   cmd->add_option("--maps", o->maps, "Number of random maps")
       ->transform(whole_number_in("--maps", 1, kMaxMaps))
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the sweep")
-      ->transform(seed_number("--seed"))
-      ->capture_default_str();
-  cmd->add_option("--speed-sets", o->speed_sets, "Speed sets, comma-separated, each once (0..15)")
-      ->transform(whole_number_in("--speed-sets", INT_MIN, INT_MAX))
-      ->delimiter(',');
+  add_seed_option(*cmd, o->seed, "Seed of the sweep");
+  add_speed_sets_option(*cmd, o->speed_sets);
   cmd->add_option("--jobs,-j", o->jobs, "Worker threads (0: one per core)")
       ->transform(whole_number_in("--jobs", 0, kMaxJobs))
       ->capture_default_str();

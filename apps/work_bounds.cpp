@@ -31,7 +31,7 @@ void check_pattern_points(const PatternParams& params, int speed_set, double spa
   // ceil(l / s) + 1 <= l / s + 2 for each tentacle.
   const double smallest = round_up(total_length / (kMaxOutputPoints - 2.0 * set.tentacle_count()));
   throw UsageError(fmt::format(
-      "--spacing = {}: must be >= {:.3g} m for speed set {} ({} tentacles, {:.1f} m in all, would make "
+      "--spacing = {}: must be >= {:.3g} m for speed set {} ({} tentacles, {:.4g} m in all, would make "
       "{:.3g} points; "
       "one output holds at most {})",
       spacing, smallest, speed_set, set.tentacle_count(), total_length, points, kMaxOutputPoints));
@@ -78,7 +78,9 @@ void check_run_size(const PlannerConfig& config, const ExecutionParams& executio
   throw UsageError(fmt::format(
       "--control-rate = {}: too high for this plan: up to {} tentacles of up to {:.3g} s make {:.3g} ticks "
       "and "
-      "{:.3g} recorded poses ({} per tick), more than {} ticks or {} poses: lower the rate or max_iterations",
+      "{:.3g} recorded poses ({} per tick), more than {} ticks or {} poses: lower the rate or "
+      "max_iterations, or use "
+      "a coarser map",
       execution.control_rate, config.max_iterations, longest_time, ticks, poses, 1 + execution.substeps,
       kMaxTicks, kMaxRecordedPoses));
 }

@@ -52,25 +52,23 @@ TEST_P(CliRefuses, WithOneLineNamingTheOptionAndTheValue) {
   EXPECT_TRUE(r.out.empty());
 }
 
-std::vector<std::string> plan(std::vector<std::string> extra, const std::string& scenario = "fig6_2") {
-  std::vector<std::string> args = {"plan", "--scenario", kScenarios + scenario + ".yaml", "--out", kOut};
+// A command's arguments, then `extra`.
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& extra) {
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
-std::vector<std::string> simulate(std::vector<std::string> extra, const std::string& scenario = "fig6_2") {
-  std::vector<std::string> args = {"simulate", "--scenario", kScenarios + scenario + ".yaml", "--out", kOut};
-  args.insert(args.end(), extra.begin(), extra.end());
-  return args;
+std::vector<std::string> plan(const std::vector<std::string>& extra, const std::string& scenario = "fig6_2") {
+  return with({"plan", "--scenario", kScenarios + scenario + ".yaml", "--out", kOut}, extra);
 }
-std::vector<std::string> sweep(std::vector<std::string> extra) {
-  std::vector<std::string> args = {"sweep", "--out", kOut};
-  args.insert(args.end(), extra.begin(), extra.end());
-  return args;
+std::vector<std::string> simulate(const std::vector<std::string>& extra,
+                                  const std::string& scenario = "fig6_2") {
+  return with({"simulate", "--scenario", kScenarios + scenario + ".yaml", "--out", kOut}, extra);
 }
-std::vector<std::string> corridor(std::vector<std::string> extra) {
-  std::vector<std::string> args = {"corridor", "--scenario", kScenarios + "corridor.yaml", "--out", kOut};
-  args.insert(args.end(), extra.begin(), extra.end());
-  return args;
+std::vector<std::string> sweep(const std::vector<std::string>& extra) {
+  return with({"sweep", "--out", kOut}, extra);
+}
+std::vector<std::string> corridor(const std::vector<std::string>& extra) {
+  return with({"corridor", "--scenario", kScenarios + "corridor.yaml", "--out", kOut}, extra);
 }
 
 INSTANTIATE_TEST_SUITE_P(
