@@ -41,3 +41,7 @@ function(tentacles_add_fuzz_target name)
 endfunction()
 
 # The targets of the core's adapters. (The ROS nodes' message handlers are in ros/CMakeLists.txt.)
+
+# The command line, in-process and check-only (apps/cli.hpp).
+tentacles_add_fuzz_target(command_line SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/command_line.cpp
+                          LIBRARIES tentacles_cli_commands)
