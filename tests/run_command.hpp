@@ -35,7 +35,11 @@ inline CommandResult run_tentacles_in_shell(const std::string& shell_prefix,
   const auto err_path =
       std::filesystem::temp_directory_path() /
       ("tentacles-test-stderr-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-  std::string command = shell_prefix + "exec " + shell_quote(TENTACLES_CLI_PATH);
+  // In the sanitizer build LeakSanitizer would append the suppressions it used (fontconfig's, in every
+  // drawing command) to standard error: the tests count its lines.
+  std::string command = shell_prefix +
+                        "LSAN_OPTIONS=\"${LSAN_OPTIONS:+$LSAN_OPTIONS:}print_suppressions=0\" exec " +
+                        shell_quote(TENTACLES_CLI_PATH);
   for (const auto& arg : args) command += " " + shell_quote(arg);
   command += " 2>" + shell_quote(err_path.string()) + " </dev/null";
   CommandResult result;
