@@ -132,6 +132,12 @@ CLI::Validator whole_number_in(std::string option, long long min, long long max)
       fmt::format("in {}..{}", min, max));
 }
 
+CLI::Validator whole_number(std::string option) {
+  CLI::Validator validator = whole_number_in(std::move(option), INT_MIN, INT_MAX);
+  validator.description("a whole number");
+  return validator;
+}
+
 CLI::Validator seed_number(std::string option) {
   return CLI::Validator(
       [option](std::string& text) -> std::string {
@@ -222,7 +228,7 @@ CLI::Option* add_seed_option(CLI::App& command, std::uint64_t& seed, const std::
 
 CLI::Option* add_speed_sets_option(CLI::App& command, std::vector<int>& speed_sets) {
   return command.add_option("--speed-sets", speed_sets, "Speed sets, comma-separated, each once (0..15)")
-      ->transform(whole_number_in("--speed-sets", INT_MIN, INT_MAX))
+      ->transform(whole_number("--speed-sets"))
       ->delimiter(',');
 }
 

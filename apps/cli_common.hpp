@@ -71,6 +71,8 @@ CLI::Validator number_in(std::string option, std::optional<Range> range = std::n
 /// canonical decimal text, so that "010" is ten and "-1" never wraps into an unsigned option.
 CLI::Validator whole_number_in(std::string option, long long min, long long max);
 CLI::Validator seed_number(std::string option);  // 0..2^64-1
+/// Any int, for an option whose range a core check gives (a speed set, a tentacle index).
+CLI::Validator whole_number(std::string option);
 
 /// Runs `check`, turning a core InvalidArgument ("<field> = <value>: must be <rule>") into a UsageError that
 /// names the option it came from: "--zoom: zoom = 0: must be in (0, 1]".

@@ -1,6 +1,5 @@
 #include <fmt/format.h>
 
-#include <climits>
 #include <optional>
 #include <string>
 
@@ -119,7 +118,7 @@ void add_pattern_command(CLI::App& app, Context& context) {
   auto options = std::make_shared<PatternOptions>();
   CLI::App* cmd = app.add_subcommand("pattern", "Generate one speed set's tentacle pattern in the ego frame");
   cmd->add_option("--speed-set,-k", options->speed_set, "Speed set K (0..15)")
-      ->transform(whole_number_in("--speed-set", INT_MIN, INT_MAX))
+      ->transform(whole_number("--speed-set"))
       ->capture_default_str();
   cmd->add_option("--method", options->method, "Tentacle kind")
       ->check(CLI::IsMember({"modified", "classic"}))
@@ -128,7 +127,7 @@ void add_pattern_command(CLI::App& app, Context& context) {
                   ->transform(number_in("--yaw-rate", kYawRate));
   auto* previous = cmd->add_option("--previous", options->previous,
                                    "Start from tentacle J's steady yaw rate in set K (0..80)")
-                       ->transform(whole_number_in("--previous", INT_MIN, INT_MAX));
+                       ->transform(whole_number("--previous"));
   yaw->excludes(previous);
   cmd->add_option("--zoom", options->zoom, "Zoom-in rate β in (0, 1]")
       ->transform(number_in("--zoom"))

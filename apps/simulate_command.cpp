@@ -1,6 +1,5 @@
 #include <fmt/format.h>
 
-#include <climits>
 #include <optional>
 #include <string>
 
@@ -97,7 +96,7 @@ void add_simulate_command(CLI::App& app, Context& context) {
   cmd->add_option("--method", o->method, "Override the scenario's method")
       ->check(CLI::IsMember({"modified", "classic"}));
   cmd->add_option("--speed-set,-k", o->speed_set, "Override the scenario's speed set (0..15)")
-      ->transform(whole_number_in("--speed-set", INT_MIN, INT_MAX));
+      ->transform(whole_number("--speed-set"));
   cmd->add_option("--seed", o->seed, "Override the random map's seed")->transform(seed_number("--seed"));
   cmd->add_flag("--no-quantize", o->no_quantize,
                 "Keep the pattern's lengths instead of rounding them to whole control periods");
