@@ -46,3 +46,7 @@ tentacles_add_fuzz_target(map_yaml SOURCES map_yaml.cpp LIBRARIES tentacles::io)
 tentacles_add_fuzz_target(pgm SOURCES pgm.cpp LIBRARIES tentacles::io)
 tentacles_add_fuzz_target(png SOURCES png.cpp LIBRARIES tentacles::io ZLIB::ZLIB)
 tentacles_add_fuzz_target(scenario SOURCES scenario.cpp LIBRARIES tentacles::io)
+
+# The command line, in-process and check-only (apps/cli.hpp).
+tentacles_add_fuzz_target(command_line SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/command_line.cpp
+                          LIBRARIES tentacles_cli_commands)
