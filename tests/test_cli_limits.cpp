@@ -112,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(
         Refused{{"pattern", "--zoom", "inf"}, "--zoom = inf: must be a finite number"},
         Refused{{"pattern", "--length-scale", "0x1p3"}, "--length-scale = 0x1p3: must be a number"},
         // A core parameter's range, reported with the option that set it.
-        Refused{{"pattern", "--zoom", "0"}, "--zoom: zoom = 0: must be in (0, 1]"},
+        Refused{{"pattern", "--zoom", "0"}, "--zoom: zoom = 0: must be in [0.01, 1]"},
         Refused{{"pattern", "--rotational-acceleration", "-1"},
                 "--rotational-acceleration: rotational_acceleration = -1"},
         Refused{{"pattern", "--length-scale", "0"}, "--length-scale: length_scale = 0"},
