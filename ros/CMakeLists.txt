@@ -2,10 +2,12 @@
 # CMakeLists.txt adds this directory unless -DTENTACLES_BUILD_ROS=OFF, once pkg-config has found roscpp, nav_msgs,
 # geometry_msgs, visualization_msgs and tf2_ros (the target PkgConfig::ROS). Everything comes from Debian 12's ROS packages; there is no catkin workspace.
 
-# std_msgs (Bool, Float64, String, Empty) and tf2 (LinearMath) have pkg-config names of their own.
-pkg_check_modules(ROS_EXTRA QUIET IMPORTED_TARGET std_msgs tf2)
+# std_msgs (Bool, Float64, String, Empty), tf2 (LinearMath), diagnostic_msgs (the planner's counters on
+# /diagnostics) and rosgraph_msgs (the simulator's /clock) have pkg-config names of their own.
+pkg_check_modules(ROS_EXTRA QUIET IMPORTED_TARGET std_msgs tf2 diagnostic_msgs rosgraph_msgs)
 if(NOT ROS_EXTRA_FOUND)
-  message(FATAL_ERROR "ros/: pkg-config finds no std_msgs or tf2 (Debian: libstd-msgs-dev, libtf2-dev): run "
+  message(FATAL_ERROR "ros/: pkg-config finds no std_msgs, tf2, diagnostic_msgs or rosgraph_msgs (Debian: "
+                      "libstd-msgs-dev, libtf2-dev, libdiagnostic-msgs-dev, libros-rosgraph-msgs-dev): run "
                       "scripts/install-deps.sh, or configure with -DTENTACLES_BUILD_ROS=OFF")
 endif()
 
@@ -30,8 +32,8 @@ target_include_directories(tentacles_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(tentacles_ros_core PRIVATE tentacles::tentacles tentacles::io)
 target_compile_options(tentacles_ros_core PRIVATE -Wall -Wextra -Wpedantic)
 
-# Messages <-> core types, and parameters (C++17).
-add_library(tentacles_ros STATIC src/convert.cpp src/params.cpp)
+# Messages <-> core types, the checks of every incoming message, and parameters (C++17).
+add_library(tentacles_ros STATIC src/convert.cpp src/inputs.cpp src/params.cpp)
 target_link_libraries(tentacles_ros PUBLIC tentacles_ros_core PkgConfig::ROS PkgConfig::ROS_EXTRA)
 
 add_executable(tentacles_planner src/planner_node.cpp)
@@ -82,5 +84,16 @@ if(TENTACLES_BUILD_TESTS)
     # The script stops itself after 150 s; CTest's timeout is the backstop. A missing rospy or roscore fails it.
     set_tests_properties(RosCorridor.${mode} PROPERTIES TIMEOUT 200 LABELS ros
                          RESOURCE_LOCK ros_real_time)
+  endforeach()
+
+  # Faults injected between the simulator and the planner, one test each (test/fault_test.py lists what each
+  # asserts): 8-16 s each in real time; the script stops itself after 90 s.
+  foreach(fault odom_stops odom_jump odom_out_of_order odom_nan odom_nan_thesis odom_huge_yaw_rate map_obstacle
+                map_obstacle_partial
+                goal_replaced goal_rejected goal_cancelled step_deadline plan_deadline)
+    add_test(NAME RosFault.${fault}
+             COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/fault_test.py
+                     --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
+    set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros RESOURCE_LOCK ros_real_time)
   endforeach()
 endif()

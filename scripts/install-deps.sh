@@ -21,9 +21,9 @@ packages=(
   libcairo2-dev libpng-dev fonts-dejavu-core
 )
 if ((ros)); then
-  packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev python3
-             python3-rospy python3-rostopic python3-rosgraph-msgs python3-std-msgs python3-geometry-msgs
-             python3-nav-msgs)
+  packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev
+             libdiagnostic-msgs-dev libros-rosgraph-msgs-dev python3 python3-rospy python3-rostopic
+             python3-rosgraph-msgs python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-diagnostic-msgs)
 fi
 
 if ((fuzz)); then

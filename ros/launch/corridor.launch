@@ -23,6 +23,17 @@
   <arg name="start_theta" default="0.0"/>
   <arg name="odom_timeout" default="0.5"/>
   <arg name="output" default="screen"/>
+  <!-- The frame of the odometry; "map" takes the planner's pose from the odometry instead of tf. -->
+  <arg name="odom_frame" default="odom"/>
+  <!-- Where the planner listens, when something (a filter, the tests' fault injector) sits in between. -->
+  <arg name="planner_odom" default="odom"/>
+  <arg name="planner_map" default="map"/>
+  <!-- > 0: tentacles_sim is the clock (/clock, /use_sim_time) and simulated time runs this many times faster. -->
+  <arg name="time_scale" default="0"/>
+  <!-- A further parameter file for the planner, loaded last (its values win); empty: none. -->
+  <arg name="extra_config" default=""/>
+
+  <param name="/use_sim_time" value="true" if="$(eval float(arg('time_scale')) > 0)"/>
 
   <node pkg="tentacles_ros" type="tentacles_sim" name="tentacles_sim" output="$(arg output)" required="true">
     <param name="map_file" value="$(arg map_file)"/>
@@ -38,6 +49,8 @@
     <param name="start_y" value="$(arg start_y)"/>
     <param name="start_theta" value="$(arg start_theta)"/>
     <param name="rate" value="50.0"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
+    <param name="time_scale" value="$(arg time_scale)"/>
   </node>
 
   <node pkg="tentacles_ros" type="tentacles_planner" name="tentacles_planner" output="$(arg output)"
@@ -47,5 +60,9 @@
     <param name="control_rate" value="30.0"/>
     <param name="replan_rate" value="10.0"/>
     <param name="odom_timeout" value="$(arg odom_timeout)"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
+    <rosparam command="load" file="$(arg extra_config)" if="$(eval arg('extra_config') != '')"/>
+    <remap from="odom" to="$(arg planner_odom)"/>
+    <remap from="map" to="$(arg planner_map)"/>
   </node>
 </launch>

@@ -238,6 +238,16 @@ double set_speed(const PlannerSettings& settings) {
   return translated([&] { return t::SpeedSet(c.pattern, c.speed_set).speed(); });
 }
 
+double max_step_yaw_rate(const PlannerSettings& settings) {
+  const t::PlannerConfig c = to_library(settings);
+  return translated([&] {
+    const t::SpeedSet set(c.pattern, c.speed_set);
+    double fastest = 0.0;
+    for (int j = 0; j < set.tentacle_count(); ++j) fastest = std::max(fastest, std::abs(set.yaw_rate(j)));
+    return fastest / c.sigma;
+  });
+}
+
 Robot named_robot(const std::string& name) {
   t::Robot r;
   if (name == "norma")

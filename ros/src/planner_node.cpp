@@ -1,13 +1,22 @@
 // tentacles_planner: the modified-tentacles planner as a ROS 1 node. Every planning decision is the library's
 // (Planner::step in receding_horizon mode, Planner::plan in thesis mode, the code the CLI runs, through
-// core.hpp); this file gathers the inputs, keeps the robot safe when they are missing, and publishes.
+// core.hpp); this file gathers the inputs, keeps the robot safe when they are missing or wrong, and
+// publishes.
+//
+// Two threads. The control thread (the global callback queue: the control timer, odometry, goals, cancel)
+// publishes cmd_vel at ~control_rate whatever the planner does. The planning thread (its own queue and
+// AsyncSpinner: the map and the re-planning timer) runs the library and never holds the lock the control
+// thread needs while it plans; the control thread watches its deadline and brakes when it is missed. Every
+// message is checked (inputs.hpp) before use, and no exception leaves a callback.
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_msgs/Empty.h>
 #include <std_msgs/String.h>
@@ -17,17 +26,23 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
 
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/core.hpp"
+#include "tentacles_ros/inputs.hpp"
 #include "tentacles_ros/params.hpp"
 
 namespace tentacles_ros {
@@ -61,16 +76,20 @@ struct Settings {
   core::Robot planning_robot;  // grown by the padding: what the tentacles are checked with
   core::FollowerGains gains;
   bool unknown_is_free = false;
-  double control_rate = 30.0;      // [Hz]
-  double replan_rate = 10.0;       // receding_horizon [Hz]
-  double odom_timeout = 0.5;       // [s]
-  double transform_timeout = 1.0;  // the pose from tf may be this old; 0: any age [s]. Above odom_timeout, so
-                                   // that lost odometry (which also stops tf from a simulator) is reported as such
+  double control_rate = 30.0;  // [Hz]
+  double replan_rate = 10.0;   // [Hz]: receding_horizon steps; both modes pick up new goals at this rate
+  double transform_timeout =
+      1.0;  // the pose from tf may be this old; 0: any age [s]. Above odom_timeout, so
+            // that lost odometry (which also stops tf from a simulator) is reported as such
   double progress_timeout = 30.0;  // receding_horizon: give up after this long without progress [s]
+  double step_deadline = 0.2;      // receding_horizon: a step running longer brakes the robot [s]
+  double plan_deadline = 5.0;      // thesis: a plan taking longer fails the goal [s]
   double path_spacing = 0.05;      // between the poses of the published path [m]
   int marker_points = 40;          // LINE_STRIP vertices per tentacle marker
   bool ramp_yaw_rate = true;       // cmd_vel's yaw rate moves toward omega_j at no more than alpha
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
+  InputLimits limits;      // what the topics may carry
+  CommandLimits commands;  // what cmd_vel may carry
 };
 
 Settings read_settings(ParamReader& p) {
@@ -89,18 +108,26 @@ Settings read_settings(ParamReader& p) {
   if (!(s.replan_rate > 0.0 && s.replan_rate <= s.control_rate))
     p.fail("replan_rate",
            format("= %g: must be in (0, ~control_rate = %g] Hz", s.replan_rate, s.control_rate));
-  s.odom_timeout = p.real("odom_timeout", s.odom_timeout);
-  if (!(s.odom_timeout > 0.0)) p.fail("odom_timeout", format("= %g: must be > 0 s", s.odom_timeout));
+  s.limits.odom_timeout = p.real("odom_timeout", s.limits.odom_timeout);
+  if (!(s.limits.odom_timeout > 0.0 && s.limits.odom_timeout <= 10.0))
+    p.fail("odom_timeout", format("= %g: must be in (0, 10] s", s.limits.odom_timeout));
   s.transform_timeout = p.real("transform_timeout", s.transform_timeout);
   if (!(s.transform_timeout >= 0.0))
     p.fail("transform_timeout", format("= %g: must be >= 0 s (0: any age)", s.transform_timeout));
   s.progress_timeout = p.real("progress_timeout", s.progress_timeout);
   if (!(s.progress_timeout > 0.0))
     p.fail("progress_timeout", format("= %g: must be > 0 s", s.progress_timeout));
+  s.step_deadline = p.real("step_deadline", s.step_deadline);
+  if (!(s.step_deadline > 0.0 && s.step_deadline <= 10.0))
+    p.fail("step_deadline", format("= %g: must be in (0, 10] s", s.step_deadline));
+  s.plan_deadline = p.real("plan_deadline", s.plan_deadline);
+  if (!(s.plan_deadline > 0.0 && s.plan_deadline <= 600.0))
+    p.fail("plan_deadline", format("= %g: must be in (0, 600] s", s.plan_deadline));
   s.path_spacing = p.real("path_spacing", s.path_spacing);
   if (!(s.path_spacing > 0.0)) p.fail("path_spacing", format("= %g: must be > 0 m", s.path_spacing));
   s.marker_points = p.integer("marker_points", s.marker_points);
-  if (s.marker_points < 2) p.fail("marker_points", format("= %d: must be >= 2", s.marker_points));
+  if (s.marker_points < 2 || s.marker_points > 1000)
+    p.fail("marker_points", format("= %d: must be in 2..1000", s.marker_points));
   s.gains.lateral = p.real("lateral_gain", s.gains.lateral);
   if (!(s.gains.lateral >= 0.0)) p.fail("lateral_gain", format("= %g: must be >= 0", s.gains.lateral));
   s.gains.heading = p.real("heading_gain", s.gains.heading);
@@ -122,39 +149,98 @@ Settings read_settings(ParamReader& p) {
   s.robot = read_robot(p);
   s.padding = p.real("footprint_padding", s.padding);
   validated([&] { s.planning_robot = core::padded(s.robot, s.padding); });
+
+  // What cmd_vel may carry: the speed set's v_k, and the tightest tentacle's yaw rate at the smallest zoom
+  // plus, in thesis mode, the follower's largest correction.
+  double speed = 0.0, step_yaw_rate = 0.0;
+  validated([&] {
+    speed = core::set_speed(s.planner);
+    step_yaw_rate = core::max_step_yaw_rate(s.planner);
+  });
+  s.commands.max_speed = speed;
+  s.commands.max_yaw_rate =
+      step_yaw_rate +
+      (s.mode == Mode::thesis ? speed * (s.gains.lateral * s.gains.max_path_error + s.gains.heading) : 0.0);
+  // What the odometry may carry: by default twice what the node commands. A measurement beyond that is a
+  // broken sensor or a robot that something else drives, not one this planner can plan for.
+  s.limits.max_speed = p.real("max_speed", 2.0 * s.commands.max_speed);
+  if (!(s.limits.max_speed >= s.commands.max_speed && s.limits.max_speed <= 100.0))
+    p.fail("max_speed", format("= %g: must be in [v_k = %g, 100] m/s", s.limits.max_speed, speed));
+  s.limits.max_yaw_rate = p.real("max_yaw_rate", 2.0 * s.commands.max_yaw_rate);
+  if (!(s.limits.max_yaw_rate >= s.commands.max_yaw_rate && s.limits.max_yaw_rate <= 100.0))
+    p.fail("max_yaw_rate", format("= %g: must be in [%g (the fastest yaw rate the node commands), 100] rad/s",
+                                  s.limits.max_yaw_rate, s.commands.max_yaw_rate));
+  s.limits.max_pose_jump = p.real("max_pose_jump", s.limits.max_pose_jump);
+  if (!(s.limits.max_pose_jump >= 0.0 && s.limits.max_pose_jump <= 1000.0))
+    p.fail("max_pose_jump", format("= %g: must be in [0, 1000] m", s.limits.max_pose_jump));
+  s.limits.max_heading_jump = p.real("max_heading_jump", s.limits.max_heading_jump);
+  if (!(s.limits.max_heading_jump >= 0.0 && s.limits.max_heading_jump <= 7.0))
+    p.fail("max_heading_jump", format("= %g: must be in [0, 7] rad", s.limits.max_heading_jump));
+  const int max_map_cells = p.integer("max_map_cells", static_cast<int>(s.limits.max_map_cells));
+  if (max_map_cells < 1 || max_map_cells > 200'000'000)
+    p.fail("max_map_cells", format("= %d: must be in 1..200000000", max_map_cells));
+  s.limits.max_map_cells = static_cast<std::size_t>(max_map_cells);
   p.check_no_others();
   return s;
 }
 
+/// A job for the planning thread's callback queue.
+class Job : public ros::CallbackInterface {
+ public:
+  explicit Job(std::function<void()> work) : work_(std::move(work)) {}
+  CallResult call() override {
+    work_();
+    return Success;
+  }
+
+ private:
+  std::function<void()> work_;
+};
+
 class PlannerNode {
  public:
   PlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, Settings settings)
-      : s_(std::move(settings)), tf_listener_(tf_buffer_) {
+      : s_(std::move(settings)),
+        tf_listener_(tf_buffer_),
+        planning_nh_(nh),
+        odom_tracker_(s_.limits),
+        tf_tracker_(s_.limits) {
+    planning_nh_.setCallbackQueue(&planning_queue_);
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("tentacles", 1, true);
     footprint_pub_ = nh.advertise<geometry_msgs::PolygonStamped>("footprint", 1);
     status_pub_ = pnh.advertise<std_msgs::String>("status", 1, true);
-    map_sub_ = nh.subscribe("map", 1, &PlannerNode::on_map, this);
+    diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
+    // The control thread: everything that must answer within a control period.
     odom_sub_ = nh.subscribe("odom", 10, &PlannerNode::on_odom, this);
     goal_sub_ = nh.subscribe("/move_base_simple/goal", 1, &PlannerNode::on_goal, this);
     cancel_sub_ = pnh.subscribe("cancel", 1, &PlannerNode::on_cancel, this);
     control_timer_ = nh.createTimer(ros::Duration(1.0 / s_.control_rate), &PlannerNode::on_control, this);
-    if (s_.mode == Mode::receding_horizon)
-      replan_timer_ = nh.createTimer(ros::Duration(1.0 / s_.replan_rate), &PlannerNode::on_replan, this);
-    set_status("idle", "waiting for a map, odometry and a goal");
+    // The planning thread: the map (building a collision map takes milliseconds to seconds) and the library.
+    map_sub_ = planning_nh_.subscribe("map", 1, &PlannerNode::on_map, this);
+    replan_timer_ =
+        planning_nh_.createTimer(ros::Duration(1.0 / s_.replan_rate), &PlannerNode::on_replan, this);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      set_status("idle", "waiting for a map, odometry and a goal");
+    }
     const std::string replanning =
         s_.mode == Mode::receding_horizon ? format(", re-planning at %g Hz", s_.replan_rate) : "";
     ROS_INFO(
         "tentacles_planner: %s mode, %s tentacles, speed set %d (%.3f m/s), alpha %g rad/s^2, robot %s "
-        "padded by %g m, control at %g Hz%s",
+        "padded by %g m, control at %g Hz%s; odometry accepted up to %g m/s and %g rad/s",
         s_.mode == Mode::thesis ? "thesis" : "receding_horizon", s_.planner.method.c_str(),
-        s_.planner.speed_set, core::set_speed(s_.planner), s_.planner.rotational_acceleration,
-        s_.robot.name.c_str(), s_.padding, s_.control_rate, replanning.c_str());
+        s_.planner.speed_set, s_.commands.max_speed, s_.planner.rotational_acceleration,
+        s_.robot.name.c_str(), s_.padding, s_.control_rate, replanning.c_str(), s_.limits.max_speed,
+        s_.limits.max_yaw_rate);
   }
+
+  ros::CallbackQueue& planning_queue() { return planning_queue_; }
 
  private:
   struct Goal {
+    std::uint64_t generation = 0;  // generation_ when it was accepted
     core::Point point;
     double total_distance = 0.0;  // from where it was accepted [m]
     double travelled = 0.0;       // driven since [m]
@@ -164,182 +250,331 @@ class PlannerNode {
     int steps = 0;                            // receding_horizon: Planner::step calls ...
     double step_ms = 0.0, max_step_ms = 0.0;  // ... their total and longest wall time
   };
+  /// A goal that passed the message checks, waiting for the planning thread to check it against the map.
+  struct Pending {
+    std::uint64_t generation = 0;
+    core::Point point;
+  };
+  /// The robot's state as the control thread last measured it, for the planning thread.
+  struct Measured {
+    core::State state;
+    double speed = 0.0;  // [m/s]
+    ros::Time time;
+  };
+  /// The library call running on the planning thread.
+  struct InFlight {
+    std::uint64_t generation = 0;
+    ros::Time started;
+    bool missed = false;  // the control thread found it past its deadline
+  };
+  struct Commitment {
+    core::Command command;
+    double until = 0.0;  // Goal::travelled at the end of the tentacle's checked length [m]
+  };
+  struct Refusals {
+    std::uint64_t count = 0;
+    std::string last;
+    std::chrono::steady_clock::time_point warned;
+  };
+  struct Statistics {
+    std::map<std::string, Refusals> refused;  // per input: odometry, transform, map, goal
+    std::uint64_t jumps = 0, missed_deadlines = 0, late_results = 0, bad_commands = 0, callback_errors = 0;
+    std::uint64_t steps = 0, plans = 0, control_ticks = 0;
+    double max_step_ms = 0.0, total_step_ms = 0.0;
+    double max_command_gap = 0.0;  // the longest ROS-time gap between two cmd_vel messages [s]
+    ros::Time last_command;
+    std::string last_error;
+  };
 
-  // --- inputs ---------------------------------------------------------------------------------------------
+  // --- boundaries ------------------------------------------------------------------------------------------
 
-  void on_map(const nav_msgs::OccupancyGrid::ConstPtr& message) {
-    if (!message->header.frame_id.empty() && message->header.frame_id != s_.map_frame) {
-      ROS_ERROR("tentacles_planner: map ignored: it is in frame \"%s\", ~map_frame is \"%s\"",
-                message->header.frame_id.c_str(), s_.map_frame.c_str());
-      return;
-    }
+  /// Runs a callback's body; whatever it throws, the chair is stopped, the goal dropped with the reason, and
+  /// the node goes on.
+  template <class F>
+  void guarded(const char* where, F&& body) {
     try {
-      const auto started = std::chrono::steady_clock::now();
-      const core::Map map = core::Map::from_grid(grid_of(*message), s_.unknown_is_free);
-      planner_ = std::make_unique<core::Planner>(map, s_.planning_robot, s_.planner);
-      ROS_INFO("tentacles_planner: map of %u x %u cells at %g m/cell, prepared in %.1f ms",
-               message->info.width, message->info.height, message->info.resolution,
-               milliseconds_since(started));
-    } catch (const core::Error& e) {
-      ROS_ERROR("tentacles_planner: map ignored: %s", e.what());
+      body();
       return;
+    } catch (const std::exception& e) {
+      callback_failed(where, e.what());
+    } catch (...) {
+      callback_failed(where, "an exception that is not a std::exception");
     }
-    if (!goal_) return;
-    // A goal being driven: still valid on the new map? The receding horizon simply plans on it from the next
-    // step; the thesis mode's chain was checked on the old map, so it is planned anew from where the robot
-    // is.
-    if (const auto reason = planner_->check_destination(goal_->point))
-      return finish("failed", "the new map makes the goal invalid: " + *reason);
-    if (s_.mode == Mode::thesis) accept_goal(goal_->point);
   }
 
+  void callback_failed(const char* where, const char* what) noexcept {
+    try {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.callback_errors;
+      stats_.last_error = std::string(where) + ": " + what;
+      ROS_ERROR("tentacles_planner: internal error in %s: %s: stopping", where, what);
+      if (goal_)
+        finish("failed", format("internal error in %s: %s: stopping; the node goes on", where, what));
+      else
+        publish_zero();
+    } catch (...) {
+      // Nothing more can be done here; the control loop publishes zero until a goal is accepted again.
+    }
+  }
+
+  /// Counts a refused message and warns about it at most once a second per input.
+  void refuse(const std::string& input, const std::string& why) {
+    Refusals& r = stats_.refused[input];
+    ++r.count;
+    r.last = why;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - r.warned < std::chrono::seconds(1)) return;
+    r.warned = now;
+    ROS_WARN("tentacles_planner: %s refused (%llu so far): %s", input.c_str(),
+             static_cast<unsigned long long>(r.count), why.c_str());
+  }
+
+  // --- inputs (control thread) -----------------------------------------------------------------------------
+
   void on_odom(const nav_msgs::Odometry::ConstPtr& message) {
-    odom_ = *message;
-    odom_received_ = ros::Time::now();
+    guarded("the odometry callback", [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const Checked<OdometryInput> odom =
+          check_odometry(*message, s_.limits, s_.odom_frame, ros::Time::now().toSec());
+      if (!odom) return refuse("odometry", odom.reason);
+      const PoseTracker::Update update = odom_tracker_.update(odom.value->pose);
+      if (update.verdict == PoseTracker::Verdict::refused) return refuse("odometry", update.reason);
+      if (update.verdict == PoseTracker::Verdict::jumped && pose_from_odometry())
+        pose_jumped("odometry", update);
+      odom_ = *odom.value;
+    });
   }
 
   void on_cancel(const std_msgs::Empty::ConstPtr&) {
-    if (goal_) finish("cancelled", "the goal was cancelled on ~cancel");
+    guarded("the cancel callback", [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool waiting = pending_.has_value();
+      pending_.reset();
+      ++generation_;
+      if (goal_ || waiting) finish("cancelled", "the goal was cancelled on ~cancel");
+    });
   }
 
   void on_goal(const geometry_msgs::PoseStamped::ConstPtr& message) {
-    const std::string frame = message->header.frame_id.empty() ? s_.map_frame : message->header.frame_id;
-    core::Point point{message->pose.position.x, message->pose.position.y};
-    if (!std::isfinite(point.x) || !std::isfinite(point.y)) return reject("the goal is not a finite point");
-    if (frame != s_.map_frame) {
-      try {
-        const auto t = tf_buffer_.lookupTransform(s_.map_frame, frame, ros::Time(0));
+    guarded("the goal callback", [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      // Whatever it turns out to be, a new goal ends the one being driven.
+      pending_.reset();
+      ++generation_;
+      if (goal_) {
+        ROS_INFO("tentacles_planner: the goal (%.3f, %.3f) is replaced by a new one", goal_->point.x,
+                 goal_->point.y);
+        drop_goal();
+        publish_zero();
+      }
+      const Checked<GoalInput> goal = check_goal(*message);
+      if (!goal) return reject("goal", goal.reason);
+      core::Point point = goal.value->point;
+      const std::string frame = goal.value->frame.empty() ? s_.map_frame : goal.value->frame;
+      if (frame != s_.map_frame) {
+        geometry_msgs::TransformStamped t;
+        try {
+          t = tf_buffer_.lookupTransform(s_.map_frame, frame, ros::Time(0));
+        } catch (const tf2::TransformException& e) {
+          return reject("goal", format("the goal is in frame \"%s\", which tf cannot transform to \"%s\": %s",
+                                       frame.c_str(), s_.map_frame.c_str(), e.what()));
+        }
+        const Checked<StampedPose> checked = check_transform(t, ros::Time::now().toSec(), 0.0, true);
+        if (!checked)
+          return reject("goal", format("the transform %s -> %s is refused: %s", s_.map_frame.c_str(),
+                                       frame.c_str(), checked.reason.c_str()));
         const tf2::Transform transform(
             tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
                             t.transform.rotation.w),
             tf2::Vector3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z));
         const tf2::Vector3 p = transform * tf2::Vector3(point.x, point.y, message->pose.position.z);
         point = {p.x(), p.y()};
-      } catch (const tf2::TransformException& e) {
-        return reject(format("the goal is in frame \"%s\", which tf cannot transform to \"%s\": %s",
-                             frame.c_str(), s_.map_frame.c_str(), e.what()));
+        if (!(std::abs(point.x) <= kMaxCoordinate && std::abs(point.y) <= kMaxCoordinate))
+          return reject("goal", format("the goal is at (%g, %g) in \"%s\": must be within %g m of the origin",
+                                       point.x, point.y, s_.map_frame.c_str(), kMaxCoordinate));
       }
-    }
-    accept_goal(point);
+      pending_ = Pending{generation_, point};
+      // The planning thread checks it against the map; wake it now rather than at its next tick.
+      planning_queue_.addCallback(boost::make_shared<Job>([this] { on_pending(); }));
+    });
   }
 
-  void accept_goal(core::Point point) {  // by value: it may be goal_->point, which this resets
-    goal_.reset();
-    run_.reset();
-    command_.reset();
-    committed_.reset();
-    if (!planner_) return reject("no map yet on " + map_sub_.getTopic());
-    if (const auto reason = planner_->check_destination(point)) return reject(*reason);
-    std::string why;
-    const auto state = measured_state(why);
-    if (!state) return reject("cannot plan now: " + why);
+  // --- inputs and planning (planning thread)
+  // ----------------------------------------------------------------
+
+  void on_map(const nav_msgs::OccupancyGrid::ConstPtr& message) {
+    guarded("the map callback", [&] {
+      const Checked<MapInput> map = check_map(*message, s_.limits, s_.map_frame, map_stamp_);
+      if (!map) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        refuse("map", map.reason);
+        ROS_ERROR("tentacles_planner: map ignored: %s", map.reason.c_str());
+        return;
+      }
+      std::shared_ptr<const core::Planner> planner;
+      const auto started = std::chrono::steady_clock::now();
+      try {
+        const core::Map prepared = core::Map::from_grid(map.value->grid, s_.unknown_is_free);
+        planner = std::make_shared<const core::Planner>(prepared, s_.planning_robot, s_.planner);
+      } catch (const core::Error& e) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        refuse("map", e.what());
+        ROS_ERROR("tentacles_planner: map ignored: %s", e.what());
+        return;
+      }
+      ROS_INFO("tentacles_planner: map of %u x %u cells at %g m/cell, prepared in %.1f ms",
+               message->info.width, message->info.height, message->info.resolution,
+               milliseconds_since(started));
+      planner_ = std::move(planner);
+      map_stamp_ = map.value->stamp;
+      std::optional<Pending> again;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        have_map_ = true;
+        // The last chosen tentacle was checked on the old map: it must not be driven on past its next step.
+        committed_.reset();
+        if (!goal_) return;
+        // The thesis mode's chain was checked on the old map: it is planned anew from where the robot is.
+        // The receding horizon plans on the new map from its next step, now.
+        if (s_.mode == Mode::thesis) {
+          again = Pending{++generation_, goal_->point};
+          drop_goal();
+          publish_zero();
+          pending_ = again;
+        }
+      }
+      if (again)
+        on_pending();
+      else
+        step();
+    });
+  }
+
+  void on_replan(const ros::TimerEvent&) {
+    guarded("the planning timer", [&] {
+      on_pending_unguarded();
+      if (s_.mode == Mode::receding_horizon) step();
+    });
+  }
+
+  void on_pending() {
+    guarded("goal acceptance", [&] { on_pending_unguarded(); });
+  }
+
+  /// A pending goal: checked against the map and the robot's state, then accepted (and planned) or rejected.
+  void on_pending_unguarded() {
+    Pending pending;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!pending_) return;
+      pending = *pending_;
+      pending_.reset();
+      if (!planner_) return reject("goal", "no map yet on " + map_sub_.getTopic());
+    }
+    const std::optional<std::string> invalid = planner_->check_destination(pending.point);
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (generation_ != pending.generation) return;  // cancelled or replaced meanwhile
+    if (invalid) return reject("goal", *invalid);
+    const std::optional<Measured> measured = fresh_measurement();
+    if (!measured) return reject("goal", "cannot plan now: " + last_why_);
     Goal goal;
-    goal.point = point;
-    goal.total_distance = std::hypot(point.x - state->pose.x, point.y - state->pose.y);
-    goal.last_pose = state->pose;
+    goal.generation = pending.generation;
+    goal.point = pending.point;
+    goal.total_distance =
+        std::hypot(goal.point.x - measured->state.pose.x, goal.point.y - measured->state.pose.y);
+    goal.last_pose = measured->state.pose;
     goal.best_distance = goal.total_distance;
     goal.accepted = goal.best_time = ros::Time::now();
     goal_ = goal;
     ROS_INFO("tentacles_planner: goal (%.3f, %.3f) accepted, %.2f m from the robot at (%.3f, %.3f, %.3f)",
-             point.x, point.y, goal.total_distance, state->pose.x, state->pose.y, state->pose.theta);
-    if (s_.mode == Mode::thesis)
-      plan_once(*state);
-    else
-      replan();
+             goal.point.x, goal.point.y, goal.total_distance, measured->state.pose.x, measured->state.pose.y,
+             measured->state.pose.theta);
+    if (s_.mode == Mode::thesis) {
+      set_status("driving", "planning the chain");
+      plan_thesis(lock, measured->state);
+    } else {
+      set_status("driving", format("goal accepted, %.2f m to go", goal.total_distance));
+    }
   }
 
-  void reject(const std::string& why) {
-    ROS_WARN("tentacles_planner: goal rejected: %s", why.c_str());
-    set_status("rejected", why);
-  }
-
-  /// The robot's pose in the map frame and its measured yaw rate, or why there is none now.
-  std::optional<core::State> measured_state(std::string& why) {
+  /// The control thread's last measured state carried to now, when it is at most two control periods old;
+  /// else measured now (a map or a goal that came between two control ticks). Under the lock.
+  std::optional<Measured> fresh_measurement() {
     const ros::Time now = ros::Time::now();
-    if (!planner_) {
-      why = "no map on " + map_sub_.getTopic();
-      return std::nullopt;
-    }
-    if (odom_received_.isZero()) {
-      why = "no odometry on " + odom_sub_.getTopic() + " yet";
-      return std::nullopt;
-    }
-    const double age = (now - odom_received_).toSec();
-    if (age > s_.odom_timeout) {
-      why = format("no odometry on %s for %.2f s (~odom_timeout = %.2f s)", odom_sub_.getTopic().c_str(), age,
-                   s_.odom_timeout);
-      return std::nullopt;
-    }
-    core::State state;
-    state.yaw_rate = odom_.twist.twist.angular.z;
-    ros::Time stamp = odom_.header.stamp;
-    try {
-      if (s_.map_frame == s_.odom_frame) {
-        state.pose = pose_of(odom_.pose.pose);
-      } else {
-        const auto t = tf_buffer_.lookupTransform(s_.map_frame, s_.base_frame, ros::Time(0));
-        const double tf_age = (now - t.header.stamp).toSec();
-        if (s_.transform_timeout > 0.0 && tf_age > s_.transform_timeout) {
-          why = format("the pose %s -> %s from tf is %.2f s old (~transform_timeout = %.2f s)",
-                       s_.map_frame.c_str(), s_.base_frame.c_str(), tf_age, s_.transform_timeout);
-          return std::nullopt;
-        }
-        state.pose = {t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)};
-        stamp = t.header.stamp;
+    if (measured_) {
+      const double dt = (now - measured_->time).toSec();
+      if (dt >= -0.01 && dt <= 2.0 / s_.control_rate + 0.05) {
+        Measured m = *measured_;
+        carry(m.state, m.speed, std::max(dt, 0.0));
+        m.time = now;
+        return m;
       }
-    } catch (const tf2::TransformException& e) {
-      why = std::string("no pose from tf: ") + e.what();
-      return std::nullopt;
-    } catch (const core::Error& e) {
-      why = std::string("no pose: ") + e.what();
+    }
+    std::string why;
+    const std::optional<core::State> state = measured_state(now, why);
+    if (!state) {
+      last_why_ = why;
       return std::nullopt;
     }
-    // The pose is as old as its stamp: carry it to now at the measured speed and yaw rate, so that the
-    // tentacles start where the robot is (a few centimetres at 50 Hz odometry and 0.25 m/s).
-    const double dt = stamp.isZero() ? 0.0 : std::clamp((now - stamp).toSec(), 0.0, s_.odom_timeout);
-    const double v = odom_.twist.twist.linear.x, heading = state.pose.theta + 0.5 * state.yaw_rate * dt;
-    state.pose.x += v * dt * std::cos(heading);
-    state.pose.y += v * dt * std::sin(heading);
-    state.pose.theta += state.yaw_rate * dt;
-    return state;
+    return Measured{*state, odom_->speed, now};
   }
 
-  // --- planning -------------------------------------------------------------------------------------------
-
-  void plan_once(const core::State& start) {
+  /// Thesis mode: Planner::plan, without the lock, under ~plan_deadline.
+  void plan_thesis(std::unique_lock<std::mutex>& lock, const core::State& start) {
+    const std::uint64_t generation = goal_->generation;
+    const core::Point point = goal_->point;
+    in_flight_ = InFlight{generation, ros::Time::now(), false};
+    lock.unlock();
     const auto started = std::chrono::steady_clock::now();
-    run_ = planner_->plan(start, goal_->point, s_.gains);
+    std::unique_ptr<core::PlanRun> run;
+    try {
+      run = planner_->plan(start, point, s_.gains);
+    } catch (...) {
+      lock.lock();
+      in_flight_.reset();
+      throw;
+    }
     const double ms = milliseconds_since(started);
-    if (!run_->arrived()) {
-      ROS_WARN("tentacles_planner: no plan (%s): %s", run_->status().c_str(), run_->message().c_str());
-      goal_.reset();
-      set_status(run_->status() == "destination_invalid" ? "rejected" : "failed",
-                 run_->status() + ": " + run_->message());
-      run_.reset();
+    lock.lock();
+    watch_deadline(ros::Time::now());  // a plan that ended between two control ticks is held to it too
+    in_flight_.reset();
+    ++stats_.plans;
+    if (!goal_ || goal_->generation != generation) {
+      ++stats_.late_results;
+      return;  // cancelled, replaced, or failed for the missed deadline
+    }
+    if (!run->arrived()) {
+      ROS_WARN("tentacles_planner: no plan (%s): %s", run->status().c_str(), run->message().c_str());
+      const std::string status = run->status() == "destination_invalid" ? "rejected" : "failed";
+      drop_goal();
+      set_status(status, run->status() + ": " + run->message());
       publish_zero();
       return;
     }
-    if (run_->segment_count() == 0)  // already within the tolerance
-      return arrive(std::hypot(goal_->point.x - start.pose.x, goal_->point.y - start.pose.y));
+    if (run->segment_count() == 0)  // already within the tolerance
+      return arrive(std::hypot(point.x - start.pose.x, point.y - start.pose.y));
+    run_ = std::move(run);
     shown_segment_ = -1;
     path_pub_.publish(path_msg(run_->path(s_.path_spacing), s_.map_frame, ros::Time::now()));
     ROS_INFO("tentacles_planner: planned in %.1f ms: %s", ms, run_->message().c_str());
     set_status("driving", run_->message());
   }
 
-  void replan() {
-    if (!goal_) return;
-    std::string why;
-    const auto state = measured_state(why);
-    if (!state) {
+  /// Receding horizon: one Planner::step from the measured state, without the lock, under ~step_deadline.
+  void step() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!goal_ || !planner_ || (in_flight_ && in_flight_->generation == goal_->generation)) return;
+    const std::optional<Measured> measured = fresh_measurement();
+    if (!measured) {
       command_.reset();  // the control loop stops the robot and says why
       committed_.reset();
       return;
     }
+    const core::State state = measured->state;
     Goal& goal = *goal_;
-    goal.travelled += std::hypot(state->pose.x - goal.last_pose.x, state->pose.y - goal.last_pose.y);
-    goal.last_pose = state->pose;
-    const double distance = std::hypot(goal.point.x - state->pose.x, goal.point.y - state->pose.y);
+    goal.travelled += std::hypot(state.pose.x - goal.last_pose.x, state.pose.y - goal.last_pose.y);
+    goal.last_pose = state.pose;
+    const double distance = std::hypot(goal.point.x - state.pose.x, goal.point.y - state.pose.y);
     if (distance <= s_.planner.arrival_tolerance) return arrive(distance);
     const ros::Time now = ros::Time::now();
     if (distance < goal.best_distance - s_.planner.min_progress) {
@@ -352,25 +587,50 @@ class PlannerNode {
                  "heuristic is stuck, e.g. behind a wall): stopping",
                  (now - goal.best_time).toSec(), s_.planner.min_progress, goal.best_distance));
     }
+    const std::uint64_t generation = goal.generation;
+    const core::Point point = goal.point;
+    const double travelled = goal.travelled;
     const double zoom = planner_->zoom(distance, goal.total_distance);
     const bool show = marker_pub_.getNumSubscribers() > 0;
+    in_flight_ = InFlight{generation, now, false};
+    lock.unlock();
+
     const auto started = std::chrono::steady_clock::now();
-    const core::Step step = planner_->step(*state, goal.point, zoom, goal.travelled,
-                                           show ? s_.marker_points : 0, s_.path_spacing);
+    core::Step step;
+    try {
+      step = planner_->step(state, point, zoom, travelled, show ? s_.marker_points : 0, s_.path_spacing);
+    } catch (...) {
+      lock.lock();
+      in_flight_.reset();
+      throw;
+    }
     const double ms = milliseconds_since(started);
-    ++goal.steps;
-    goal.step_ms += ms;
-    goal.max_step_ms = std::max(goal.max_step_ms, ms);
+
+    lock.lock();
+    watch_deadline(ros::Time::now());  // a step that ended between two control ticks is held to it too
+    const bool missed = in_flight_ && in_flight_->missed;
+    in_flight_.reset();
+    ++stats_.steps;
+    stats_.total_step_ms += ms;
+    stats_.max_step_ms = std::max(stats_.max_step_ms, ms);
+    if (!goal_ || goal_->generation != generation || missed) {
+      // Its state is old: the robot has been braked (missed) or the goal is another one now.
+      ++stats_.late_results;
+      return;
+    }
+    ++goal_->steps;
+    goal_->step_ms += ms;
+    goal_->max_step_ms = std::max(goal_->max_step_ms, ms);
     if (show) marker_pub_.publish(markers_.update(step.candidates, s_.map_frame, now));
     if (!step.chosen) {
       // Every tentacle from here is blocked. The last chosen one was checked along its whole length (and its
       // end has a way on): drive on along it while it lasts, then stop.
-      if (committed_ && goal.travelled < committed_->until) {
+      if (committed_ && goal_->travelled < committed_->until) {
         command_ = committed_->command;
-        command_time_ = now;
+        command_time_ = ros::Time::now();
         ROS_WARN_THROTTLE(
             1.0, "tentacles_planner: %s; driving on along the last feasible tentacle, %.2f m of it left",
-            step.message.c_str(), committed_->until - goal.travelled);
+            step.message.c_str(), committed_->until - goal_->travelled);
         set_status("driving", format("on the last feasible tentacle, %.2f m to go", distance));
         return;
       }
@@ -381,11 +641,26 @@ class PlannerNode {
       return;
     }
     command_ = step.command;
-    command_time_ = now;
-    committed_ = Commitment{step.command, goal.travelled + step.candidates[*step.chosen].checked_length};
+    command_time_ = ros::Time::now();
+    committed_ = Commitment{step.command, goal_->travelled + step.candidates[*step.chosen].checked_length};
     path_pub_.publish(path_msg(step.chosen_path, s_.map_frame, now));
     set_status("driving", format("tentacle %d, zoom %.2f, %.2f m to go", step.candidates[*step.chosen].index,
                                  zoom, distance));
+  }
+
+  // --- goals (either thread, under the lock) ---------------------------------------------------------------
+
+  void reject(const std::string& input, const std::string& why) {
+    refuse(input, why);
+    ROS_WARN("tentacles_planner: goal rejected: %s", why.c_str());
+    set_status("rejected", why);
+  }
+
+  void drop_goal() {
+    goal_.reset();
+    run_.reset();
+    command_.reset();
+    committed_.reset();
   }
 
   void arrive(double distance) {
@@ -403,21 +678,138 @@ class PlannerNode {
       ROS_INFO("tentacles_planner: %s: %s", status.c_str(), detail.c_str());
     else
       ROS_WARN("tentacles_planner: %s: %s", status.c_str(), detail.c_str());
-    goal_.reset();
-    run_.reset();
-    command_.reset();
-    committed_.reset();
+    ++generation_;
+    drop_goal();
     set_status(status, detail);
     publish_zero();
     marker_pub_.publish(markers_.clear(s_.map_frame, ros::Time::now()));
   }
 
-  // --- control --------------------------------------------------------------------------------------------
+  /// A pose source jumped, and the jump held: whatever was planned was for a pose the robot no longer has.
+  void pose_jumped(const std::string& source, const PoseTracker::Update& update) {
+    ++stats_.jumps;
+    if (goal_)
+      return finish("failed", format("the pose from %s jumped %.2f m (%s): the plan was for the old pose; "
+                                     "stopping, send the goal again",
+                                     source.c_str(), update.jump, update.reason.c_str()));
+    ROS_WARN("tentacles_planner: the pose from %s jumped %.2f m (%s); no goal was being driven",
+             source.c_str(), update.jump, update.reason.c_str());
+  }
+
+  // --- control (control thread) ----------------------------------------------------------------------------
+
+  bool pose_from_odometry() const { return s_.map_frame == s_.odom_frame; }
+
+  /// Carries a state `dt` seconds forward at its speed and yaw rate.
+  static void carry(core::State& state, double speed, double dt) {
+    const double heading = state.pose.theta + 0.5 * state.yaw_rate * dt;
+    state.pose.x += speed * dt * std::cos(heading);
+    state.pose.y += speed * dt * std::sin(heading);
+    state.pose.theta += state.yaw_rate * dt;
+  }
+
+  /// Age and count of what was refused since a time, for the stop's reason.
+  std::string refused_since(const std::string& input) const {
+    const auto it = stats_.refused.find(input);
+    if (it == stats_.refused.end() || it->second.count == 0) return "";
+    return format("; %llu %s messages refused so far, the last: %s",
+                  static_cast<unsigned long long>(it->second.count), input.c_str(), it->second.last.c_str());
+  }
+
+  /// The robot's pose in the map frame and its measured yaw rate, or why there is none now.
+  std::optional<core::State> measured_state(const ros::Time& now, std::string& why) {
+    if (!have_map_) {
+      why = "no map on " + map_sub_.getTopic();
+      return std::nullopt;
+    }
+    if (!odom_) {
+      why = "no odometry on " + odom_sub_.getTopic() + " yet" + refused_since("odometry");
+      return std::nullopt;
+    }
+    const double age = now.toSec() - odom_->pose.stamp;
+    if (age > s_.limits.odom_timeout) {
+      why = format("no odometry on %s for %.2f s (~odom_timeout = %.2f s)", odom_sub_.getTopic().c_str(), age,
+                   s_.limits.odom_timeout) +
+            refused_since("odometry");
+      return std::nullopt;
+    }
+    core::State state;
+    state.yaw_rate = odom_->yaw_rate;
+    StampedPose pose = odom_->pose;
+    if (!pose_from_odometry()) {
+      geometry_msgs::TransformStamped t;
+      try {
+        t = tf_buffer_.lookupTransform(s_.map_frame, s_.base_frame, ros::Time(0));
+      } catch (const tf2::TransformException& e) {
+        why = std::string("no pose from tf: ") + e.what();
+        return std::nullopt;
+      }
+      const Checked<StampedPose> checked = check_transform(t, now.toSec(), s_.transform_timeout, false);
+      if (!checked) {
+        refuse("transform", checked.reason);
+        why = format("the pose %s -> %s from tf is refused: %s", s_.map_frame.c_str(), s_.base_frame.c_str(),
+                     checked.reason.c_str());
+        return std::nullopt;
+      }
+      pose = *checked.value;
+      // At 30 Hz control and 50 Hz odometry, tf often still holds the pose of the last tick: only a new one
+      // is tracked.
+      const auto& baseline = tf_tracker_.baseline();
+      if (!baseline || baseline->stamp != pose.stamp) {
+        const PoseTracker::Update update = tf_tracker_.update(pose);
+        if (update.verdict == PoseTracker::Verdict::refused) {
+          refuse("transform", update.reason);
+          why = "the pose from tf is refused: " + update.reason;
+          return std::nullopt;
+        }
+        if (update.verdict == PoseTracker::Verdict::jumped) pose_jumped("tf", update);
+      }
+    }
+    state.pose = pose.pose;
+    // The pose is as old as its stamp: carry it to now at the measured speed and yaw rate, so that the
+    // tentacles start where the robot is (a few centimetres at 50 Hz odometry and 0.25 m/s).
+    carry(state, odom_->speed, std::clamp(now.toSec() - pose.stamp, 0.0, s_.limits.odom_timeout));
+    return state;
+  }
+
+  /// A planning call past its deadline brakes the robot (receding_horizon) or fails the goal (thesis); it is
+  /// counted and reported once. The control thread looks at every tick, the planning thread when the call
+  /// ends.
+  void watch_deadline(const ros::Time& now) {
+    if (!in_flight_ || in_flight_->missed) return;
+    const double running = (now - in_flight_->started).toSec();
+    const double deadline = s_.mode == Mode::thesis ? s_.plan_deadline : s_.step_deadline;
+    if (!(running > deadline)) return;
+    in_flight_->missed = true;
+    ++stats_.missed_deadlines;
+    if (!goal_ || goal_->generation != in_flight_->generation) return;
+    if (s_.mode == Mode::thesis)
+      return finish("failed", format("planning has run for %.2f s, over ~plan_deadline = %.2f s: stopping",
+                                     running, deadline));
+    command_.reset();
+    committed_.reset();
+    ROS_WARN_THROTTLE(
+        1.0,
+        "tentacles_planner: the planning step has run for %.3f s, over ~step_deadline = %.3f s (%llu missed "
+        "so far): braking",
+        running, deadline, static_cast<unsigned long long>(stats_.missed_deadlines));
+    set_status("stopped", format("the planning step missed ~step_deadline = %.3f s: braking", deadline));
+  }
 
   void on_control(const ros::TimerEvent&) {
+    guarded("the control loop", [&] { control(); });
+  }
+
+  void control() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time now = ros::Time::now();
+    ++stats_.control_ticks;
+    watch_deadline(now);
     std::string why;
-    const auto state = measured_state(why);
+    const auto state = measured_state(now, why);
     if (!state) {
+      measured_.reset();
+      last_why_ = why;
       publish_zero();
       committed_.reset();  // once stopped, the robot no longer drives that tentacle
       if (goal_) {
@@ -427,21 +819,26 @@ class PlannerNode {
       } else {
         ROS_WARN_THROTTLE(10.0, "tentacles_planner: idle, and could not drive: %s", why.c_str());
       }
-      return;
+      return publish_diagnostics(now);
     }
+    measured_ = Measured{*state, odom_->speed, now};
+    last_why_.clear();
     if (footprint_pub_.getNumSubscribers() > 0)
-      footprint_pub_.publish(
-          polygon_msg(core::footprint_at(s_.robot, state->pose), s_.map_frame, ros::Time::now()));
+      footprint_pub_.publish(polygon_msg(core::footprint_at(s_.robot, state->pose), s_.map_frame, now));
+    publish_diagnostics(now);
     if (!goal_) return publish_zero();
     const bool resumed = std::exchange(stopped_, false);
     if (resumed) ROS_INFO("tentacles_planner: inputs are back: driving on");
     const double distance = std::hypot(goal_->point.x - state->pose.x, goal_->point.y - state->pose.y);
     if (distance <= s_.planner.arrival_tolerance) return arrive(distance);
-    if (s_.mode == Mode::thesis) return follow(*state, distance, resumed);
+    if (s_.mode == Mode::thesis) {
+      if (!run_) return publish_zero();  // still planning
+      return follow(*state, distance, resumed);
+    }
     // receding_horizon: the last chosen tentacle's command, while it is fresh.
-    const double max_age = std::max(3.0 / s_.replan_rate, 0.5);
     if (!command_) return publish_zero();
-    const double age = (ros::Time::now() - command_time_).toSec();
+    const double max_age = std::max(3.0 / s_.replan_rate, 0.5);
+    const double age = (now - command_time_).toSec();
     if (age > max_age) {
       ROS_WARN_THROTTLE(1.0, "tentacles_planner: stopping: the last plan is %.2f s old", age);
       return publish_zero();
@@ -473,24 +870,37 @@ class PlannerNode {
     drive(out.command);
   }
 
-  void on_replan(const ros::TimerEvent&) { replan(); }
-
   /// A driving command. The modified tentacles assume that the yaw rate ramps at alpha; a base that turns
   /// faster would drive a tighter transient than planned, so the yaw rate is ramped here (a robot that slews
-  /// at alpha itself, as the thesis model does, drives the same either way).
+  /// at alpha itself, as the thesis model does, drives the same either way). A command that is not finite or
+  /// beyond what the node may command is never sent: zero instead.
   void drive(core::Command command) {
     if (s_.ramp_yaw_rate) {
       const double step = s_.planner.rotational_acceleration / s_.control_rate;
       command.yaw_rate = std::clamp(command.yaw_rate, last_yaw_rate_ - step, last_yaw_rate_ + step);
     }
+    if (const std::string bad = check_command(command, s_.commands); !bad.empty()) {
+      ++stats_.bad_commands;
+      stats_.last_error = "command refused: " + bad;
+      ROS_ERROR_THROTTLE(1.0, "tentacles_planner: command refused (%s): braking", bad.c_str());
+      return publish_zero();
+    }
     last_yaw_rate_ = command.yaw_rate;
-    cmd_pub_.publish(twist_of(command));
+    publish(twist_of(command));
   }
 
   /// A stop is never ramped.
   void publish_zero() {
     last_yaw_rate_ = 0.0;
-    cmd_pub_.publish(geometry_msgs::Twist());
+    publish(geometry_msgs::Twist());
+  }
+
+  void publish(const geometry_msgs::Twist& twist) {
+    const ros::Time now = ros::Time::now();
+    if (!stats_.last_command.isZero())
+      stats_.max_command_gap = std::max(stats_.max_command_gap, (now - stats_.last_command).toSec());
+    stats_.last_command = now;
+    cmd_pub_.publish(twist);
   }
 
   void set_status(const std::string& status, const std::string& detail) {
@@ -501,23 +911,88 @@ class PlannerNode {
     status_pub_.publish(message);
   }
 
-  Settings s_;
+  /// Once a second on /diagnostics: the counts of refused inputs, missed deadlines and errors, and the step
+  /// times. Level WARN while anything was refused or missed in the last period, ERROR after an internal
+  /// error.
+  void publish_diagnostics(const ros::Time& now) {
+    if (!last_diagnostics_.isZero() && (now - last_diagnostics_).toSec() < 1.0) return;
+    last_diagnostics_ = now;
+    diagnostic_msgs::DiagnosticStatus status;
+    status.name = ros::this_node::getName() + ": inputs and deadlines";
+    status.hardware_id = "tentacles_planner";
+    const auto add = [&](const std::string& key, const std::string& value) {
+      diagnostic_msgs::KeyValue kv;
+      kv.key = key;
+      kv.value = value;
+      status.values.push_back(kv);
+    };
+    const auto count = [](std::uint64_t n) { return std::to_string(n); };
+    std::uint64_t refused = 0;
+    for (const char* input : {"odometry", "transform", "map", "goal"}) {
+      const auto it = stats_.refused.find(input);
+      const std::uint64_t n = it == stats_.refused.end() ? 0 : it->second.count;
+      refused += n;
+      add(std::string("refused ") + input, count(n));
+      if (n > 0) add(std::string("last refused ") + input, it->second.last);
+    }
+    add("pose jumps", count(stats_.jumps));
+    add("missed deadlines", count(stats_.missed_deadlines));
+    add("late results", count(stats_.late_results));
+    add("refused commands", count(stats_.bad_commands));
+    add("callback errors", count(stats_.callback_errors));
+    add("planning steps", count(stats_.steps));
+    add("plans", count(stats_.plans));
+    add("control ticks", count(stats_.control_ticks));
+    add("max step [ms]", format("%.3f", stats_.max_step_ms));
+    add("mean step [ms]", format("%.3f", stats_.steps ? stats_.total_step_ms / stats_.steps : 0.0));
+    add("max cmd_vel gap [s]", format("%.4f", stats_.max_command_gap));
+    add("max command speed [m/s]", format("%.6g", s_.commands.max_speed));
+    add("max command yaw rate [rad/s]", format("%.6g", s_.commands.max_yaw_rate));
+    add("status", last_status_);
+    const std::uint64_t troubles = refused + stats_.missed_deadlines + stats_.bad_commands;
+    if (stats_.callback_errors > 0) {
+      status.level = diagnostic_msgs::DiagnosticStatus::ERROR;
+      status.message = "internal error: " + stats_.last_error;
+    } else if (troubles > last_troubles_) {
+      status.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      status.message = "inputs refused or deadlines missed in the last second";
+    } else {
+      status.level = diagnostic_msgs::DiagnosticStatus::OK;
+      status.message = "ok";
+    }
+    last_troubles_ = troubles;
+    diagnostic_msgs::DiagnosticArray array;
+    array.header.stamp = now;
+    array.status.push_back(status);
+    diagnostics_pub_.publish(array);
+  }
+
+  const Settings s_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  ros::Publisher cmd_pub_, path_pub_, marker_pub_, footprint_pub_, status_pub_;
+  ros::Publisher cmd_pub_, path_pub_, marker_pub_, footprint_pub_, status_pub_, diagnostics_pub_;
   ros::Subscriber map_sub_, odom_sub_, goal_sub_, cancel_sub_;
   ros::Timer control_timer_, replan_timer_;
 
-  std::unique_ptr<core::Planner> planner_;  // rebuilt only when a new map arrives
-  nav_msgs::Odometry odom_;
-  ros::Time odom_received_;
+  // The planning thread's own: the planner for the current map, and that map's stamp.
+  ros::CallbackQueue planning_queue_;
+  ros::NodeHandle planning_nh_;
+  std::shared_ptr<const core::Planner> planner_;
+  double map_stamp_ = 0.0;
+
+  // Shared by both threads: only under mutex_, which nobody holds while the library plans.
+  std::mutex mutex_;
+  bool have_map_ = false;
+  std::optional<OdometryInput> odom_;  // the last accepted odometry
+  PoseTracker odom_tracker_, tf_tracker_;
+  std::optional<Measured> measured_;
+  std::string last_why_;          // why there was no state, the last time there was none
+  std::uint64_t generation_ = 0;  // every new goal, cancel and end of a goal increments it
+  std::optional<Pending> pending_;
   std::optional<Goal> goal_;
+  std::optional<InFlight> in_flight_;
   std::optional<core::Command> command_;  // receding_horizon: the chosen tentacle's (v_k, omega_j)
   ros::Time command_time_;
-  struct Commitment {
-    core::Command command;
-    double until = 0.0;  // Goal::travelled at the end of the tentacle's checked length [m]
-  };
   std::optional<Commitment> committed_;  // receding_horizon: the last chosen tentacle
   std::unique_ptr<core::PlanRun> run_;   // thesis: the chain and its follower
   int shown_segment_ = -1;
@@ -525,6 +1000,9 @@ class PlannerNode {
   bool stopped_ = false;        // stopped for missing inputs while a goal is active
   TentacleMarkers markers_;
   std::string last_status_;
+  Statistics stats_;
+  ros::Time last_diagnostics_;
+  std::uint64_t last_troubles_ = 0;
 };
 
 }  // namespace
@@ -537,7 +1015,10 @@ int main(int argc, char** argv) {
   try {
     tentacles_ros::ParamReader params(pnh);
     tentacles_ros::PlannerNode node(nh, pnh, tentacles_ros::read_settings(params));
+    ros::AsyncSpinner planning(1, &node.planning_queue());
+    planning.start();
     ros::spin();
+    planning.stop();
   } catch (const tentacles_ros::ParamError& e) {
     ROS_FATAL("tentacles_planner: error: %s", e.what());
     return 2;

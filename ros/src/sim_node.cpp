@@ -1,12 +1,16 @@
-// tentacles_sim: the library's DifferentialDriveSimulator acting as the robot, in real time (ros::Time). It
-// obeys cmd_vel, publishes odom and the tf odom -> base_link (with a static identity map -> odom), serves a
-// map_server map as a latched OccupancyGrid, and checks the true footprint against that map at every step.
+// tentacles_sim: the library's DifferentialDriveSimulator acting as the robot, in real time (ros::Time) or,
+// with ~time_scale > 0, as the clock of a simulated time that runs that many times faster (/clock, for nodes
+// with /use_sim_time). It obeys cmd_vel, publishes odom and the tf odom -> base_link (with a static identity
+// map -> odom), serves a map_server map as a latched OccupancyGrid, and checks the true footprint against
+// that map at every step.
 
+#include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
 #include <tf2_ros/static_transform_broadcaster.h>
@@ -35,6 +39,8 @@ struct SimSettings {
   double rate = 50.0;        // steps and odometry messages per second [Hz]
   double cmd_timeout = 0.5;  // a command older than this is replaced by a stop, as a base's watchdog does [s]
   double clearance_limit = 1.0;  // clearances are searched up to this distance [m]
+  double time_scale = 0.0;       // > 0: publish /clock, simulated time running this many times faster [-]
+  double clock_step = 0.005;     // simulated seconds per /clock message [s]
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
 };
 
@@ -58,6 +64,14 @@ SimSettings read_sim_settings(ParamReader& p) {
   s.clearance_limit = p.real("clearance_limit", s.clearance_limit);
   if (!(s.clearance_limit > 0.0))
     p.fail("clearance_limit", "= " + number(s.clearance_limit) + ": must be > 0 m");
+  s.time_scale = p.real("time_scale", s.time_scale);
+  if (!(s.time_scale >= 0.0 && s.time_scale <= 100.0))
+    p.fail("time_scale", "= " + number(s.time_scale) + ": must be in [0, 100] (0: real time)");
+  if (s.time_scale > 0.0 && !ros::Time::isSimTime())
+    p.fail("time_scale", "= " + number(s.time_scale) + ": needs the parameter /use_sim_time true");
+  s.clock_step = p.real("clock_step", s.clock_step);
+  if (!(s.clock_step >= 1e-4 && s.clock_step <= 0.1))
+    p.fail("clock_step", "= " + number(s.clock_step) + ": must be in [0.0001, 0.1] s");
   s.map_frame = p.text("map_frame", s.map_frame);
   s.odom_frame = p.text("odom_frame", s.odom_frame);
   s.base_frame = p.text("base_frame", s.base_frame);
@@ -86,8 +100,14 @@ class SimNode {
     clearance_pub_ = pnh.advertise<std_msgs::Float64>("clearance", 1, true);
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimNode::on_cmd_vel, this);
     pause_sub_ = pnh.subscribe("pause_odometry", 1, &SimNode::on_pause, this);
+    reset_sub_ = pnh.subscribe("reset", 1, &SimNode::on_reset, this);
+    if (s_.time_scale > 0.0) {
+      clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
+      sim_now_ = ros::Time(1.0);  // 0 would be "no stamp"
+      publish_clock();
+    }
 
-    const ros::Time now = ros::Time::now();
+    const ros::Time now = this->now();
     map_pub_.publish(grid_msg(grid_, s_.map_frame, now));
     if (s_.map_frame != s_.odom_frame) {
       geometry_msgs::TransformStamped identity;
@@ -101,11 +121,24 @@ class SimNode {
     last_step_ = last_command_ = now;
     clearance_ = map_.clearance(s_.robot, s_.start.pose, s_.clearance_limit);
     publish_clearance();
-    timer_ = nh.createTimer(ros::Duration(1.0 / s_.rate), &SimNode::on_timer, this);
+    if (s_.time_scale > 0.0) {
+      // Each wall tick advances the simulated time by one clock step: on a busy machine the simulated time
+      // slows down rather than jumping ahead of the robot.
+      next_odometry_ = sim_now_;
+      clock_timer_ =
+          nh.createWallTimer(ros::WallDuration(s_.clock_step / s_.time_scale), &SimNode::on_clock, this);
+    } else {
+      timer_ = nh.createTimer(ros::Duration(1.0 / s_.rate), &SimNode::on_timer, this);
+    }
     ROS_INFO(
-        "tentacles_sim: %s model, map %s (%d x %d cells at %g m/cell), robot %s at (%.3f, %.3f, %.3f), %g Hz",
+        "tentacles_sim: %s model, map %s (%d x %d cells at %g m/cell), robot %s at (%.3f, %.3f, %.3f), %g "
+        "Hz, "
+        "%s",
         s_.model.kind.c_str(), s_.map_file.c_str(), grid_.width, grid_.height, grid_.resolution,
-        s_.robot.name.c_str(), s_.start.pose.x, s_.start.pose.y, s_.start.pose.theta, s_.rate);
+        s_.robot.name.c_str(), s_.start.pose.x, s_.start.pose.y, s_.start.pose.theta, s_.rate,
+        s_.time_scale > 0.0
+            ? ("simulated time at " + number(s_.time_scale) + " x real time on /clock").c_str()
+            : "real time");
   }
 
   ~SimNode() {
@@ -150,13 +183,51 @@ class SimNode {
     }
   }
 
+  /// ROS time, or the simulated time this node keeps.
+  ros::Time now() const { return s_.time_scale > 0.0 ? sim_now_ : ros::Time::now(); }
+
+  void publish_clock() {
+    rosgraph_msgs::Clock clock;
+    clock.clock = sim_now_;
+    clock_pub_.publish(clock);
+  }
+
+  void on_clock(const ros::WallTimerEvent&) {
+    sim_now_ += ros::Duration(s_.clock_step);
+    publish_clock();
+    if (sim_now_ < next_odometry_) return advance_to(sim_now_);
+    next_odometry_ += ros::Duration(1.0 / s_.rate);
+    if (next_odometry_ < sim_now_) next_odometry_ = sim_now_;
+    tick(sim_now_);
+  }
+
+  /// Puts the robot at rest at a pose (soak runs start each round somewhere new); refused where the footprint
+  /// collides.
+  void on_reset(const geometry_msgs::Pose2D::ConstPtr& message) {
+    const core::Pose pose{message->x, message->y, message->theta};
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
+      ROS_WARN("tentacles_sim: ~reset ignored: the pose is not finite");
+      return;
+    }
+    const std::string reason = map_.collision(s_.robot, pose);
+    if (!reason.empty()) {
+      ROS_WARN("tentacles_sim: ~reset to (%.3f, %.3f, %.3f) ignored: the footprint collides there (%s)",
+               pose.x, pose.y, pose.theta, reason.c_str());
+      return;
+    }
+    advance_to(now());
+    simulator_.reset({pose, 0.0}, 0.0);
+    simulator_.command({0.0, 0.0});
+    ROS_INFO("tentacles_sim: reset to (%.3f, %.3f, %.3f) at rest", pose.x, pose.y, pose.theta);
+  }
+
   void on_cmd_vel(const geometry_msgs::Twist::ConstPtr& message) {
     const core::Command command = command_of(*message);
     if (!std::isfinite(command.speed) || !std::isfinite(command.yaw_rate)) {
       ROS_WARN_THROTTLE(1.0, "tentacles_sim: cmd_vel ignored: not finite");
       return;
     }
-    const ros::Time now = ros::Time::now();
+    const ros::Time now = this->now();
     advance_to(now);  // the old command holds until now, the new one from now on
     simulator_.command(command);
     last_command_ = now;
@@ -170,8 +241,10 @@ class SimNode {
              paused_ ? "PAUSED (no odom, no tf odom -> base_link)" : "resumed");
   }
 
-  void on_timer(const ros::TimerEvent&) {
-    const ros::Time now = ros::Time::now();
+  void on_timer(const ros::TimerEvent&) { tick(ros::Time::now()); }
+
+  /// Advances the robot to `now`, applies the watchdog, and publishes the odometry and tf.
+  void tick(const ros::Time& now) {
     advance_to(now);
     if (s_.cmd_timeout > 0.0 && !stopped_by_watchdog_ && (now - last_command_).toSec() > s_.cmd_timeout) {
       stopped_by_watchdog_ = true;
@@ -214,11 +287,13 @@ class SimNode {
   core::Simulator simulator_;
   core::Map map_;
   core::Grid grid_;
-  ros::Publisher map_pub_, odom_pub_, collided_pub_, clearance_pub_;
-  ros::Subscriber cmd_sub_, pause_sub_;
+  ros::Publisher map_pub_, odom_pub_, collided_pub_, clearance_pub_, clock_pub_;
+  ros::Subscriber cmd_sub_, pause_sub_, reset_sub_;
   tf2_ros::TransformBroadcaster broadcaster_;
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
   ros::Timer timer_;
+  ros::WallTimer clock_timer_;
+  ros::Time sim_now_, next_odometry_;  // with ~time_scale: the simulated time, and when odometry is next due
   ros::Time last_step_, last_command_;
   bool paused_ = false, collided_ = false, stopped_by_watchdog_ = false;
   double clearance_ = INFINITY;

@@ -72,6 +72,9 @@ PlannerSettings default_planner_settings();
 void validate(const PlannerSettings& settings);
 /// v_k of the settings' speed set [m/s].
 double set_speed(const PlannerSettings& settings);
+/// The largest |omega| a step can choose: the speed set's fastest steady yaw rate max_j |v_k / r_j| at the
+/// smallest zoom, sigma (the tentacles tighten as the zoom shrinks) [rad/s].
+double max_step_yaw_rate(const PlannerSettings& settings);
 
 struct Robot {
   std::string name;

@@ -1,0 +1,140 @@
+#pragma once
+
+// What tentacles_planner accepts on its topics (C++17, like the message headers). Every message is checked
+// here before the node uses any of it: pure functions, message in, the value or the reason out, so that the
+// node, the tests (ros/test/test_inputs.cpp) and the fuzz target (ros/fuzz/ros_messages.cpp) run the same
+// checks. A refusal says which field, its value and the rule, as the library words it: "twist.twist.angular.z
+// = 10000: must be in [-1.85, 1.85] rad/s (~max_yaw_rate)".
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "tentacles_ros/core.hpp"
+
+namespace tentacles_ros {
+
+/// Positions beyond this distance from the frame's origin are refused as absurd, whatever the source [m].
+constexpr double kMaxCoordinate = 1e6;
+/// A quaternion is a rotation when | |q|^2 - 1 | <= this: tf2's own tolerance, so that what tf2 accepts the
+/// node accepts too.
+constexpr double kQuaternionTolerance = 0.01;
+/// A stamp may lead the node's clock by this much (clocks of two machines, /clock's granularity) [s].
+constexpr double kMaxStampLead = 0.1;
+/// The map resolutions the node plans on [m/cell]: the collision lattice's samples grow as 1/resolution.
+constexpr double kMinResolution = 0.005, kMaxResolution = 5.0;
+
+/// The ranges the node's parameters set (ros/README.md; defaults from the robot and the planner's settings).
+struct InputLimits {
+  double max_speed = 0.5;         // |twist.linear.x| of the odometry [m/s]
+  double max_yaw_rate = 1.85;     // |twist.angular.z| of the odometry [rad/s]
+  double max_pose_jump = 0.5;     // a pose may move this much more than max_speed allows between stamps [m]
+  double max_heading_jump = 0.5;  // and turn this much more than max_yaw_rate allows [rad]
+  double odom_timeout = 0.5;      // odometry older than this on arrival is refused as stale [s]
+  std::size_t max_map_cells = 25'000'000;
+};
+
+/// The value, or why the message was refused.
+template <class T>
+struct Checked {
+  std::optional<T> value;
+  std::string reason;  // set exactly when value is empty
+
+  static Checked accept(T v) { return {std::move(v), {}}; }
+  static Checked refuse(std::string why) { return {std::nullopt, std::move(why)}; }
+  explicit operator bool() const { return value.has_value(); }
+};
+
+/// A pose at a time.
+struct StampedPose {
+  core::Pose pose;
+  double stamp = 0.0;  // [s] (ROS time: the simulated clock when use_sim_time)
+};
+
+struct OdometryInput {
+  StampedPose pose;       // in the odometry frame
+  double speed = 0.0;     // twist.linear.x [m/s]
+  double yaw_rate = 0.0;  // twist.angular.z [rad/s]
+};
+
+/// Everything finite (pose, orientation and twist), the orientation a unit quaternion, |x|, |y| <=
+/// kMaxCoordinate, the speed and yaw rate within the limits, header.frame_id empty or `odom_frame`, the stamp
+/// set, with nsec < 1e9, no more than kMaxStampLead after `now` and no more than limits.odom_timeout before
+/// it. (Order and jumps between messages are PoseTracker's.) `now` in seconds.
+Checked<OdometryInput> check_odometry(const nav_msgs::Odometry& message, const InputLimits& limits,
+                                      const std::string& odom_frame, double now);
+
+struct GoalInput {
+  core::Point point;  // in `frame`
+  std::string frame;  // header.frame_id; empty: the map frame
+};
+
+/// A finite position within kMaxCoordinate and a unit quaternion (the heading is not used, but a broken one
+/// is a broken message). Whether tf can bring it into the map frame, and whether the planner can reach it,
+/// the node checks next.
+Checked<GoalInput> check_goal(const geometry_msgs::PoseStamped& message);
+
+struct MapInput {
+  core::Grid grid;
+  double stamp = 0.0;  // [s]; 0: none
+};
+
+/// header.frame_id empty or `map_frame`; width, height >= 1 with width * height == data.size() <=
+/// limits.max_map_cells; a finite resolution in [kMinResolution, kMaxResolution]; a finite origin within
+/// kMaxCoordinate, rotated about z only; every cell -1 or 0..100; a stamp (when set, and `previous_stamp` is)
+/// not before the map in use. core::Map::from_grid then builds it.
+Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& message, const InputLimits& limits,
+                            const std::string& map_frame, double previous_stamp);
+
+/// A transform from tf: finite, a unit quaternion, within kMaxCoordinate, the stamp not older than `timeout`
+/// (0: any age) nor more than kMaxStampLead ahead of `now`. The stamp must be set unless `static_ok` (a
+/// static transform, stamp 0, as when a goal's frame is brought into the map frame); the robot's pose always
+/// has one.
+Checked<StampedPose> check_transform(const geometry_msgs::TransformStamped& transform, double now,
+                                     double timeout, bool static_ok);
+
+/// "" when `to` can follow `from`: a later stamp, and a move of at most max_speed * dt + max_pose_jump and a
+/// turn of at most max_yaw_rate * dt + max_heading_jump. Else why not.
+std::string check_continuity(const StampedPose& from, const StampedPose& to, const InputLimits& limits);
+
+/// Follows one source of poses and refuses what cannot follow the last accepted one: a stamp that is not
+/// later (a repeated or reordered message), or a jump (check_continuity). A jump is refused once; when the
+/// next pose follows on from the jumped one rather than from the last accepted one, the jump is real
+/// (odometry reset, relocalisation): it is accepted as `jumped`, the new baseline, and the node drops
+/// whatever it planned for the old pose.
+class PoseTracker {
+ public:
+  enum class Verdict { accepted, refused, jumped };
+  struct Update {
+    Verdict verdict = Verdict::accepted;
+    std::string reason;  // refused, jumped: why
+    double jump = 0.0;   // jumped: how far the baseline moved [m]
+  };
+
+  explicit PoseTracker(const InputLimits& limits) : limits_(limits) {}
+  Update update(const StampedPose& next);
+  /// The last accepted pose.
+  const std::optional<StampedPose>& baseline() const { return baseline_; }
+  void reset();
+
+ private:
+  InputLimits limits_;
+  std::optional<StampedPose> baseline_, candidate_;
+};
+
+/// What the node may publish on cmd_vel.
+struct CommandLimits {
+  double max_speed = 0.0;     // the speed set's v_k: nothing commands faster [m/s]
+  double max_yaw_rate = 0.0;  // ~max_yaw_rate [rad/s]
+};
+
+/// "" when the command is finite and within the limits, else why not (the node then publishes zero).
+std::string check_command(const core::Command& command, const CommandLimits& limits);
+
+}  // namespace tentacles_ros
