@@ -61,7 +61,7 @@ if(TENTACLES_BUILD_TESTS)
   target_link_libraries(tentacles_ros_core_tests PRIVATE tentacles_ros_core tentacles::tentacles tentacles::io
                         GTest::gtest GTest::gtest_main)
   target_include_directories(tentacles_ros_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  add_executable(tentacles_ros_tests test/test_convert.cpp)
+  add_executable(tentacles_ros_tests test/test_convert.cpp test/test_inputs.cpp)
   target_link_libraries(tentacles_ros_tests PRIVATE tentacles_ros GTest::gtest GTest::gtest_main)
   set_target_properties(tentacles_ros_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   foreach(target tentacles_ros_core_tests tentacles_ros_tests)

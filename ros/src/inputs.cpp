@@ -140,8 +140,9 @@ Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& m, const InputLimits&
   if (m.data.size() != cells)
     return Result::refuse("data has " + std::to_string(m.data.size()) + " cells: must be info.width x " +
                           "info.height = " + std::to_string(cells));
-  const double resolution = info.resolution;
-  if (!(resolution >= kMinResolution && resolution <= kMaxResolution))
+  // On the wire a float: 0.005 there is 0.00499999989, and must count as 0.005.
+  const float resolution = info.resolution;
+  if (!(resolution >= static_cast<float>(kMinResolution) && resolution <= static_cast<float>(kMaxResolution)))
     return Result::refuse(must("info.resolution", resolution,
                                "in [" + number(kMinResolution) + ", " + number(kMaxResolution) + "] m/cell"));
   if (auto why = check_position("info.origin.position", info.origin.position); !why.empty())

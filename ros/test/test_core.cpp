@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <random>
 
 #include "follower.hpp"
 #include "tentacles/collision.hpp"
@@ -231,6 +232,38 @@ TEST(RosCore, StepIsThePlannersStep) {
   EXPECT_TRUE(step.message.empty());
   EXPECT_TRUE(planner.step(state, {9.0, 8.0}, 0.9, 3.0, 0, 0.05).candidates[0].points.empty());
   EXPECT_DOUBLE_EQ(planner.zoom(3.0, 6.0), tentacles::zoom_in_rate(3.0, 6.0, 0.4));
+}
+
+// The node refuses to publish a yaw rate beyond max_step_yaw_rate: it must be the largest a step can choose.
+// Brute force: every tentacle of the pattern at the smallest zoom, and every command of seeded random steps.
+TEST(RosCore, NoStepCommandsMoreThanMaxStepYawRate) {
+  const core::PlannerSettings settings = corridor_settings();
+  const double bound = core::max_step_yaw_rate(settings);
+  tentacles::PatternParams params;
+  params.length_scale = settings.length_scale;
+  params.rotational_acceleration = settings.rotational_acceleration;
+  double fastest = 0.0;
+  for (const auto& t :
+       tentacles::make_pattern(params, tentacles::Method::modified, {}, settings.speed_set, settings.sigma))
+    fastest = std::max(fastest, std::abs(t.yaw_rate()));
+  EXPECT_NEAR(bound, fastest, 1e-12 * fastest);
+  EXPECT_NEAR(bound, 0.25 / 0.42 / 0.4, 0.02);  // the README's tightest radius, 0.42 m, at sigma 0.4
+
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Planner planner(map, core::named_robot("norma"), settings);
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int chosen = 0;
+  for (int i = 0; i < 300; ++i) {
+    const core::State state{{1.0 + 8.5 * unit(random), 1.5 + unit(random), 6.3 * unit(random) - 3.15},
+                            0.4 * unit(random) - 0.2};
+    const double zoom = settings.sigma + (1.0 - settings.sigma) * unit(random);
+    const core::Step step = planner.step(state, {9.0, 7.0}, zoom, 0.0, 0, 0.05);
+    if (!step.chosen) continue;
+    ++chosen;
+    EXPECT_LE(std::abs(step.command.yaw_rate), bound) << i;
+  }
+  EXPECT_GT(chosen, 100);
 }
 
 TEST(RosCore, EveryTentacleBlockedIsCountedAsTheLibraryWordsIt) {
