@@ -47,6 +47,18 @@ foreach(target tentacles_ros tentacles_planner tentacles_sim)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endforeach()
 
+# The fuzz target of the planner's message handlers (fuzz/CMakeLists.txt defines tentacles_add_fuzz_target when
+# the tests or the fuzzers are built): its seed corpus is fuzz/corpus/ros_messages/, written by fuzz/make_corpus.py.
+if(COMMAND tentacles_add_fuzz_target)
+  tentacles_add_fuzz_target(ros_messages SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ros_messages.cpp
+                            LIBRARIES tentacles_ros)
+  foreach(target fuzz_ros_messages_target fuzz_ros_messages_replay fuzz_ros_messages)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+    endif()
+  endforeach()
+endif()
+
 # Installed as catkin lays a package out: with the prefix /usr, Debian's roslaunch finds it as it is.
 install(TARGETS tentacles_planner tentacles_sim RUNTIME DESTINATION lib/tentacles_ros)
 install(FILES package.xml README.md DESTINATION share/tentacles_ros)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/params.hpp"
@@ -114,6 +115,46 @@ Checked<GoalInput> check_goal(const geometry_msgs::PoseStamped& m) {
   if (auto why = check_quaternion("pose.orientation", m.pose.orientation); !why.empty())
     return Result::refuse(why);
   return Result::accept({{m.pose.position.x, m.pose.position.y}, m.header.frame_id});
+}
+
+Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std::size_t size) {
+  using Result = Checked<nav_msgs::OccupancyGrid>;
+  // The layout of nav_msgs/OccupancyGrid: header (seq, stamp, frame_id), info (map_load_time, resolution,
+  // width, height, origin), then data, an int8 array. Only frame_id and data carry a length.
+  std::size_t at = 0;
+  const auto length_at = [&](std::size_t offset, std::uint32_t& length) {
+    if (offset + 4 > size) return false;
+    length = static_cast<std::uint32_t>(bytes[offset]) | static_cast<std::uint32_t>(bytes[offset + 1]) << 8 |
+             static_cast<std::uint32_t>(bytes[offset + 2]) << 16 |
+             static_cast<std::uint32_t>(bytes[offset + 3]) << 24;
+    return true;
+  };
+  if (size > std::numeric_limits<std::uint32_t>::max())
+    return Result::refuse("the message has " + std::to_string(size) +
+                          " bytes: ROS messages have at most 2^32 - 1");
+  std::uint32_t frame_length = 0, data_length = 0;
+  const std::size_t frame_at = 4 + 8;  // seq, stamp
+  if (!length_at(frame_at, frame_length))
+    return Result::refuse("the message is truncated in header.frame_id");
+  at = frame_at + 4 + std::size_t{frame_length};
+  const std::size_t info_size = 8 + 4 + 4 + 4 + 7 * 8;  // map_load_time, resolution, width, height, origin
+  if (at > size)
+    return Result::refuse("header.frame_id claims " + std::to_string(frame_length) +
+                          " bytes: the message has " + std::to_string(size - frame_at - 4));
+  at += info_size;
+  if (!length_at(at, data_length)) return Result::refuse("the message is truncated before data");
+  at += 4;
+  if (std::size_t{data_length} != size - at)
+    return Result::refuse("data claims " + std::to_string(data_length) + " cells: the message has " +
+                          std::to_string(size - at) + " bytes for them");
+  nav_msgs::OccupancyGrid message;
+  try {
+    ros::serialization::IStream stream(const_cast<std::uint8_t*>(bytes), static_cast<std::uint32_t>(size));
+    ros::serialization::deserialize(stream, message);
+  } catch (const ros::serialization::StreamOverrunException& e) {
+    return Result::refuse(std::string("the message is truncated: ") + e.what());
+  }
+  return Result::accept(std::move(message));
 }
 
 Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& m, const InputLimits& limits,

@@ -402,9 +402,18 @@ class PlannerNode {
   // --- inputs and planning (planning thread)
   // ----------------------------------------------------------------
 
-  void on_map(const nav_msgs::OccupancyGrid::ConstPtr& message) {
+  void on_map(const SerializedGrid::ConstPtr& serialized) {
     guarded("the map callback", [&] {
-      const Checked<MapInput> map = check_map(*message, s_.limits, s_.map_frame, map_stamp_);
+      const Checked<nav_msgs::OccupancyGrid> message =
+          deserialize_grid(serialized->bytes.data(), serialized->bytes.size());
+      if (!message) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        refuse("map", message.reason);
+        ROS_ERROR("tentacles_planner: map ignored: %s", message.reason.c_str());
+        return;
+      }
+      const nav_msgs::MapMetaData& info = message.value->info;
+      const Checked<MapInput> map = check_map(*message.value, s_.limits, s_.map_frame, map_stamp_);
       if (!map) {
         std::lock_guard<std::mutex> lock(mutex_);
         refuse("map", map.reason);
@@ -422,9 +431,8 @@ class PlannerNode {
         ROS_ERROR("tentacles_planner: map ignored: %s", e.what());
         return;
       }
-      ROS_INFO("tentacles_planner: map of %u x %u cells at %g m/cell, prepared in %.1f ms",
-               message->info.width, message->info.height, message->info.resolution,
-               milliseconds_since(started));
+      ROS_INFO("tentacles_planner: map of %u x %u cells at %g m/cell, prepared in %.1f ms", info.width,
+               info.height, info.resolution, milliseconds_since(started));
       planner_ = std::move(planner);
       map_stamp_ = map.value->stamp;
       std::optional<Pending> again;

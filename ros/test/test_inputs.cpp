@@ -291,6 +291,48 @@ TEST(RosInputs, MapsAreCheckedBeforeTheyAreBuilt) {
   EXPECT_EQ(map_refusal(m), "header.frame_id = \"odom\": must be ~map_frame, \"map\"");
 }
 
+std::vector<std::uint8_t> serialized(const nav_msgs::OccupancyGrid& m) {
+  std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(m));
+  ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  ros::serialization::serialize(stream, m);
+  return bytes;
+}
+
+void put_u32(std::vector<std::uint8_t>& bytes, std::size_t at, std::uint32_t value) {
+  for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<std::uint8_t>(value >> (8 * i));
+}
+
+TEST(RosInputs, MapsAreDeserialisedOnlyWhenTheirLengthsFit) {
+  nav_msgs::OccupancyGrid m = grid(5, 2, 0.1f);
+  m.header.frame_id = "map";
+  m.data[3] = 100;
+  std::vector<std::uint8_t> bytes = serialized(m);
+  const auto back = deserialize_grid(bytes.data(), bytes.size());
+  ASSERT_TRUE(back) << back.reason;
+  EXPECT_EQ(back.value->data, m.data);
+  EXPECT_EQ(back.value->info.width, 5u);
+  EXPECT_EQ(back.value->header.frame_id, "map");
+
+  // The data's length sits after the header (12 + 4 + 3 bytes of "map") and the info (76 bytes).
+  const std::size_t data_at = 12 + 4 + 3 + 76;
+  ASSERT_EQ(bytes.size(), data_at + 4 + 10);
+  std::vector<std::uint8_t> liar = bytes;
+  put_u32(liar, data_at, 4000000000u);  // what would make roscpp zero 4 GB
+  EXPECT_EQ(deserialize_grid(liar.data(), liar.size()).reason,
+            "data claims 4000000000 cells: the message has 10 bytes for them");
+  std::vector<std::uint8_t> longer = bytes;
+  longer.push_back(0);
+  EXPECT_EQ(deserialize_grid(longer.data(), longer.size()).reason,
+            "data claims 10 cells: the message has 11 bytes for them");
+  std::vector<std::uint8_t> frame = bytes;
+  put_u32(frame, 12, 4294967295u);
+  EXPECT_EQ(
+      deserialize_grid(frame.data(), frame.size()).reason.rfind("header.frame_id claims 4294967295 bytes", 0),
+      0u);
+  for (std::size_t cut = 0; cut < bytes.size(); ++cut)
+    EXPECT_FALSE(deserialize_grid(bytes.data(), cut)) << cut;
+}
+
 TEST(RosInputs, AnOlderMapThanTheOneInUseIsRefused) {
   nav_msgs::OccupancyGrid m = grid(2, 2, 0.1f);
   m.header.stamp = at(50.0);

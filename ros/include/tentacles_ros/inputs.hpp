@@ -10,8 +10,13 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
+#include <ros/message_traits.h>
+#include <ros/serialization.h>
 
+#include <algorithm>
+#include <boost/shared_ptr.hpp>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -85,6 +90,19 @@ struct MapInput {
   double stamp = 0.0;  // [s]; 0: none
 };
 
+/// A map as it came off the wire, not yet deserialised. roscpp sizes a vector to the length the message
+/// claims before it reads the elements: an OccupancyGrid of 100 bytes that claims 4e9 cells would make it
+/// zero 4 GB. So the node subscribes the map as this and deserialises it with deserialize_grid, which checks
+/// the claim first.
+struct SerializedGrid {
+  std::vector<std::uint8_t> bytes;
+  typedef boost::shared_ptr<const SerializedGrid> ConstPtr;
+};
+
+/// The message in `bytes`, once every length it claims fits in the bytes that are there (and they end where
+/// its last field ends); else why not.
+Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std::size_t size);
+
 /// header.frame_id empty or `map_frame`; width, height >= 1 with width * height == data.size() <=
 /// limits.max_map_cells; a finite resolution in [kMinResolution, kMaxResolution]; a finite origin within
 /// kMaxCoordinate, rotated about z only; every cell -1 or 0..100; a stamp (when set, and `previous_stamp` is)
@@ -138,3 +156,35 @@ struct CommandLimits {
 std::string check_command(const core::Command& command, const CommandLimits& limits);
 
 }  // namespace tentacles_ros
+
+// SerializedGrid is nav_msgs/OccupancyGrid to the master and the publishers; its "deserialisation" keeps the
+// bytes.
+namespace ros {
+namespace message_traits {
+template <>
+struct MD5Sum<tentacles_ros::SerializedGrid> : MD5Sum<nav_msgs::OccupancyGrid> {};
+template <>
+struct DataType<tentacles_ros::SerializedGrid> : DataType<nav_msgs::OccupancyGrid> {};
+template <>
+struct Definition<tentacles_ros::SerializedGrid> : Definition<nav_msgs::OccupancyGrid> {};
+}  // namespace message_traits
+namespace serialization {
+template <>
+struct Serializer<tentacles_ros::SerializedGrid> {
+  template <typename Stream>
+  inline static void read(Stream& stream, tentacles_ros::SerializedGrid& grid) {
+    const std::uint32_t size = stream.getLength();
+    const std::uint8_t* start = stream.advance(size);
+    grid.bytes.assign(start, start + size);
+  }
+  template <typename Stream>
+  inline static void write(Stream& stream, const tentacles_ros::SerializedGrid& grid) {
+    if (!grid.bytes.empty())
+      std::copy(grid.bytes.begin(), grid.bytes.end(), stream.advance(grid.bytes.size()));
+  }
+  inline static std::uint32_t serializedLength(const tentacles_ros::SerializedGrid& grid) {
+    return static_cast<std::uint32_t>(grid.bytes.size());
+  }
+};
+}  // namespace serialization
+}  // namespace ros

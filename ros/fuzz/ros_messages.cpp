@@ -1,0 +1,157 @@
+// Fuzz target ros_messages: what tentacles_planner does with the bytes of a message, up to the library's inputs.
+// The first byte picks the message; the rest is its ROS serialisation (what arrives on the wire):
+//   0  nav_msgs/Odometry        check_odometry, a PoseTracker, then a Planner::step from the accepted state
+//   1  nav_msgs/OccupancyGrid   deserialize_grid (the node's own deserialisation), check_map, core::Map and a
+//                               Planner on it, a destination check and a step
+//   2  geometry_msgs/PoseStamped  check_goal, then Planner::check_destination
+//   3  a run of nav_msgs/Odometry, back to back, through one PoseTracker
+//   4  geometry_msgs/TransformStamped  check_transform (the robot's pose, and a goal's static frame)
+// A refusal is fine; an exception, a crash, a sanitizer report, a hang or a leak is a finding. The library may
+// not refuse what the checks accepted: its core::Error escapes here, as it would reach the node's callback
+// boundary (where it stops the chair). The seed corpus is fuzz/corpus/ros_messages/, written by
+// ros/fuzz/make_corpus.py.
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/serialization.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "tentacles_ros/core.hpp"
+#include "tentacles_ros/inputs.hpp"
+
+namespace {
+
+using namespace tentacles_ros;
+
+constexpr double kNow = 1000.0;  // [s]: the corpus is stamped about then
+
+core::PlannerSettings corridor_settings() {
+  core::PlannerSettings s = core::default_planner_settings();
+  s.length_scale = 0.1;
+  s.time_weight = 0.25;
+  s.arrival_tolerance = 0.5;
+  s.max_iterations = 300;
+  return s;
+}
+
+/// The node's defaults for ros/config/norma_corridor.yaml: twice what it commands.
+InputLimits corridor_limits() {
+  InputLimits limits;
+  limits.max_speed = 2.0 * core::set_speed(corridor_settings());
+  limits.max_yaw_rate = 2.0 * core::max_step_yaw_rate(corridor_settings());
+  limits.max_map_cells = 1 << 20;
+  return limits;
+}
+
+/// A 6 m x 4 m room at 0.05 m/cell with a pillar, and Norma's planner on it.
+struct Room {
+  core::Robot robot = core::padded(core::named_robot("norma"), 0.05);
+  core::Map map = make_map();
+  core::Planner planner{map, robot, corridor_settings()};
+
+  static core::Map make_map() {
+    core::Grid grid;
+    grid.width = 120;
+    grid.height = 80;
+    grid.resolution = 0.05;
+    grid.data.assign(120 * 80, 0);
+    for (int j = 30; j < 50; ++j)
+      for (int i = 70; i < 80; ++i) grid.data[j * 120 + i] = 100;
+    return core::Map::from_grid(grid, false);
+  }
+};
+
+const Room& room() {
+  static const Room instance;
+  return instance;
+}
+
+const InputLimits& limits() {
+  static const InputLimits instance = corridor_limits();
+  return instance;
+}
+
+template <class Message>
+bool deserialize(ros::serialization::IStream& stream, Message& message) {
+  try {
+    ros::serialization::deserialize(stream, message);
+    return true;
+  } catch (const ros::serialization::StreamOverrunException&) {
+    return false;  // truncated: roscpp drops such a message too
+  }
+}
+
+void step_from(const core::Planner& planner, const core::State& state, const core::Point& goal) {
+  const core::Step step = planner.step(state, goal, 1.0, 0.0, 0, 0.05);
+  (void)step;
+}
+
+void odometry(const nav_msgs::Odometry& m, PoseTracker& tracker) {
+  const double stamp = static_cast<double>(m.header.stamp.sec) + 1e-9 * m.header.stamp.nsec;
+  for (const double now : {kNow, stamp + 0.01}) {
+    const Checked<OdometryInput> checked = check_odometry(m, limits(), "odom", now);
+    if (!checked) continue;
+    const PoseTracker::Update update = tracker.update(checked.value->pose);
+    if (update.verdict == PoseTracker::Verdict::refused) continue;
+    step_from(room().planner, {checked.value->pose.pose, checked.value->yaw_rate}, {5.0, 2.0});
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  std::vector<std::uint8_t> bytes(data + 1, data + size);  // IStream wants a mutable buffer
+  ros::serialization::IStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  switch (data[0] % 5) {
+    case 0: {
+      nav_msgs::Odometry m;
+      PoseTracker tracker(limits());
+      if (deserialize(stream, m)) odometry(m, tracker);
+      break;
+    }
+    case 1: {
+      const Checked<nav_msgs::OccupancyGrid> message = deserialize_grid(bytes.data(), bytes.size());
+      if (!message) break;
+      const Checked<MapInput> map = check_map(*message.value, limits(), "map", 0.0);
+      if (!map) break;
+      for (const bool unknown_is_free : {false, true}) {
+        const core::Map prepared = core::Map::from_grid(map.value->grid, unknown_is_free);
+        const core::Planner planner(prepared, room().robot, corridor_settings());
+        const core::Grid& g = map.value->grid;
+        const core::Point centre{g.origin.x + 0.5 * g.width * g.resolution,
+                                 g.origin.y + 0.5 * g.height * g.resolution};
+        (void)planner.check_destination(centre);
+        step_from(planner, {{g.origin.x + g.resolution, centre.y, 0.0}, 0.0}, centre);
+      }
+      break;
+    }
+    case 2: {
+      geometry_msgs::PoseStamped m;
+      if (!deserialize(stream, m)) break;
+      const Checked<GoalInput> goal = check_goal(m);
+      if (goal) (void)room().planner.check_destination(goal.value->point);
+      break;
+    }
+    case 3: {
+      PoseTracker tracker(limits());
+      nav_msgs::Odometry m;
+      for (int n = 0; n < 64 && stream.getLength() > 0 && deserialize(stream, m); ++n) odometry(m, tracker);
+      break;
+    }
+    case 4: {
+      geometry_msgs::TransformStamped m;
+      if (!deserialize(stream, m)) break;
+      for (const bool static_ok : {false, true}) {
+        const Checked<StampedPose> pose = check_transform(m, kNow, 1.0, static_ok);
+        if (pose) step_from(room().planner, {pose.value->pose, 0.0}, {5.0, 2.0});
+      }
+      break;
+    }
+  }
+  return 0;
+}
