@@ -57,6 +57,9 @@ if(COMMAND tentacles_add_fuzz_target)
       set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
     endif()
   endforeach()
+  if(TARGET fuzz_ros_messages)  # where scripts/fuzz.sh looks for every fuzzer
+    set_target_properties(fuzz_ros_messages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endif()
 endif()
 
 # Installed as catkin lays a package out: with the prefix /usr, Debian's roslaunch finds it as it is.
@@ -108,4 +111,11 @@ if(TENTACLES_BUILD_TESTS)
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
     set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros RESOURCE_LOCK ros_real_time)
   endforeach()
+
+  # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
+  # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
+  add_test(NAME RosSoak.short
+           COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/soak.py
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --robot-seconds 60)
+  set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 300 LABELS ros RESOURCE_LOCK ros_real_time)
 endif()

@@ -282,7 +282,7 @@ class PlannerNode {
     std::uint64_t steps = 0, plans = 0, control_ticks = 0;
     double max_step_ms = 0.0, total_step_ms = 0.0;
     double max_command_gap = 0.0;  // the longest ROS-time gap between two cmd_vel messages [s]
-    ros::Time last_command;
+    ros::Time max_command_gap_at, last_command;
     std::string last_error;
   };
 
@@ -905,8 +905,19 @@ class PlannerNode {
 
   void publish(const geometry_msgs::Twist& twist) {
     const ros::Time now = ros::Time::now();
-    if (!stats_.last_command.isZero())
-      stats_.max_command_gap = std::max(stats_.max_command_gap, (now - stats_.last_command).toSec());
+    if (!stats_.last_command.isZero()) {
+      const double gap = (now - stats_.last_command).toSec();
+      if (gap > stats_.max_command_gap) {
+        stats_.max_command_gap = gap;
+        stats_.max_command_gap_at = now;
+      }
+      // Only an overloaded machine (or a paused simulated clock) delays the control thread: say so.
+      if (gap > 3.0 / s_.control_rate)
+        ROS_WARN_THROTTLE(1.0,
+                          "tentacles_planner: cmd_vel %.3f s after the last one (control period %.3f s): "
+                          "the control loop ran late",
+                          gap, 1.0 / s_.control_rate);
+    }
     stats_.last_command = now;
     cmd_pub_.publish(twist);
   }
@@ -954,6 +965,7 @@ class PlannerNode {
     add("max step [ms]", format("%.3f", stats_.max_step_ms));
     add("mean step [ms]", format("%.3f", stats_.steps ? stats_.total_step_ms / stats_.steps : 0.0));
     add("max cmd_vel gap [s]", format("%.4f", stats_.max_command_gap));
+    add("max cmd_vel gap at [s]", format("%.3f", stats_.max_command_gap_at.toSec()));
     add("max command speed [m/s]", format("%.6g", s_.commands.max_speed));
     add("max command yaw rate [rad/s]", format("%.6g", s_.commands.max_yaw_rate));
     add("status", last_status_);

@@ -40,7 +40,7 @@ struct SimSettings {
   double cmd_timeout = 0.5;  // a command older than this is replaced by a stop, as a base's watchdog does [s]
   double clearance_limit = 1.0;  // clearances are searched up to this distance [m]
   double time_scale = 0.0;       // > 0: publish /clock, simulated time running this many times faster [-]
-  double clock_step = 0.005;     // simulated seconds per /clock message [s]
+  double clock_step = 0.01;      // simulated seconds per /clock message [s]
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
 };
 

@@ -253,6 +253,13 @@ class Recorder:
         with self.lock:
             (self.warnings if m.level >= 4 else self.infos).append((self.now(), m.msg))  # 4: Log.WARN
 
+    def clear(self):
+        """Forgets what it heard (a new launch: its clock starts again)."""
+        with self.lock:
+            self.cmd, self.status, self.warnings, self.infos = [], [], [], []
+            self.odom, self.odom_count, self.collided, self.clearance = None, 0, None, None
+            self.diagnostics, self.diagnostics_count = {}, 0
+
     def last_status(self):
         with self.lock:
             return self.status[-1][1] if self.status else ""
@@ -382,17 +389,19 @@ class Context:
 
     def node_pid(self, node):
         """The process id of a ROS node, from its own XML-RPC server."""
-        import rosnode
+        import rosgraph
         import xmlrpc.client
-        uri = rosnode.get_api_uri(self.rospy.get_master(), node, skip_cache=True)
-        if not uri:
+        try:
+            uri = rosgraph.Master("/rosharness").lookupNode(node)
+            code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/rosharness")
+        except (rosgraph.MasterError, OSError, xmlrpc.client.Error):
             return None
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/rosharness")
         return pid if code == 1 else None
 
 
 def main(body, description, add_arguments=None, deadline=150.0):
-    """Runs body(ctx) with a master environment set up; prints the summary and the failures; returns 0 or 1."""
+    """Runs body(ctx) with a master environment set up; prints the summary and the failures; returns 0 or 1.
+    `deadline`: the hard limit of wall time [s], or a function of the parsed arguments that gives it."""
     parser = argparse.ArgumentParser(description=description)
     parser.add_argument("--devel", required=True, help="the build's devel space (build/ros/devel)")
     parser.add_argument("--package", required=True, help="the tentacles_ros package folder (ros/)")
@@ -400,8 +409,10 @@ def main(body, description, add_arguments=None, deadline=150.0):
         add_arguments(parser)
     args = parser.parse_args()
     name = os.path.basename(sys.argv[0]).removesuffix(".py")
+    if callable(deadline):
+        deadline = deadline(args)
 
-    for module in ("rospy", "rosgraph", "rosnode", "geometry_msgs", "nav_msgs", "std_msgs", "rosgraph_msgs",
+    for module in ("rospy", "rosgraph", "geometry_msgs", "nav_msgs", "std_msgs", "rosgraph_msgs",
                    "diagnostic_msgs"):
         if importlib.util.find_spec(module) is None:
             print(f"{name}: FAILED: {sys.executable} has no Python module {module} "
@@ -443,7 +454,9 @@ def main(body, description, add_arguments=None, deadline=150.0):
     except (Failed, Deadline) as e:
         ctx.failures.append(str(e))
     except Exception as e:  # a bug in the test, or rospy failing: still clean up and say so
-        ctx.failures.append(f"{type(e).__name__}: {e}")
+        import traceback
+        where = traceback.extract_tb(e.__traceback__)[-1]
+        ctx.failures.append(f"{type(e).__name__}: {e} (at {os.path.basename(where.filename)}:{where.lineno})")
     finally:
         signal.alarm(0)
         for number in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
