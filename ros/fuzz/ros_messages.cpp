@@ -1,14 +1,14 @@
-// Fuzz target ros_messages: what tentacles_planner does with the bytes of a message, up to the library's inputs.
-// The first byte picks the message; the rest is its ROS serialisation (what arrives on the wire):
+// Fuzz target ros_messages: what tentacles_planner does with the bytes of a message, up to the library's
+// inputs. The first byte picks the message; the rest is its ROS serialisation (what arrives on the wire):
 //   0  nav_msgs/Odometry        check_odometry, a PoseTracker, then a Planner::step from the accepted state
 //   1  nav_msgs/OccupancyGrid   deserialize_grid (the node's own deserialisation), check_map, core::Map and a
 //                               Planner on it, a destination check and a step
 //   2  geometry_msgs/PoseStamped  check_goal, then Planner::check_destination
 //   3  a run of nav_msgs/Odometry, back to back, through one PoseTracker
 //   4  geometry_msgs/TransformStamped  check_transform (the robot's pose, and a goal's static frame)
-// A refusal is fine; an exception, a crash, a sanitizer report, a hang or a leak is a finding. The library may
-// not refuse what the checks accepted: its core::Error escapes here, as it would reach the node's callback
-// boundary (where it stops the chair). The seed corpus is fuzz/corpus/ros_messages/, written by
+// A refusal is fine; an exception, a crash, a sanitizer report, a hang or a leak is a finding. The library
+// may not refuse what the checks accepted: its core::Error escapes here, as it would reach the node's
+// callback boundary (where it stops the chair). The seed corpus is fuzz/corpus/ros_messages/, written by
 // ros/fuzz/make_corpus.py.
 
 #include <geometry_msgs/PoseStamped.h>
@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "tentacles_ros/core.hpp"
@@ -90,15 +91,18 @@ void step_from(const core::Planner& planner, const core::State& state, const cor
   (void)step;
 }
 
-void odometry(const nav_msgs::Odometry& m, PoseTracker& tracker) {
+/// The state the node would plan from, when the message is accepted (now: the target's, or just after the
+/// message's own stamp, so that the stamp checks pass as often as they fail).
+std::optional<core::State> odometry(const nav_msgs::Odometry& m, PoseTracker& tracker) {
   const double stamp = static_cast<double>(m.header.stamp.sec) + 1e-9 * m.header.stamp.nsec;
+  std::optional<core::State> state;
   for (const double now : {kNow, stamp + 0.01}) {
     const Checked<OdometryInput> checked = check_odometry(m, limits(), "odom", now);
     if (!checked) continue;
-    const PoseTracker::Update update = tracker.update(checked.value->pose);
-    if (update.verdict == PoseTracker::Verdict::refused) continue;
-    step_from(room().planner, {checked.value->pose.pose, checked.value->yaw_rate}, {5.0, 2.0});
+    if (tracker.update(checked.value->pose).verdict == PoseTracker::Verdict::refused) continue;
+    state = core::State{checked.value->pose.pose, checked.value->yaw_rate};
   }
+  return state;
 }
 
 }  // namespace
@@ -111,7 +115,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 0: {
       nav_msgs::Odometry m;
       PoseTracker tracker(limits());
-      if (deserialize(stream, m)) odometry(m, tracker);
+      if (!deserialize(stream, m)) break;
+      if (const auto state = odometry(m, tracker)) step_from(room().planner, *state, {5.0, 2.0});
       break;
     }
     case 1: {
@@ -119,15 +124,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!message) break;
       const Checked<MapInput> map = check_map(*message.value, limits(), "map", 0.0);
       if (!map) break;
-      for (const bool unknown_is_free : {false, true}) {
-        const core::Map prepared = core::Map::from_grid(map.value->grid, unknown_is_free);
-        const core::Planner planner(prepared, room().robot, corridor_settings());
-        const core::Grid& g = map.value->grid;
-        const core::Point centre{g.origin.x + 0.5 * g.width * g.resolution,
-                                 g.origin.y + 0.5 * g.height * g.resolution};
-        (void)planner.check_destination(centre);
-        step_from(planner, {{g.origin.x + g.resolution, centre.y, 0.0}, 0.0}, centre);
-      }
+      const core::Grid& g = map.value->grid;
+      const core::Map prepared =
+          core::Map::from_grid(g, g.data.size() % 2 == 1);  // unknown_is_free, either way
+      const core::Planner planner(prepared, room().robot, corridor_settings());
+      const core::Point centre{g.origin.x + 0.5 * g.width * g.resolution,
+                               g.origin.y + 0.5 * g.height * g.resolution};
+      (void)planner.check_destination(centre);
+      step_from(planner, {{g.origin.x + g.resolution, centre.y, 0.0}, 0.0}, centre);
       break;
     }
     case 2: {
@@ -140,7 +144,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 3: {
       PoseTracker tracker(limits());
       nav_msgs::Odometry m;
-      for (int n = 0; n < 64 && stream.getLength() > 0 && deserialize(stream, m); ++n) odometry(m, tracker);
+      std::optional<core::State> last;
+      for (int n = 0; n < 64 && stream.getLength() > 0 && deserialize(stream, m); ++n)
+        if (const auto state = odometry(m, tracker)) last = state;
+      if (last) step_from(room().planner, *last, {5.0, 2.0});
       break;
     }
     case 4: {

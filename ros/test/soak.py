@@ -12,7 +12,8 @@ at rest somewhere else (tentacles_sim ~reset; the planner sees its pose jump whi
     skews at this speed) and continuous: the planner's own longest gap between two cmd_vel, in robot time, at
     most MAX_NODE_GAP;
   - missed planning deadlines at most MAX_MISSED_PER_10K per 10,000 steps; no internal error in any callback;
-  - the planner's resident memory after the first WARM_UP s of robot time grew by at most RSS_BOUND_MIB.
+  - the planner's resident memory, sampled every 10 s of robot time, grew by at most RSS_BOUND_MIB after the
+    first WARM_UP s.
 
     scripts/soak.sh --hours 1                 # an hour of robot time in each map
     ros/test/soak.py --devel build/ros/devel --package ros --robot-seconds 60   # what CI runs (RosSoak.short)
@@ -30,7 +31,7 @@ from rosharness import Failed, wait_for
 GOAL_BOUND = 600.0  # [s] of robot time from a goal to its end; receding_horizon gives up after 30 s without progress
 MAX_NODE_GAP = 0.25  # [s] of robot time between two cmd_vel messages, as the planner measures it
 MAX_MISSED_PER_10K = 10  # missed step deadlines per 10,000 planning steps
-WARM_UP = 60.0  # [s] of robot time before the memory baseline
+WARM_UP = 60.0  # [s] of robot time before the memory baseline (a third of the run when that is shorter)
 RSS_BOUND_MIB = 8.0  # growth of the planner's resident set after the warm-up
 CLEARANCE = 0.7  # [m]: free disc around a start pose or a goal, to draw fewer goals the planner must refuse
 
@@ -235,10 +236,10 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
           f"{name}: {missed} missed deadlines in {steps} steps, more than {MAX_MISSED_PER_10K} per 10,000")
     check(rec.diagnostic("callback errors") == "0", f"{name}: callback errors: {rec.diagnostic('message')}")
     check(rec.collided is False, f"{name}: the footprint collided")
-    base = [kib for t, kib in rss if t >= WARM_UP]
+    warm_up = min(WARM_UP, robot_seconds / 3.0)
+    base = [kib for t, kib in rss if t >= warm_up]
     growth = (max(base) - base[0]) / 1024.0 if len(base) >= 2 else 0.0
-    check(len(base) >= 2 or robot_seconds < WARM_UP + 20,
-          f"{name}: too few memory samples after the warm-up ({len(base)})")
+    check(len(base) >= 2, f"{name}: too few memory samples after the warm-up ({len(base)})")
     check(growth <= RSS_BOUND_MIB, f"{name}: the planner's resident memory grew by {growth:.1f} MiB after the "
                                    f"warm-up, more than {RSS_BOUND_MIB} MiB")
     wall = time.monotonic() - wall_began
