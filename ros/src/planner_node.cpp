@@ -39,6 +39,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/core.hpp"
@@ -48,6 +49,8 @@
 namespace tentacles_ros {
 
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 /// printf into a std::string; the attribute lets the compiler check each format against its arguments.
 [[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
@@ -206,6 +209,7 @@ class PlannerNode {
         odom_tracker_(s_.limits),
         tf_tracker_(s_.limits) {
     planning_nh_.setCallbackQueue(&planning_queue_);
+    for (const core::Point& v : s_.planning_robot.footprint) reach_ = std::max(reach_, std::hypot(v.x, v.y));
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("tentacles", 1, true);
@@ -269,7 +273,8 @@ class PlannerNode {
   };
   struct Commitment {
     core::Command command;
-    double until = 0.0;  // Goal::travelled at the end of the tentacle's checked length [m]
+    double until = 0.0;            // Goal::travelled at the end of the tentacle's checked length [m]
+    std::vector<core::Pose> path;  // the tentacle, every ~path_spacing along that length
   };
   struct Refusals {
     std::uint64_t count = 0;
@@ -578,6 +583,7 @@ class PlannerNode {
       committed_.reset();
       return;
     }
+    if (!goal_) return;  // measuring found the pose jumped, and dropped the goal
     const core::State state = measured->state;
     Goal& goal = *goal_;
     goal.travelled += std::hypot(state.pose.x - goal.last_pose.x, state.pose.y - goal.last_pose.y);
@@ -633,6 +639,19 @@ class PlannerNode {
     if (!step.chosen) {
       // Every tentacle from here is blocked. The last chosen one was checked along its whole length (and its
       // end has a way on): drive on along it while it lasts, then stop.
+      const double off = committed_ ? off_tentacle(state.pose, committed_->path) : 0.0;
+      if (committed_ && goal_->travelled < committed_->until && off > commitment_tolerance()) {
+        // The tentacle was checked, not the robot's way: a robot that has left it drives unchecked ground.
+        command_.reset();
+        committed_.reset();
+        ROS_WARN_THROTTLE(1.0,
+                          "tentacles_planner: %s, and the robot is %.3f m off the last feasible tentacle",
+                          step.message.c_str(), off);
+        set_status("blocked", format("%s, and the robot is %.3f m off the last feasible tentacle (at most "
+                                     "%.3f m): stopping",
+                                     step.message.c_str(), off, commitment_tolerance()));
+        return;
+      }
       if (committed_ && goal_->travelled < committed_->until) {
         command_ = committed_->command;
         command_time_ = ros::Time::now();
@@ -650,10 +669,32 @@ class PlannerNode {
     }
     command_ = step.command;
     command_time_ = ros::Time::now();
-    committed_ = Commitment{step.command, goal_->travelled + step.candidates[*step.chosen].checked_length};
+    committed_ = Commitment{step.command, goal_->travelled + step.candidates[*step.chosen].checked_length,
+                            step.chosen_path};
     path_pub_.publish(path_msg(step.chosen_path, s_.map_frame, now));
     set_status("driving", format("tentacle %d, zoom %.2f, %.2f m to go", step.candidates[*step.chosen].index,
                                  zoom, distance));
+  }
+
+  /// How far the robot's footprint may be from where it would be on the last feasible tentacle, for the robot
+  /// to drive on along it: half the padding, at least 1 cm [m].
+  double commitment_tolerance() const { return std::max(0.5 * s_.padding, 0.01); }
+
+  /// How far a pose is from a path: the distance to its nearest point plus the heading error there times the
+  /// footprint's reach, a bound on how far any point of the footprint is from where it would be [m].
+  double off_tentacle(const core::Pose& pose, const std::vector<core::Pose>& path) const {
+    double best = INFINITY;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const core::Pose &a = path[i], &b = path[i + 1];
+      const double dx = b.x - a.x, dy = b.y - a.y, length2 = dx * dx + dy * dy;
+      const double t =
+          length2 > 0.0 ? std::clamp(((pose.x - a.x) * dx + (pose.y - a.y) * dy) / length2, 0.0, 1.0) : 0.0;
+      const double turn =
+          std::remainder(pose.theta - (a.theta + t * std::remainder(b.theta - a.theta, 2 * kPi)), 2 * kPi);
+      best =
+          std::min(best, std::hypot(pose.x - a.x - t * dx, pose.y - a.y - t * dy) + std::abs(turn) * reach_);
+    }
+    return best;
   }
 
   // --- goals (either thread, under the lock) ---------------------------------------------------------------
@@ -851,7 +892,7 @@ class PlannerNode {
       ROS_WARN_THROTTLE(1.0, "tentacles_planner: stopping: the last plan is %.2f s old", age);
       return publish_zero();
     }
-    drive(*command_);
+    drive(*command_, state->yaw_rate);
   }
 
   void follow(const core::State& state, double distance, bool resumed) {
@@ -875,17 +916,21 @@ class PlannerNode {
                                    run_->segment_count(), run_->segment_tentacle(out.segment), out.progress,
                                    run_->length()));
     }
-    drive(out.command);
+    drive(out.command, state.yaw_rate);
   }
 
-  /// A driving command. The modified tentacles assume that the yaw rate ramps at alpha; a base that turns
-  /// faster would drive a tighter transient than planned, so the yaw rate is ramped here (a robot that slews
-  /// at alpha itself, as the thesis model does, drives the same either way). A command that is not finite or
-  /// beyond what the node may command is never sent: zero instead.
-  void drive(core::Command command) {
+  /// A driving command. The modified tentacles assume that the yaw rate ramps at alpha from the measured one;
+  /// a base that turned faster would drive a tighter transient than planned, so the yaw rate is ramped here
+  /// (a robot that slews at alpha itself, as the thesis model does, drives the same either way). After a stop
+  /// the ramp starts from the measured yaw rate, as the tentacle does: a robot still turning after a stop
+  /// (the thesis model slews its yaw rate down at alpha) would otherwise first be slowed to zero and drive
+  /// wide of the tentacle. A command that is not finite or beyond what the node may command is never sent:
+  /// zero instead.
+  void drive(core::Command command, double measured_yaw_rate) {
     if (s_.ramp_yaw_rate) {
       const double step = s_.planner.rotational_acceleration / s_.control_rate;
-      command.yaw_rate = std::clamp(command.yaw_rate, last_yaw_rate_ - step, last_yaw_rate_ + step);
+      const double from = last_yaw_rate_.value_or(measured_yaw_rate);
+      command.yaw_rate = std::clamp(command.yaw_rate, from - step, from + step);
     }
     if (const std::string bad = check_command(command, s_.commands); !bad.empty()) {
       ++stats_.bad_commands;
@@ -899,7 +944,7 @@ class PlannerNode {
 
   /// A stop is never ramped.
   void publish_zero() {
-    last_yaw_rate_ = 0.0;
+    last_yaw_rate_.reset();
     publish(geometry_msgs::Twist());
   }
 
@@ -1016,8 +1061,9 @@ class PlannerNode {
   std::optional<Commitment> committed_;  // receding_horizon: the last chosen tentacle
   std::unique_ptr<core::PlanRun> run_;   // thesis: the chain and its follower
   int shown_segment_ = -1;
-  double last_yaw_rate_ = 0.0;  // the yaw rate last sent on cmd_vel [rad/s]
-  bool stopped_ = false;        // stopped for missing inputs while a goal is active
+  std::optional<double> last_yaw_rate_;  // the yaw rate last sent on cmd_vel, none after a stop [rad/s]
+  double reach_ = 0.0;                   // the footprint's farthest point from the axle midpoint [m]
+  bool stopped_ = false;                 // stopped for missing inputs while a goal is active
   TentacleMarkers markers_;
   std::string last_status_;
   Statistics stats_;

@@ -307,7 +307,8 @@ def command_faults(commands, max_gap=MAX_CMD_GAP, speed=SPEED, alpha=ALPHA, rate
     """Why the commands a subscriber heard are not safe and continuous, one line each (empty: they are):
     finite; v either 0 or v_k; a stop is total (v = 0 with omega = 0); |omega| within `max_yaw_rate` (the node's
     bound, from /diagnostics) when given; the yaw rate ramps by at most alpha per control period between two
-    driving commands (a stop is never ramped, the first command after one starts from 0); no gap over max_gap."""
+    driving commands (a stop is never ramped; the first command after one starts from the measured yaw rate,
+    which a subscriber does not hear); no gap over max_gap."""
     faults = []
     step = alpha / rate * (1 + 1e-6) + 1e-12
     previous = None
@@ -325,11 +326,9 @@ def command_faults(commands, max_gap=MAX_CMD_GAP, speed=SPEED, alpha=ALPHA, rate
             pt, pv, pw = previous
             if t - pt > max_gap:
                 faults.append(f"no cmd_vel for {t - pt:.3f} s (more than {max_gap} s) before t = {t:.3f} s")
-            if v != 0.0:
-                start = pw if pv != 0.0 else 0.0
-                if abs(w - start) > step:
-                    faults.append(f"cmd_vel yaw rate jumped by {abs(w - start):.4f} rad/s in one message "
-                                  f"(ramp alpha / rate = {alpha / rate:.4f}) {where}")
+            if v != 0.0 and pv != 0.0 and abs(w - pw) > step:
+                faults.append(f"cmd_vel yaw rate jumped by {abs(w - pw):.4f} rad/s in one message "
+                              f"(ramp alpha / rate = {alpha / rate:.4f}) {where}")
         previous = (t, v, w)
     return faults
 
