@@ -104,8 +104,7 @@ if(TENTACLES_BUILD_TESTS)
   # Faults injected between the simulator and the planner, one test each (test/fault_test.py lists what each
   # asserts): 8-16 s each in real time; the script stops itself after 90 s.
   foreach(fault odom_stops odom_jump odom_out_of_order odom_nan odom_nan_thesis odom_huge_yaw_rate map_obstacle
-                map_obstacle_partial
-                goal_replaced goal_rejected goal_cancelled step_deadline plan_deadline)
+                map_obstacle_partial map_huge goal_replaced goal_rejected goal_cancelled step_deadline plan_deadline)
     add_test(NAME RosFault.${fault}
              COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/fault_test.py
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})

@@ -21,6 +21,7 @@
 #include <optional>
 #include <vector>
 
+#include "../test/corridor_settings.hpp"
 #include "tentacles_ros/core.hpp"
 #include "tentacles_ros/inputs.hpp"
 
@@ -29,15 +30,6 @@ namespace {
 using namespace tentacles_ros;
 
 constexpr double kNow = 1000.0;  // [s]: the corpus is stamped about then
-
-core::PlannerSettings corridor_settings() {
-  core::PlannerSettings s = core::default_planner_settings();
-  s.length_scale = 0.1;
-  s.time_weight = 0.25;
-  s.arrival_tolerance = 0.5;
-  s.max_iterations = 300;
-  return s;
-}
 
 /// The node's defaults for ros/config/norma_corridor.yaml: twice what it commands.
 InputLimits corridor_limits() {

@@ -238,6 +238,11 @@ double set_speed(const PlannerSettings& settings) {
   return translated([&] { return t::SpeedSet(c.pattern, c.speed_set).speed(); });
 }
 
+double ramp_yaw_rate(double target, std::optional<double> last, double measured, double max_step) {
+  const double from = last.value_or(measured);
+  return std::clamp(target, from - max_step, from + max_step);
+}
+
 double max_step_yaw_rate(const PlannerSettings& settings) {
   const t::PlannerConfig c = to_library(settings);
   return translated([&] {

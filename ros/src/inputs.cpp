@@ -67,6 +67,12 @@ std::string check_stamp(const std::string& field, const ros::Time& stamp, double
   return "";
 }
 
+/// header.frame_id empty or the frame a parameter names. "" or why not.
+std::string check_frame(const std::string& frame, const char* parameter, const std::string& expected) {
+  if (frame.empty() || frame == expected) return "";
+  return "header.frame_id = \"" + frame + "\": must be " + parameter + ", \"" + expected + "\"";
+}
+
 double wrap(double angle) {
   double wrapped = std::remainder(angle, 2.0 * kPi);
   if (wrapped <= -kPi) wrapped += 2.0 * kPi;
@@ -78,9 +84,8 @@ double wrap(double angle) {
 Checked<OdometryInput> check_odometry(const nav_msgs::Odometry& m, const InputLimits& limits,
                                       const std::string& odom_frame, double now) {
   using Result = Checked<OdometryInput>;
-  if (!m.header.frame_id.empty() && m.header.frame_id != odom_frame)
-    return Result::refuse("header.frame_id = \"" + m.header.frame_id + "\": must be ~odom_frame, \"" +
-                          odom_frame + "\"");
+  if (auto why = check_frame(m.header.frame_id, "~odom_frame", odom_frame); !why.empty())
+    return Result::refuse(why);
   if (auto why = check_position("pose.pose.position", m.pose.pose.position); !why.empty())
     return Result::refuse(why);
   if (auto why = check_quaternion("pose.pose.orientation", m.pose.pose.orientation); !why.empty())
@@ -160,9 +165,8 @@ Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std
 Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& m, const InputLimits& limits,
                             const std::string& map_frame, double previous_stamp) {
   using Result = Checked<MapInput>;
-  if (!m.header.frame_id.empty() && m.header.frame_id != map_frame)
-    return Result::refuse("header.frame_id = \"" + m.header.frame_id + "\": must be ~map_frame, \"" +
-                          map_frame + "\"");
+  if (auto why = check_frame(m.header.frame_id, "~map_frame", map_frame); !why.empty())
+    return Result::refuse(why);
   if (m.header.stamp.nsec >= 1000000000u)
     return Result::refuse(must("header.stamp.nsec", m.header.stamp.nsec, "< 1e9"));
   const double stamp = seconds(m.header.stamp);

@@ -927,11 +927,9 @@ class PlannerNode {
   /// wide of the tentacle. A command that is not finite or beyond what the node may command is never sent:
   /// zero instead.
   void drive(core::Command command, double measured_yaw_rate) {
-    if (s_.ramp_yaw_rate) {
-      const double step = s_.planner.rotational_acceleration / s_.control_rate;
-      const double from = last_yaw_rate_.value_or(measured_yaw_rate);
-      command.yaw_rate = std::clamp(command.yaw_rate, from - step, from + step);
-    }
+    if (s_.ramp_yaw_rate)
+      command.yaw_rate = core::ramp_yaw_rate(command.yaw_rate, last_yaw_rate_, measured_yaw_rate,
+                                             s_.planner.rotational_acceleration / s_.control_rate);
     if (const std::string bad = check_command(command, s_.commands); !bad.empty()) {
       ++stats_.bad_commands;
       stats_.last_error = "command refused: " + bad;

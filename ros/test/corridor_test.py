@@ -76,7 +76,7 @@ def run(ctx):
 
     # --- 3: the corridor ---------------------------------------------------------------------------------
     rec.subscribe()
-    goals = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=10)
+    goals = rosharness.Goals(rospy, rec)
     pause = rospy.Publisher("/tentacles_sim/pause_odometry", Bool, queue_size=1, latch=True)
 
     launch = ctx.launch(mode=ctx.args.mode)
@@ -84,24 +84,12 @@ def run(ctx):
     wait_for("the planner's status", lambda: rec.last_status(), 20.0)
     wait_for("the map", lambda: rec.counts["map"] > 0, 10.0)
     wait_for("the planner to prepare the map", lambda: any("map of 600 x 500 cells" in m for _, m in rec.infos), 20.0)
-    wait_for("goal subscriber", lambda: goals.get_num_connections() > 0, 10.0)
+    wait_for("goal subscriber", lambda: goals.publisher.get_num_connections() > 0, 10.0)
     started = rec.now()
 
     def send(x, y, frame="map"):
-        g = PoseStamped()
-        g.header.frame_id = frame
-        g.header.stamp = rospy.Time.now()
-        g.pose.position.x, g.pose.position.y = x, y
-        g.pose.orientation.w = 1.0
-        n = len(rec.status)
-        goals.publish(g)
-        return n
-
-    def next_status(after, prefixes, timeout):
-        def find():
-            with rec.lock:
-                return next((s for _, s in rec.status[after:] if s.startswith(prefixes)), None)
-        return wait_for(f"a status starting with {prefixes}", find, timeout)
+        return goals.send(x, y, frame)[0]
+    next_status = goals.next_status
 
     # Invalid goals: inside the block in the corner, and in a frame tf does not know.
     n = send(4.0, 6.0)
@@ -177,14 +165,7 @@ def run(ctx):
         rec.counts["plan"], rec.counts["tentacles"], rec.counts["footprint"])
 
     # cmd_vel, all the way: safe and continuous.
-    heard = rec.commands(since=started)
-    gaps = [b[0] - a[0] for a, b in zip(heard, heard[1:])]
-    ctx.summary["cmd_vel messages, longest gap heard [s]"] = (len(heard), round(max(gaps, default=0.0), 3))
-    ctx.summary["planner's own longest cmd_vel gap [s]"] = rec.diagnostic("max cmd_vel gap [s]")
-    check(rec.diagnostics_count > 0, "the planner published nothing on /diagnostics")
-    bound = float(rec.diagnostic("max command yaw rate [rad/s]", "inf"))
-    faults = rosharness.command_faults(heard, max_yaw_rate=bound)
-    check(not faults, f"cmd_vel was not safe and continuous ({len(faults)} faults), e.g. {faults[:3]}")
+    rosharness.check_cmd_vel(ctx, rec, started)
     check(rec.diagnostic("missed deadlines") == "0", f"missed deadlines: {rec.diagnostic('missed deadlines')}")
     check(launch.poll() is None, f"roslaunch ended early with {launch.poll()}")
 

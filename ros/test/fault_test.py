@@ -21,6 +21,9 @@ alpha, zero when it must be) and continuous (no gap over rosharness.MAX_CMD_GAP)
                       before its footprint reaches the wall, and stays stopped
   map_obstacle_partial  ... by one with a block 1.8 m ahead, across the robot's way but with room above it: the
                       robot re-plans around it, and its footprint never touches it
+  map_huge            a 4000 x 4000 map holding the corridor: the planning thread takes seconds to prepare it,
+                      cmd_vel goes on at its rate meanwhile (zero once the last plan is 0.5 s old), and the
+                      robot drives on on the new map
   goal_replaced       a new goal 2.5 m ahead replaces (9, 7): the robot arrives at the new one
   goal_rejected       goals inside a wall, with a NaN coordinate, in an unknown frame, each sent while driving:
                       rejected with the reason, and each stops the robot within 0.2 s
@@ -32,8 +35,10 @@ Real time, 8-20 s each; a hard deadline stops a run after 90 s.
 """
 
 import copy
+import io
 import math
 import re
+import struct
 import sys
 import threading
 import time
@@ -49,7 +54,8 @@ JUMP_STOP = 0.25  # [s]: zero cmd_vel at most this long after the odometry jumps
 RESUME = 1.5  # [s]: driving again at most this long after the inputs are good again
 
 FAULTS = ("odom_stops", "odom_jump", "odom_out_of_order", "odom_nan", "odom_nan_thesis", "odom_huge_yaw_rate",
-          "map_obstacle", "map_obstacle_partial", "goal_replaced", "goal_rejected", "goal_cancelled", "step_deadline", "plan_deadline")
+          "map_obstacle", "map_obstacle_partial", "map_huge", "goal_replaced", "goal_rejected", "goal_cancelled",
+          "step_deadline", "plan_deadline")
 
 
 class Injector:
@@ -109,12 +115,11 @@ def run(ctx):
     ctx.binary("tentacles_sim")
     ctx.start_master()
     rospy = ctx.init_node("fault_test")
-    from geometry_msgs.msg import PoseStamped
     from std_msgs.msg import Empty
     injector = Injector(rospy)  # the first to subscribe /map: rospy hands a latched message to the first callback
     rec = rosharness.Recorder(rospy)
     rec.subscribe()
-    goals = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=10)
+    goals = rosharness.Goals(rospy, rec)
     cancel = rospy.Publisher("/tentacles_planner/cancel", Empty, queue_size=1)
 
     extra = {}
@@ -133,26 +138,12 @@ def run(ctx):
     wait_for("odometry from tentacles_sim", lambda: rec.odom_count > 10, 30.0)
     wait_for("the map relayed to the planner", lambda: injector.map is not None, 10.0)
     wait_for("the planner to prepare the map", lambda: any("map of 600 x 500 cells" in m for _, m in rec.infos), 30.0)
-    wait_for("the planner's subscriptions", lambda: goals.get_num_connections() > 0
+    wait_for("the planner's subscriptions", lambda: goals.publisher.get_num_connections() > 0
              and injector.odom_pub.get_num_connections() > 0 and cancel.get_num_connections() > 0, 10.0)
     wait_for("odometry relayed to the planner", lambda: injector.relayed > 10, 10.0)
     started = rec.now()
 
-    def send(x, y, frame="map"):
-        g = PoseStamped()
-        g.header.frame_id = frame
-        g.header.stamp = rospy.Time.now()
-        g.pose.position.x, g.pose.position.y = x, y
-        g.pose.orientation.w = 1.0
-        n = len(rec.status)
-        goals.publish(g)
-        return n, rec.now()
-
-    def next_status(after, prefixes, timeout):
-        def find():
-            with rec.lock:
-                return next((s for _, s in rec.status[after:] if s.startswith(prefixes)), None)
-        return wait_for(f"a status starting with {prefixes}", find, timeout)
+    send, next_status = goals.send, goals.next_status
 
     def drive(goal=GOAL, timeout=10.0):
         """Sends the goal until the planner accepts it (its odometry subscription may connect late)."""
@@ -372,6 +363,41 @@ def run(ctx):
                 final = rosharness.polygon_box_gap(rosharness.footprint_at(*rec.odom[1:4]), box)
                 check(final > 0.0 and rec.odom[4] == 0.0, f"the robot did not stay stopped ({final} m from the wall)")
             cancel.publish(Empty())
+        elif fault == "map_huge":
+            # The corridor in the corner of a 4000 x 4000 map (the rest unknown, so occupied), as raw bytes: the
+            # planning thread takes seconds to check and prepare 16 M cells, and the control loop goes on.
+            grid = injector.map
+            side = 4000
+            rows = bytes(v & 0xFF for v in grid.data)
+            w = grid.info.width
+            body = b"".join(rows[j * w:(j + 1) * w] + b"\xff" * (side - w) for j in range(grid.info.height))
+            body += b"\xff" * (side * (side - grid.info.height))
+            huge = copy.deepcopy(grid)
+            huge.header.stamp = rospy.Time.now()
+            huge.info.width = huge.info.height = side
+            huge.data = []
+            head = io.BytesIO()
+            huge.serialize(head)  # everything up to the cells, then the empty data's length
+            raw = head.getvalue()[:-4] + struct.pack("<I", len(body)) + body
+
+            class Raw(type(grid)):
+                def serialize(self, buff):
+                    buff.write(raw)
+            message = Raw()
+            t1 = rec.now()
+            injector.map_pub.publish(message)
+            prepared = wait_for("the planner to prepare the huge map",
+                                lambda: next((m for _, m in rec.infos if f"map of {side} x {side}" in m), None), 60.0)
+            ctx.summary["the planner"] = prepared
+            took = float(re.search(r"prepared in ([0-9.]+) ms", prepared).group(1)) / 1000.0
+            ctx.summary["planning thread busy with the map [s]"] = round(took, 2)
+            check(took > 0.5, f"preparing the map took {took} s: too short to show that the control loop goes on")
+            t2 = rec.now()
+            all_heard = rec.commands(t1, t2)
+            ctx.summary["cmd_vel messages meanwhile"] = len(all_heard)
+            check(len(all_heard) >= 0.8 * rosharness.CONTROL_RATE * (t2 - t1) - 1,
+                  f"only {len(all_heard)} cmd_vel messages in the {t2 - t1:.2f} s the map took")
+            moving_after(t2, within=3.0)
         elif fault == "goal_replaced":
             target = (rec.odom[1] + 2.5, 2.0)
             n1, t1 = send(*target)
@@ -409,14 +435,7 @@ def run(ctx):
 
     # --- always: safe, continuous, alive -------------------------------------------------------------------
     time.sleep(0.3)
-    heard = rec.commands(since=started)
-    gaps = [b[0] - a[0] for a, b in zip(heard, heard[1:])]
-    ctx.summary["cmd_vel messages, longest gap heard [s]"] = (len(heard), round(max(gaps, default=0.0), 3))
-    ctx.summary["planner's own longest cmd_vel gap [s]"] = rec.diagnostic("max cmd_vel gap [s]")
-    check(rec.diagnostics_count > 0, "the planner published nothing on /diagnostics")
-    bound = float(rec.diagnostic("max command yaw rate [rad/s]", "inf"))
-    faults = rosharness.command_faults(heard, max_yaw_rate=bound)
-    check(not faults, f"cmd_vel was not safe and continuous ({len(faults)} faults), e.g. {faults[:3]}")
+    rosharness.check_cmd_vel(ctx, rec, started)
     recent = rec.commands(since=rec.now() - 0.5)
     check(len(recent) >= 10, f"the planner no longer publishes at its rate ({len(recent)} in the last 0.5 s)")
     check(rec.diagnostic("callback errors") == "0", f"callback errors: {rec.diagnostic('callback errors')} "

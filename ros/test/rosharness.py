@@ -293,6 +293,46 @@ class Recorder:
         rospy.Subscriber("/map", OccupancyGrid, self.counter("map"))
 
 
+class Goals:
+    """Goals for the planner on /move_base_simple/goal, and its answers on ~status."""
+
+    def __init__(self, rospy, rec):
+        from geometry_msgs.msg import PoseStamped
+        self.rospy, self.rec, self.PoseStamped = rospy, rec, PoseStamped
+        self.publisher = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=10)
+
+    def send(self, x, y, frame="map"):
+        """Publishes the goal; returns how many statuses came before it, and when (ROS time)."""
+        g = self.PoseStamped()
+        g.header.frame_id = frame
+        g.header.stamp = self.rospy.Time.now()
+        g.pose.position.x, g.pose.position.y = x, y
+        g.pose.orientation.w = 1.0
+        n = len(self.rec.status)
+        self.publisher.publish(g)
+        return n, self.rec.now()
+
+    def next_status(self, after, prefixes, timeout):
+        """The first status after the first `after` that starts with one of the prefixes."""
+        def find():
+            with self.rec.lock:
+                return next((s for _, s in self.rec.status[after:] if s.startswith(prefixes)), None)
+        return wait_for(f"a status starting with {prefixes}", find, timeout)
+
+
+def check_cmd_vel(ctx, rec, since):
+    """The checks every integration test ends with: what was heard on cmd_vel since `since` is safe and
+    continuous (command_faults, with the node's yaw-rate bound from /diagnostics), and the counts in the summary."""
+    heard = rec.commands(since=since)
+    gaps = [b[0] - a[0] for a, b in zip(heard, heard[1:])]
+    ctx.summary["cmd_vel messages, longest gap heard [s]"] = (len(heard), round(max(gaps, default=0.0), 3))
+    ctx.summary["planner's own longest cmd_vel gap [s]"] = rec.diagnostic("max cmd_vel gap [s]")
+    ctx.check(rec.diagnostics_count > 0, "the planner published nothing on /diagnostics")
+    bound = float(rec.diagnostic("max command yaw rate [rad/s]", "inf"))
+    faults = command_faults(heard, max_yaw_rate=bound)
+    ctx.check(not faults, f"cmd_vel was not safe and continuous ({len(faults)} faults), e.g. {faults[:3]}")
+
+
 def wait_for(what, predicate, timeout, step=0.02, clock=time.monotonic):
     end = clock() + timeout
     while clock() < end:

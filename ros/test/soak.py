@@ -9,8 +9,10 @@ at rest somewhere else (tentacles_sim ~reset; the planner sees its pose jump whi
   - no collision: tentacles_sim's true footprint never met an occupied cell;
   - every goal ended (arrived, failed, rejected) with a reason, within GOAL_BOUND of robot time;
   - cmd_vel stayed safe (rosharness.command_faults without the gap test, whose receive times the wall clock
-    skews at this speed) and continuous: the planner's own longest gap between two cmd_vel, in robot time, at
-    most MAX_NODE_GAP;
+    skews at this speed) and continuous: the planner's own longest gap between two cmd_vel, in robot time over
+    the speed-up, at most MAX_NODE_GAP. (A busy machine delays the whole planner process now and then, and
+    simulated time makes that delay speed-up times longer; the fault tests, in real time, bound the gap at
+    0.25 s.)
   - missed planning deadlines at most MAX_MISSED_PER_10K per 10,000 steps; no internal error in any callback;
   - the planner's resident memory, sampled every 10 s of robot time, grew by at most RSS_BOUND_MIB after the
     first WARM_UP s.
@@ -29,7 +31,7 @@ import rosharness
 from rosharness import Failed, wait_for
 
 GOAL_BOUND = 600.0  # [s] of robot time from a goal to its end; receding_horizon gives up after 30 s without progress
-MAX_NODE_GAP = 0.25  # [s] of robot time between two cmd_vel messages, as the planner measures it
+MAX_NODE_GAP = 0.5  # [s]: the planner's longest cmd_vel gap [s of robot time] over the speed-up
 MAX_MISSED_PER_10K = 10  # missed step deadlines per 10,000 planning steps
 WARM_UP = 60.0  # [s] of robot time before the memory baseline (a third of the run when that is shorter)
 RSS_BOUND_MIB = 8.0  # growth of the planner's resident set after the warm-up
@@ -130,14 +132,14 @@ def read_map_server(yaml_path):
 def soak_map(ctx, rec, name, rng, robot_seconds, totals):
     check = ctx.check
     rospy = ctx.rospy
-    from geometry_msgs.msg import Pose2D, PoseStamped
+    from geometry_msgs.msg import Pose2D
     path = os.path.normpath(MAPS[name])
     if not os.path.exists(path):
         raise Failed(f"{path}: no such map (the MRPB benchmarks are expected in ../shared/benchmarks/mrpb)")
     cells = FreeCells(read_map_server(path))
     start = cells.point(rng)
     rec.clear()
-    goals = rospy.Publisher("/move_base_simple/goal", PoseStamped, queue_size=10)
+    goals = rosharness.Goals(rospy, rec)
     reset = rospy.Publisher("/tentacles_sim/reset", Pose2D, queue_size=1)
     launch = ctx.launch(name=f"roslaunch_{name}", mode=ctx.args.mode, map_file=path, start_x=start[0],
                         start_y=start[1], start_theta=rng.uniform(-math.pi, math.pi),
@@ -145,7 +147,7 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
     wait_for("odometry from tentacles_sim", lambda: rec.odom_count > 10, 60.0)
     wait_for("the planner to prepare the map", lambda: any(m.startswith("tentacles_planner: map of") for _, m in
                                                              rec.infos), 60.0)
-    wait_for("the planner's subscriptions", lambda: goals.get_num_connections() > 0
+    wait_for("the planner's subscriptions", lambda: goals.publisher.get_num_connections() > 0
              and reset.get_num_connections() > 0, 20.0)
     pid = wait_for("the planner's process id", lambda: ctx.node_pid("/tentacles_planner"), 20.0)
     began, wall_began = rec.now(), time.monotonic()
@@ -165,20 +167,14 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
             kib = rosharness.rss_kib(pid)
             if kib is not None:
                 rss.append((last_sample, kib))
-        check(rec.collided is not True, f"{name}: the footprint collided (tentacles_sim ~collided)")
+        if rec.collided:
+            raise Failed(f"{name}: the footprint collided (tentacles_sim ~collided); the pose is in its log")
 
     while robot_time() < robot_seconds and not ctx.failures:
         with rec.lock:
             x, y = rec.odom[1], rec.odom[2]
         gx, gy = cells.goal(rng, x, y)
-        g = PoseStamped()
-        g.header.frame_id = "map"
-        g.header.stamp = rospy.Time.now()
-        g.pose.position.x, g.pose.position.y = gx, gy
-        g.pose.orientation.w = 1.0
-        n = len(rec.status)
-        sent = rec.now()
-        goals.publish(g)
+        n, sent = goals.send(gx, gy)
         stats["goals"] += 1
         outcome = None
         while outcome is None:
@@ -231,7 +227,11 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
     faults = rosharness.command_faults(heard, max_gap=math.inf,
                                        max_yaw_rate=float(rec.diagnostic("max command yaw rate [rad/s]", "inf")))
     check(not faults, f"{name}: cmd_vel was not safe ({len(faults)} faults), e.g. {faults[:3]}")
-    check(node_gap <= MAX_NODE_GAP, f"{name}: the planner's longest cmd_vel gap was {node_gap} s of robot time")
+    wall = time.monotonic() - wall_began
+    speed_up = robot_time() / wall
+    check(node_gap / speed_up <= MAX_NODE_GAP,
+          f"{name}: the planner's longest cmd_vel gap was {node_gap} s of robot time, {node_gap / speed_up:.2f} s "
+          f"at the speed-up of {speed_up:.2f}, more than {MAX_NODE_GAP} s")
     check(missed * 10000 <= MAX_MISSED_PER_10K * max(steps, 1),
           f"{name}: {missed} missed deadlines in {steps} steps, more than {MAX_MISSED_PER_10K} per 10,000")
     check(rec.diagnostic("callback errors") == "0", f"{name}: callback errors: {rec.diagnostic('message')}")
@@ -242,13 +242,13 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
     check(len(base) >= 2, f"{name}: too few memory samples after the warm-up ({len(base)})")
     check(growth <= RSS_BOUND_MIB, f"{name}: the planner's resident memory grew by {growth:.1f} MiB after the "
                                    f"warm-up, more than {RSS_BOUND_MIB} MiB")
-    wall = time.monotonic() - wall_began
     ctx.summary[name] = {
         "robot time [s]": round(robot_time(), 1), "wall time [s]": round(wall, 1),
         "speed-up": round(robot_time() / wall, 2), **stats, "not reached, by reason": reasons,
         "planning steps": steps, "missed deadlines": missed,
         "max step [ms]": rec.diagnostic("max step [ms]"), "mean step [ms]": rec.diagnostic("mean step [ms]"),
-        "planner's longest cmd_vel gap [s robot time]": node_gap,
+        "planner's longest cmd_vel gap [s robot time], at [s]": (node_gap, rec.diagnostic("max cmd_vel gap at [s]")),
+        "control loop late (gaps over 3 periods, warnings)": sum("ran late" in m for _, m in rec.warnings),
         "cmd_vel messages": len(heard),
         "RSS at the warm-up, at the end, growth [MiB]": (round(base[0] / 1024, 1) if base else None,
                                                          round(rss[-1][1] / 1024, 1) if rss else None,

@@ -7,8 +7,10 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <random>
 
+#include "corridor_settings.hpp"
 #include "follower.hpp"
 #include "tentacles/collision.hpp"
 #include "tentacles/io/map_server.hpp"
@@ -192,15 +194,6 @@ TEST(RosCore, PaddingGrowsTheFootprintOnEverySide) {
   EXPECT_THROW(core::padded(norma, -0.1), core::Error);
 }
 
-core::PlannerSettings corridor_settings() {
-  core::PlannerSettings s = core::default_planner_settings();
-  s.length_scale = 0.1;
-  s.time_weight = 0.25;
-  s.arrival_tolerance = 0.5;
-  s.max_iterations = 300;
-  return s;
-}
-
 TEST(RosCore, StepIsThePlannersStep) {
   const core::Map map = core::Map::load(kCorridorMap, false);
   const core::Robot norma = core::named_robot("norma");
@@ -264,6 +257,48 @@ TEST(RosCore, NoStepCommandsMoreThanMaxStepYawRate) {
     EXPECT_LE(std::abs(step.command.yaw_rate), bound) << i;
   }
   EXPECT_GT(chosen, 100);
+}
+
+// The soak's collision: a robot still turning after a stop (the thesis model slews its yaw rate down at alpha
+// with the speed at zero) is given a tentacle whose transient starts at the measured yaw rate. Commands
+// ramped from the measured yaw rate drive that tentacle; ramped from zero, as the node did, the robot first
+// slows its turn and drives wide of it, by more than the corridor's 5 cm of padding.
+TEST(RosCore, AfterAStopTheRampStartsFromTheMeasuredYawRate) {
+  const core::PlannerSettings settings = corridor_settings();
+  tentacles::PatternParams params;
+  params.length_scale = settings.length_scale;
+  params.rotational_acceleration = settings.rotational_acceleration;
+  const tentacles::MotionState start{{2.0, 2.0, 0.3}, 0.4};  // turning left at 0.4 rad/s, at rest
+  const auto pattern =
+      tentacles::make_pattern(params, tentacles::Method::modified, start, settings.speed_set, 1.0);
+  const tentacles::Tentacle& tightest = pattern.front();
+  ASSERT_GT(std::abs(tightest.yaw_rate()), 0.5);
+  const double rate = 30.0, step = settings.rotational_acceleration / rate, length = 0.8;
+  const auto drive = [&](bool from_measured) {
+    tentacles::RobotModelParams model;
+    model.rotational_acceleration = settings.rotational_acceleration;
+    tentacles::DifferentialDriveSimulator robot(model);
+    robot.reset(start, 0.0);
+    std::optional<double> last;
+    if (!from_measured) last = 0.0;  // what the node's ramp held after a stop
+    double worst = 0.0;
+    for (double travelled = 0.0; travelled < length;) {
+      const double w = core::ramp_yaw_rate(tightest.yaw_rate(), last, robot.state().yaw_rate, step);
+      last = w;
+      robot.command({tightest.speed(), w});
+      robot.advance(1.0 / rate);
+      travelled += tightest.speed() / rate;
+      const tentacles::MotionState planned = tightest.state_at(std::min(travelled, tightest.length()));
+      worst = std::max(
+          worst, std::hypot(robot.state().pose.x - planned.pose.x, robot.state().pose.y - planned.pose.y));
+    }
+    return worst;
+  };
+  const double on = drive(true), wide = drive(false);
+  std::cout << "off the tentacle after 0.8 m: ramped from the measured yaw rate " << on << " m, from zero "
+            << wide << " m\n";
+  EXPECT_LT(on, 0.01);   // a fifth of the padding: the 30 Hz commands' steps (8 mm measured)
+  EXPECT_GT(wide, 0.1);  // twice the padding (0.26 m measured)
 }
 
 TEST(RosCore, EveryTentacleBlockedIsCountedAsTheLibraryWordsIt) {

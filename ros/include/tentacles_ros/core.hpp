@@ -72,6 +72,11 @@ PlannerSettings default_planner_settings();
 void validate(const PlannerSettings& settings);
 /// v_k of the settings' speed set [m/s].
 double set_speed(const PlannerSettings& settings);
+/// The yaw rate to command on the way to `target`, at most `max_step` from the last one commanded, or, after
+/// a stop (`last` empty), from the measured one: the modified tentacles start their transient at the measured
+/// yaw rate, and a robot still turning after a stop must not first be slowed to zero [rad/s].
+double ramp_yaw_rate(double target, std::optional<double> last, double measured, double max_step);
+
 /// The largest |omega| a step can choose: the speed set's fastest steady yaw rate max_j |v_k / r_j| at the
 /// smallest zoom, sigma (the tentacles tighten as the zoom shrinks) [rad/s].
 double max_step_yaw_rate(const PlannerSettings& settings);
