@@ -373,7 +373,7 @@ class PlannerNode {
         publish_zero();
       }
       const Checked<GoalInput> goal = check_goal(*message);
-      if (!goal) return reject("goal", goal.reason);
+      if (!goal) return reject(goal.reason);
       core::Point point = goal.value->point;
       const std::string frame = goal.value->frame.empty() ? s_.map_frame : goal.value->frame;
       if (frame != s_.map_frame) {
@@ -381,13 +381,13 @@ class PlannerNode {
         try {
           t = tf_buffer_.lookupTransform(s_.map_frame, frame, ros::Time(0));
         } catch (const tf2::TransformException& e) {
-          return reject("goal", format("the goal is in frame \"%s\", which tf cannot transform to \"%s\": %s",
-                                       frame.c_str(), s_.map_frame.c_str(), e.what()));
+          return reject(format("the goal is in frame \"%s\", which tf cannot transform to \"%s\": %s",
+                               frame.c_str(), s_.map_frame.c_str(), e.what()));
         }
         const Checked<StampedPose> checked = check_transform(t, ros::Time::now().toSec(), 0.0, true);
         if (!checked)
-          return reject("goal", format("the transform %s -> %s is refused: %s", s_.map_frame.c_str(),
-                                       frame.c_str(), checked.reason.c_str()));
+          return reject(format("the transform %s -> %s is refused: %s", s_.map_frame.c_str(), frame.c_str(),
+                               checked.reason.c_str()));
         const tf2::Transform transform(
             tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
                             t.transform.rotation.w),
@@ -395,8 +395,8 @@ class PlannerNode {
         const tf2::Vector3 p = transform * tf2::Vector3(point.x, point.y, message->pose.position.z);
         point = {p.x(), p.y()};
         if (!(std::abs(point.x) <= kMaxCoordinate && std::abs(point.y) <= kMaxCoordinate))
-          return reject("goal", format("the goal is at (%g, %g) in \"%s\": must be within %g m of the origin",
-                                       point.x, point.y, s_.map_frame.c_str(), kMaxCoordinate));
+          return reject(format("the goal is at (%g, %g) in \"%s\": must be within %g m of the origin",
+                               point.x, point.y, s_.map_frame.c_str(), kMaxCoordinate));
       }
       pending_ = Pending{generation_, point};
       // The planning thread checks it against the map; wake it now rather than at its next tick.
@@ -482,14 +482,14 @@ class PlannerNode {
       if (!pending_) return;
       pending = *pending_;
       pending_.reset();
-      if (!planner_) return reject("goal", "no map yet on " + map_sub_.getTopic());
+      if (!planner_) return reject("no map yet on " + map_sub_.getTopic());
     }
     const std::optional<std::string> invalid = planner_->check_destination(pending.point);
     std::unique_lock<std::mutex> lock(mutex_);
     if (generation_ != pending.generation) return;  // cancelled or replaced meanwhile
-    if (invalid) return reject("goal", *invalid);
+    if (invalid) return reject(*invalid);
     const std::optional<Measured> measured = fresh_measurement();
-    if (!measured) return reject("goal", "cannot plan now: " + last_why_);
+    if (!measured) return reject("cannot plan now: " + last_why_);
     Goal goal;
     goal.generation = pending.generation;
     goal.point = pending.point;
@@ -699,8 +699,10 @@ class PlannerNode {
 
   // --- goals (either thread, under the lock) ---------------------------------------------------------------
 
-  void reject(const std::string& input, const std::string& why) {
-    refuse(input, why);
+  void reject(const std::string& why) {
+    Refusals& r = stats_.refused["goal"];  // counted, and warned about below, every time
+    ++r.count;
+    r.last = why;
     ROS_WARN("tentacles_planner: goal rejected: %s", why.c_str());
     set_status("rejected", why);
   }

@@ -388,11 +388,10 @@ def run(ctx):
             injector.map_pub.publish(message)
             prepared = wait_for("the planner to prepare the huge map",
                                 lambda: next((m for _, m in rec.infos if f"map of {side} x {side}" in m), None), 60.0)
-            ctx.summary["the planner"] = prepared
-            took = float(re.search(r"prepared in ([0-9.]+) ms", prepared).group(1)) / 1000.0
-            ctx.summary["planning thread busy with the map [s]"] = round(took, 2)
-            check(took > 0.5, f"preparing the map took {took} s: too short to show that the control loop goes on")
             t2 = rec.now()
+            ctx.summary["the planner"] = prepared
+            ctx.summary["from the map sent to the map prepared [s]"] = round(t2 - t1, 2)
+            check(t2 - t1 > 0.5, f"the map took {t2 - t1:.2f} s: too short to show that the control loop goes on")
             all_heard = rec.commands(t1, t2)
             ctx.summary["cmd_vel messages meanwhile"] = len(all_heard)
             check(len(all_heard) >= 0.8 * rosharness.CONTROL_RATE * (t2 - t1) - 1,
