@@ -384,6 +384,8 @@ def run(ctx):
                 def serialize(self, buff):
                     buff.write(raw)
             message = Raw()
+            pid = ctx.node_pid("/tentacles_planner")
+            before = rosharness.rss_kib(pid, "VmHWM")
             t1 = rec.now()
             injector.map_pub.publish(message)
             prepared = wait_for("the planner to prepare the huge map",
@@ -391,6 +393,10 @@ def run(ctx):
             t2 = rec.now()
             ctx.summary["the planner"] = prepared
             ctx.summary["from the map sent to the map prepared [s]"] = round(t2 - t1, 2)
+            peak = rosharness.rss_kib(pid, "VmHWM")
+            if before is not None and peak is not None:
+                ctx.summary["planner's peak memory before, after [MiB]; per cell [bytes]"] = (
+                    round(before / 1024, 1), round(peak / 1024, 1), round((peak - before) * 1024 / side**2, 2))
             check(t2 - t1 > 0.5, f"the map took {t2 - t1:.2f} s: too short to show that the control loop goes on")
             all_heard = rec.commands(t1, t2)
             ctx.summary["cmd_vel messages meanwhile"] = len(all_heard)

@@ -78,12 +78,12 @@ def alive(pid):
         return False
 
 
-def rss_kib(pid):
-    """The resident set size of a process [KiB], None when it is gone."""
+def rss_kib(pid, field="VmRSS"):
+    """The resident set size of a process [KiB] (VmHWM: its peak), None when it is gone."""
     try:
         with open(f"/proc/{pid}/status") as f:
             for line in f:
-                if line.startswith("VmRSS:"):
+                if line.startswith(field + ":"):
                     return int(line.split()[1])
     except OSError:
         return None
