@@ -15,7 +15,8 @@ at rest somewhere else (tentacles_sim ~reset; the planner sees its pose jump whi
     0.25 s.)
   - missed planning deadlines at most MAX_MISSED_PER_10K per 10,000 steps; no internal error in any callback;
   - the planner's resident memory, sampled every 10 s of robot time, grew by at most RSS_BOUND_MIB after the
-    first WARM_UP s.
+    first WARM_UP s. (Under AddressSanitizer the nodes run with quarantine_size_mb=0: its quarantine of freed
+    memory, 256 MB by default, would otherwise grow the resident size by 88 MiB in a minute.)
 
     scripts/soak.sh --hours 1                 # an hour of robot time in each map
     ros/test/soak.py --devel build/ros/devel --package ros --robot-seconds 60   # what CI runs (RosSoak.short)
@@ -24,6 +25,7 @@ at rest somewhere else (tentacles_sim ~reset; the planner sees its pose jump whi
 import math
 import os
 import random
+import subprocess
 import sys
 import time
 
@@ -262,7 +264,19 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
     ctx.processes.stop(launch)
 
 
+def sanitized(binary):
+    """Whether a binary is built with AddressSanitizer (it links libasan)."""
+    try:
+        return "libasan" in subprocess.run(["ldd", binary], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
 def run(ctx):
+    if sanitized(ctx.binary("tentacles_planner")):
+        options = os.environ.get("ASAN_OPTIONS", "")
+        os.environ["ASAN_OPTIONS"] = (options + ":" if options else "") + "quarantine_size_mb=0"
+        ctx.summary["AddressSanitizer"] = "the nodes run with quarantine_size_mb=0, so that RSS is memory in use"
     ctx.binary("tentacles_planner")
     ctx.binary("tentacles_sim")
     ctx.start_master()
