@@ -16,6 +16,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/serialization.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -101,8 +102,12 @@ std::optional<core::State> odometry(const nav_msgs::Odometry& m, PoseTracker& tr
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  std::vector<std::uint8_t> bytes(data + 1, data + size);  // IStream wants a mutable buffer
-  ros::serialization::IStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+  // IStream wants a mutable buffer, and roscpp always hands it one that exists, even for an empty message
+  // (new uint8_t[0]): never a null pointer, which IStream would step past (UBSan's first finding here).
+  const std::size_t length = size - 1;
+  std::vector<std::uint8_t> buffer(std::max<std::size_t>(length, 1));
+  std::copy(data + 1, data + size, buffer.begin());
+  ros::serialization::IStream stream(buffer.data(), static_cast<std::uint32_t>(length));
   switch (data[0] % 5) {
     case 0: {
       nav_msgs::Odometry m;
@@ -112,7 +117,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 1: {
-      const Checked<nav_msgs::OccupancyGrid> message = deserialize_grid(bytes.data(), bytes.size());
+      const Checked<nav_msgs::OccupancyGrid> message = deserialize_grid(buffer.data(), length);
       if (!message) break;
       const Checked<MapInput> map = check_map(*message.value, limits(), "map", 0.0);
       if (!map) break;

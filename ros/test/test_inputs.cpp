@@ -331,6 +331,9 @@ TEST(RosInputs, MapsAreDeserialisedOnlyWhenTheirLengthsFit) {
       0u);
   for (std::size_t cut = 0; cut < bytes.size(); ++cut)
     EXPECT_FALSE(deserialize_grid(bytes.data(), cut)) << cut;
+  // An empty message, even without a buffer (the fuzz target's first finding was a null buffer given to
+  // roscpp's IStream; fuzz/regressions/ros_messages/empty-message): refused before any pointer moves.
+  EXPECT_EQ(deserialize_grid(nullptr, 0).reason, "the message is truncated in header.frame_id");
 }
 
 TEST(RosInputs, AnOlderMapThanTheOneInUseIsRefused) {
