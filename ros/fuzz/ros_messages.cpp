@@ -1,0 +1,161 @@
+// Fuzz target ros_messages: what tentacles_planner does with the bytes of a message, up to the library's
+// inputs. The first byte picks the message; the rest is its ROS serialisation (what arrives on the wire):
+//   0  nav_msgs/Odometry        check_odometry, a PoseTracker, then a Planner::step from the accepted state
+//   1  nav_msgs/OccupancyGrid   deserialize_grid (the node's own deserialisation), check_map, core::Map and a
+//                               Planner on it, a destination check and a step
+//   2  geometry_msgs/PoseStamped  check_goal, then Planner::check_destination
+//   3  a run of nav_msgs/Odometry, back to back, through one PoseTracker
+//   4  geometry_msgs/TransformStamped  check_transform (the robot's pose, and a goal's static frame)
+// A refusal is fine; an exception, a crash, a sanitizer report, a hang or a leak is a finding. The library
+// may not refuse what the checks accepted: its core::Error escapes here, as it would reach the node's
+// callback boundary (where it stops the chair). The seed corpus is fuzz/corpus/ros_messages/, written by
+// ros/fuzz/make_corpus.py.
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/serialization.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "../test/corridor_settings.hpp"
+#include "tentacles_ros/core.hpp"
+#include "tentacles_ros/inputs.hpp"
+
+namespace {
+
+using namespace tentacles_ros;
+
+constexpr double kNow = 1000.0;  // [s]: the corpus is stamped about then
+
+/// The node's defaults for ros/config/norma_corridor.yaml: twice what it commands.
+InputLimits corridor_limits() {
+  InputLimits limits;
+  limits.max_speed = 2.0 * core::set_speed(corridor_settings());
+  limits.max_yaw_rate = 2.0 * core::max_step_yaw_rate(corridor_settings());
+  limits.max_map_cells = 1 << 20;
+  return limits;
+}
+
+/// A 6 m x 4 m room at 0.05 m/cell with a pillar, and Norma's planner on it.
+struct Room {
+  core::Robot robot = core::padded(core::named_robot("norma"), 0.05);
+  core::Map map = make_map();
+  core::Planner planner{map, robot, corridor_settings()};
+
+  static core::Map make_map() {
+    core::Grid grid;
+    grid.width = 120;
+    grid.height = 80;
+    grid.resolution = 0.05;
+    grid.data.assign(120 * 80, 0);
+    for (int j = 30; j < 50; ++j)
+      for (int i = 70; i < 80; ++i) grid.data[j * 120 + i] = 100;
+    return core::Map::from_grid(grid, false);
+  }
+};
+
+const Room& room() {
+  static const Room instance;
+  return instance;
+}
+
+const InputLimits& limits() {
+  static const InputLimits instance = corridor_limits();
+  return instance;
+}
+
+template <class Message>
+bool deserialize(ros::serialization::IStream& stream, Message& message) {
+  try {
+    ros::serialization::deserialize(stream, message);
+    return true;
+  } catch (const ros::serialization::StreamOverrunException&) {
+    return false;  // truncated: roscpp drops such a message too
+  }
+}
+
+void step_from(const core::Planner& planner, const core::State& state, const core::Point& goal) {
+  const core::Step step = planner.step(state, goal, 1.0, 0.0, 0, 0.05);
+  (void)step;
+}
+
+/// The state the node would plan from, when the message is accepted (now: the target's, or just after the
+/// message's own stamp, so that the stamp checks pass as often as they fail).
+std::optional<core::State> odometry(const nav_msgs::Odometry& m, PoseTracker& tracker) {
+  const double stamp = static_cast<double>(m.header.stamp.sec) + 1e-9 * m.header.stamp.nsec;
+  std::optional<core::State> state;
+  for (const double now : {kNow, stamp + 0.01}) {
+    const Checked<OdometryInput> checked = check_odometry(m, limits(), "odom", now);
+    if (!checked) continue;
+    if (tracker.update(checked.value->pose).verdict == PoseTracker::Verdict::refused) continue;
+    state = core::State{checked.value->pose.pose, checked.value->yaw_rate};
+  }
+  return state;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  // IStream wants a mutable buffer, and roscpp always hands it one that exists, even for an empty message
+  // (new uint8_t[0]): never a null pointer, which IStream would step past (UBSan's first finding here).
+  const std::size_t length = size - 1;
+  std::vector<std::uint8_t> buffer(std::max<std::size_t>(length, 1));
+  std::copy(data + 1, data + size, buffer.begin());
+  ros::serialization::IStream stream(buffer.data(), static_cast<std::uint32_t>(length));
+  switch (data[0] % 5) {
+    case 0: {
+      nav_msgs::Odometry m;
+      PoseTracker tracker(limits());
+      if (!deserialize(stream, m)) break;
+      if (const auto state = odometry(m, tracker)) step_from(room().planner, *state, {5.0, 2.0});
+      break;
+    }
+    case 1: {
+      const Checked<nav_msgs::OccupancyGrid> message = deserialize_grid(buffer.data(), length);
+      if (!message) break;
+      const Checked<MapInput> map = check_map(*message.value, limits(), "map", 0.0);
+      if (!map) break;
+      const core::Grid& g = map.value->grid;
+      const core::Map prepared =
+          core::Map::from_grid(g, g.data.size() % 2 == 1);  // unknown_is_free, either way
+      const core::Planner planner(prepared, room().robot, corridor_settings());
+      const core::Point centre{g.origin.x + 0.5 * g.width * g.resolution,
+                               g.origin.y + 0.5 * g.height * g.resolution};
+      (void)planner.check_destination(centre);
+      step_from(planner, {{g.origin.x + g.resolution, centre.y, 0.0}, 0.0}, centre);
+      break;
+    }
+    case 2: {
+      geometry_msgs::PoseStamped m;
+      if (!deserialize(stream, m)) break;
+      const Checked<GoalInput> goal = check_goal(m);
+      if (goal) (void)room().planner.check_destination(goal.value->point);
+      break;
+    }
+    case 3: {
+      PoseTracker tracker(limits());
+      nav_msgs::Odometry m;
+      std::optional<core::State> last;
+      for (int n = 0; n < 64 && stream.getLength() > 0 && deserialize(stream, m); ++n)
+        if (const auto state = odometry(m, tracker)) last = state;
+      if (last) step_from(room().planner, *last, {5.0, 2.0});
+      break;
+    }
+    case 4: {
+      geometry_msgs::TransformStamped m;
+      if (!deserialize(stream, m)) break;
+      for (const bool static_ok : {false, true}) {
+        const Checked<StampedPose> pose = check_transform(m, kNow, 1.0, static_ok);
+        if (pose) step_from(room().planner, {pose.value->pose, 0.0}, {5.0, 2.0});
+      }
+      break;
+    }
+  }
+  return 0;
+}
