@@ -11,6 +11,7 @@
 #include "tentacles/collision.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io/map_server.hpp"
+#include "tentacles/limits.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/robot.hpp"
@@ -236,6 +237,13 @@ void validate(const PlannerSettings& settings) {
 double set_speed(const PlannerSettings& settings) {
   const t::PlannerConfig c = to_library(settings);
   return translated([&] { return t::SpeedSet(c.pattern, c.speed_set).speed(); });
+}
+
+double library_max_speed() {
+  return t::kMaxSpeed;
+}
+double library_max_yaw_rate() {
+  return t::kMaxYawRate;
 }
 
 double ramp_yaw_rate(double target, std::optional<double> last, double measured, double max_step) {

@@ -115,11 +115,11 @@ Settings read_settings(ParamReader& p) {
   if (!(s.limits.odom_timeout > 0.0 && s.limits.odom_timeout <= 10.0))
     p.fail("odom_timeout", format("= %g: must be in (0, 10] s", s.limits.odom_timeout));
   s.transform_timeout = p.real("transform_timeout", s.transform_timeout);
-  if (!(s.transform_timeout >= 0.0))
-    p.fail("transform_timeout", format("= %g: must be >= 0 s (0: any age)", s.transform_timeout));
+  if (!(s.transform_timeout >= 0.0 && s.transform_timeout <= 60.0))
+    p.fail("transform_timeout", format("= %g: must be in [0, 60] s (0: any age)", s.transform_timeout));
   s.progress_timeout = p.real("progress_timeout", s.progress_timeout);
-  if (!(s.progress_timeout > 0.0))
-    p.fail("progress_timeout", format("= %g: must be > 0 s", s.progress_timeout));
+  if (!(s.progress_timeout > 0.0 && s.progress_timeout <= 3600.0))
+    p.fail("progress_timeout", format("= %g: must be in (0, 3600] s", s.progress_timeout));
   s.step_deadline = p.real("step_deadline", s.step_deadline);
   if (!(s.step_deadline > 0.0 && s.step_deadline <= 10.0))
     p.fail("step_deadline", format("= %g: must be in (0, 10] s", s.step_deadline));
@@ -127,17 +127,21 @@ Settings read_settings(ParamReader& p) {
   if (!(s.plan_deadline > 0.0 && s.plan_deadline <= 600.0))
     p.fail("plan_deadline", format("= %g: must be in (0, 600] s", s.plan_deadline));
   s.path_spacing = p.real("path_spacing", s.path_spacing);
-  if (!(s.path_spacing > 0.0)) p.fail("path_spacing", format("= %g: must be > 0 m", s.path_spacing));
+  // Bounded below: each cycle publishes the tentacle's length over this many poses.
+  if (!(s.path_spacing >= 0.001 && s.path_spacing <= 10.0))
+    p.fail("path_spacing", format("= %g: must be in [0.001, 10] m", s.path_spacing));
   s.marker_points = p.integer("marker_points", s.marker_points);
   if (s.marker_points < 2 || s.marker_points > 1000)
     p.fail("marker_points", format("= %d: must be in 2..1000", s.marker_points));
   s.gains.lateral = p.real("lateral_gain", s.gains.lateral);
-  if (!(s.gains.lateral >= 0.0)) p.fail("lateral_gain", format("= %g: must be >= 0", s.gains.lateral));
+  if (!(s.gains.lateral >= 0.0 && s.gains.lateral <= 100.0))
+    p.fail("lateral_gain", format("= %g: must be in [0, 100] 1/m^2", s.gains.lateral));
   s.gains.heading = p.real("heading_gain", s.gains.heading);
-  if (!(s.gains.heading >= 0.0)) p.fail("heading_gain", format("= %g: must be >= 0", s.gains.heading));
+  if (!(s.gains.heading >= 0.0 && s.gains.heading <= 100.0))
+    p.fail("heading_gain", format("= %g: must be in [0, 100] 1/m", s.gains.heading));
   s.gains.max_path_error = p.real("max_path_error", s.gains.max_path_error);
-  if (!(s.gains.max_path_error > 0.0))
-    p.fail("max_path_error", format("= %g: must be > 0 m", s.gains.max_path_error));
+  if (!(s.gains.max_path_error > 0.0 && s.gains.max_path_error <= 10.0))
+    p.fail("max_path_error", format("= %g: must be in (0, 10] m", s.gains.max_path_error));
   s.ramp_yaw_rate = p.boolean("ramp_yaw_rate", s.ramp_yaw_rate);
   s.unknown_is_free = p.boolean("unknown_is_free", s.unknown_is_free);
   s.map_frame = p.text("map_frame", s.map_frame);
@@ -166,13 +170,15 @@ Settings read_settings(ParamReader& p) {
       (s.mode == Mode::thesis ? speed * (s.gains.lateral * s.gains.max_path_error + s.gains.heading) : 0.0);
   // What the odometry may carry: by default twice what the node commands. A measurement beyond that is a
   // broken sensor or a robot that something else drives, not one this planner can plan for.
-  s.limits.max_speed = p.real("max_speed", 2.0 * s.commands.max_speed);
-  if (!(s.limits.max_speed >= s.commands.max_speed && s.limits.max_speed <= 100.0))
-    p.fail("max_speed", format("= %g: must be in [v_k = %g, 100] m/s", s.limits.max_speed, speed));
-  s.limits.max_yaw_rate = p.real("max_yaw_rate", 2.0 * s.commands.max_yaw_rate);
-  if (!(s.limits.max_yaw_rate >= s.commands.max_yaw_rate && s.limits.max_yaw_rate <= 100.0))
-    p.fail("max_yaw_rate", format("= %g: must be in [%g (the fastest yaw rate the node commands), 100] rad/s",
-                                  s.limits.max_yaw_rate, s.commands.max_yaw_rate));
+  // Never above the library's range either: the planner could not plan from such a state.
+  const double top_speed = core::library_max_speed(), top_yaw_rate = core::library_max_yaw_rate();
+  s.limits.max_speed = p.real("max_speed", std::min(2.0 * s.commands.max_speed, top_speed));
+  if (!(s.limits.max_speed >= s.commands.max_speed && s.limits.max_speed <= top_speed))
+    p.fail("max_speed", format("= %g: must be in [v_k = %g, %g] m/s", s.limits.max_speed, speed, top_speed));
+  s.limits.max_yaw_rate = p.real("max_yaw_rate", std::min(2.0 * s.commands.max_yaw_rate, top_yaw_rate));
+  if (!(s.limits.max_yaw_rate >= s.commands.max_yaw_rate && s.limits.max_yaw_rate <= top_yaw_rate))
+    p.fail("max_yaw_rate", format("= %g: must be in [%g (the fastest yaw rate the node commands), %g] rad/s",
+                                  s.limits.max_yaw_rate, s.commands.max_yaw_rate, top_yaw_rate));
   s.limits.max_pose_jump = p.real("max_pose_jump", s.limits.max_pose_jump);
   if (!(s.limits.max_pose_jump >= 0.0 && s.limits.max_pose_jump <= 1000.0))
     p.fail("max_pose_jump", format("= %g: must be in [0, 1000] m", s.limits.max_pose_jump));

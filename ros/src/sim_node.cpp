@@ -62,8 +62,8 @@ SimSettings read_sim_settings(ParamReader& p) {
   if (!(s.cmd_timeout >= 0.0))
     p.fail("cmd_timeout", "= " + number(s.cmd_timeout) + ": must be >= 0 s (0: none)");
   s.clearance_limit = p.real("clearance_limit", s.clearance_limit);
-  if (!(s.clearance_limit > 0.0))
-    p.fail("clearance_limit", "= " + number(s.clearance_limit) + ": must be > 0 m");
+  if (!(s.clearance_limit > 0.0 && s.clearance_limit <= 10.0))
+    p.fail("clearance_limit", "= " + number(s.clearance_limit) + ": must be in (0, 10] m");
   s.time_scale = p.real("time_scale", s.time_scale);
   if (!(s.time_scale >= 0.0 && s.time_scale <= 100.0))
     p.fail("time_scale", "= " + number(s.time_scale) + ": must be in [0, 100] (0: real time)");

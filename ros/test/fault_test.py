@@ -21,7 +21,7 @@ alpha, zero when it must be) and continuous (no gap over rosharness.MAX_CMD_GAP)
                       before its footprint reaches the wall, and stays stopped
   map_obstacle_partial  ... by one with a block 1.8 m ahead, across the robot's way but with room above it: the
                       robot re-plans around it, and its footprint never touches it
-  map_huge            a 4000 x 4000 map holding the corridor: the planning thread takes seconds to prepare it,
+  map_huge            a 6000 x 6000 map holding the corridor: the planning thread takes a second to prepare it, 
                       cmd_vel goes on at its rate meanwhile (zero once the last plan is 0.5 s old), and the
                       robot drives on on the new map
   goal_replaced       a new goal 2.5 m ahead replaces (9, 7): the robot arrives at the new one
@@ -127,6 +127,8 @@ def run(ctx):
         extra = {"step_deadline": 0.0001}
     elif fault == "plan_deadline":
         extra = {"plan_deadline": 0.0001}
+    elif fault == "map_huge":
+        extra = {"max_map_cells": 40_000_000}  # room for the 6000 x 6000 map
     arguments = {"mode": "thesis" if thesis else "receding_horizon", "odom_frame": "map",
                  "planner_odom": "/faulty/odom", "planner_map": "/faulty/map", "odom_timeout": ODOM_TIMEOUT}
     if extra:
@@ -364,10 +366,11 @@ def run(ctx):
                 check(final > 0.0 and rec.odom[4] == 0.0, f"the robot did not stay stopped ({final} m from the wall)")
             cancel.publish(Empty())
         elif fault == "map_huge":
-            # The corridor in the corner of a 4000 x 4000 map (the rest unknown, so occupied), as raw bytes: the
-            # planning thread takes seconds to check and prepare 16 M cells, and the control loop goes on.
+            # The corridor in the corner of a 6000 x 6000 map (the rest unknown, so occupied), as raw bytes: the
+            # planning thread takes about a second to check and prepare 36 M cells (0.4 s for 16 M: too close to
+            # the 0.5 s this needs on a fast machine), and the control loop goes on.
             grid = injector.map
-            side = 4000
+            side = 6000
             rows = bytes(v & 0xFF for v in grid.data)
             w = grid.info.width
             body = b"".join(rows[j * w:(j + 1) * w] + b"\xff" * (side - w) for j in range(grid.info.height))

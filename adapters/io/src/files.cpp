@@ -11,20 +11,20 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
 #include <system_error>
+
+#include "file_kind.hpp"
 
 namespace tentacles::io {
 
 namespace {
 
 // Why a path that is not a regular file cannot be read.
-std::string_view not_regular_reason(mode_t mode) {
+std::string not_regular_reason(mode_t mode) {
   if (S_ISDIR(mode)) return "is a directory";
-  if (S_ISFIFO(mode)) return "not a regular file (a FIFO)";
-  if (S_ISCHR(mode)) return "not a regular file (a character device)";
-  if (S_ISBLK(mode)) return "not a regular file (a block device)";
-  if (S_ISSOCK(mode)) return "not a regular file (a socket)";
-  return "not a regular file";
+  const std::string_view kind = special_file_kind(mode);
+  return kind.empty() ? "not a regular file" : fmt::format("not a regular file ({})", kind);
 }
 
 class FileDescriptor {

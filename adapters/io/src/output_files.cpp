@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "file_kind.hpp"
 #include "tentacles/io/files.hpp"
 
 namespace tentacles::io {
@@ -26,15 +27,6 @@ std::runtime_error cannot_write(const std::filesystem::path& path, std::string_v
 
 std::string_view errno_text() {
   return std::strerror(errno);
-}
-
-// What a file that a regular file must not replace is, or empty when it may be replaced.
-std::string_view special_kind(mode_t mode) {
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return {};
 }
 
 // Every set not yet committed, so that a signal handler can remove what they staged. One lock serialises each
@@ -147,11 +139,11 @@ void check_output_target(const std::filesystem::path& path) {
     throw cannot_write(path, errno_text());
   }
   if (S_ISDIR(info.st_mode)) throw cannot_write(path, "is a directory");
-  if (const auto kind = special_kind(info.st_mode); !kind.empty())
+  if (const auto kind = special_file_kind(info.st_mode); !kind.empty())
     throw cannot_write(path, fmt::format("is {}, not a regular file: it is not replaced", kind));
   struct stat target {};
   if (S_ISLNK(info.st_mode) && ::stat(path.c_str(), &target) == 0) {
-    if (const auto kind = special_kind(target.st_mode); !kind.empty())
+    if (const auto kind = special_file_kind(target.st_mode); !kind.empty())
       throw cannot_write(
           path, fmt::format("is a symbolic link to {}, not a regular file: it is not replaced", kind));
   }

@@ -72,6 +72,9 @@ PlannerSettings default_planner_settings();
 void validate(const PlannerSettings& settings);
 /// v_k of the settings' speed set [m/s].
 double set_speed(const PlannerSettings& settings);
+/// The library's range: no state it plans from may move faster than this [m/s] or turn faster [rad/s].
+double library_max_speed();
+double library_max_yaw_rate();
 /// The yaw rate to command on the way to `target`, at most `max_step` from the last one commanded, or, after
 /// a stop (`last` empty), from the measured one: the modified tentacles start their transient at the measured
 /// yaw rate, and a robot still turning after a stop must not first be slowed to zero [rad/s].
