@@ -113,8 +113,15 @@ if(TENTACLES_BUILD_TESTS)
 
   # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
   # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
+  # Under the sanitizers a step takes about three times as long, so simulated time runs only twice as fast:
+  # the step deadline is in simulated time.
+  set(soak_time_scale 4)
+  if(TENTACLES_SANITIZE)
+    set(soak_time_scale 2)
+  endif()
   add_test(NAME RosSoak.short
            COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/soak.py
-                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --robot-seconds 60)
-  set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 300 LABELS ros RESOURCE_LOCK ros_real_time)
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --robot-seconds 60
+                   --time-scale ${soak_time_scale})
+  set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 480 LABELS ros RESOURCE_LOCK ros_real_time)
 endif()
