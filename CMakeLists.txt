@@ -52,6 +52,8 @@ add_library(tentacles
   src/simulator.cpp
   src/execution.cpp
   src/experiment.cpp
+  src/closed_loop.cpp
+  src/safety.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC

@@ -6,6 +6,7 @@ add_library(tentacles_io
   io/src/scenario.cpp
   io/src/plan_io.cpp
   io/src/run_io.cpp
+  io/src/safety_io.cpp
   io/src/map_server.cpp
 )
 add_library(tentacles::io ALIAS tentacles_io)

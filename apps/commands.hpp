@@ -12,5 +12,6 @@ void add_simulate_command(CLI::App& app, int& exit_code);
 void add_demo_command(CLI::App& app, int& exit_code);
 void add_sweep_command(CLI::App& app, int& exit_code);
 void add_corridor_command(CLI::App& app, int& exit_code);
+void add_safety_command(CLI::App& app, int& exit_code);
 
 }  // namespace tentacles::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add_demo_command(app, exit_code);
   add_sweep_command(app, exit_code);
   add_corridor_command(app, exit_code);
+  add_safety_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

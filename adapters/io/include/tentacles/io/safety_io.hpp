@@ -1,0 +1,23 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tentacles/safety.hpp"
+
+namespace tentacles::io {
+
+/// One CSV row per run (case, method, model, robot) with a header line: the case (seed, speed set, α, start,
+/// destination), the outcome, the time, the driven length, the planning steps, and per claim the time spent
+/// under it, the least clearance, and where the footprint first collided (empty when it did not).
+std::string safety_to_csv(const std::vector<SafetyRow>& rows);
+
+/// The summary per method, model and robot.
+nlohmann::json safety_summary_to_json(const std::vector<SafetySummary>& summary);
+
+/// The summary as a Markdown table: runs, arrived, blocked, no progress, collisions while claimed safe, while
+/// stopping, and the closest approach of each.
+std::string safety_summary_to_markdown(const std::vector<SafetySummary>& summary);
+
+}  // namespace tentacles::io

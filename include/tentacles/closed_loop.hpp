@@ -1,0 +1,101 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "tentacles/collision.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/simulator.hpp"
+
+namespace tentacles {
+
+// The receding-horizon loop that a chair runs: the ROS node's receding_horizon mode
+// (ros/src/planner_node.cpp, replan() and drive()) on the library's simulator, with the driven footprint
+// checked against the map all the way. The node's decisions (arrival, progress, the commitment to the last
+// feasible tentacle) are copied here in one place because the library has no planning session yet: issue 11's
+// session is to own them, and then drive_closed_loop() becomes a loop over it.
+
+/// The loop's settings, with the node's defaults.
+struct ClosedLoopParams {
+  double control_rate = 30.0;      // commands per second, the node's cmd_vel [Hz]
+  int ticks_per_replan = 3;        // a planning step every this many commands: 10 Hz at 30 Hz
+  double progress_timeout = 30.0;  // give up when the goal comes no nearer by min_progress for this long [s]
+  double time_limit = 300.0;       // robot time after which a run ends, whatever it is doing [s]
+  bool ramp_yaw_rate = true;     // the commanded yaw rate moves toward ω_j at no more than α, as the node's
+  double clearance_limit = 0.3;  // the closest approach is measured up to this distance [m]
+};
+
+/// Throws InvalidArgument naming the field and the value.
+void validate(const ClosedLoopParams& params);
+
+/// What the robot is doing at an instant, judged by the command in effect at the robot (after the model's
+/// latency), not by the one last sent.
+enum class Claim : std::uint8_t {
+  none = 0,       // before the first command takes effect: the start's own motion
+  chosen = 1,     // the command of the tentacle that the last planning step chose
+  committed = 2,  // every tentacle was blocked: driving on along the last chosen one
+  stopping = 3,   // a stop (nothing feasible, arrived, no progress): braking, then at rest
+};
+inline constexpr std::size_t kClaimKinds = 4;
+std::string_view to_string(Claim claim);
+/// True for the commands that the planner vouches for: chosen and committed.
+bool claims_safety(Claim claim);
+
+enum class LoopOutcome : std::uint8_t {
+  arrived,      // within the arrival tolerance, then braked to rest
+  blocked,      // at rest with every tentacle blocked and nothing to drive on along
+  no_progress,  // the goal came no nearer for progress_timeout, then braked to rest
+  time_limit,   // still going at the time limit
+};
+std::string_view to_string(LoopOutcome outcome);
+
+/// Where the driven footprint first collided under one claim.
+struct LoopCollision {
+  Elimination reason = Elimination::none;  // none: a stretch between checks that could not be proven free
+  double time = 0.0;                       // [s]
+  Pose pose;
+};
+
+struct ClosedLoopResult {
+  LoopOutcome outcome = LoopOutcome::time_limit;
+  double time = 0.0;           // robot time at the end [s]
+  double driven_length = 0.0;  // of the axle midpoint [m]
+  int steps = 0;               // planning steps
+  int committed_steps = 0;     // steps that found every tentacle blocked and drove on along the commitment
+  int stops = 0;               // steps that found every tentacle blocked and nothing to drive on along
+  std::array<std::optional<LoopCollision>, kClaimKinds> collision;  // the first, per claim
+  std::array<double, kClaimKinds>
+      closest;  // least footprint clearance per claim, at most clearance_limit [m]
+  std::array<double, kClaimKinds> duration{};  // robot time spent under each claim [s]
+};
+
+/// One control tick of a run, as it began.
+struct LoopTick {
+  RobotState state;               // the robot as measured
+  VelocityCommand command;        // what was sent
+  Claim sent = Claim::none;       // the claim of what was sent
+  Claim in_effect = Claim::none;  // the claim of the command in effect at the robot (after the latency)
+  bool planned = false;           // a planning step ran at this tick
+  double clearance = 0.0;         // of the footprint, up to clearance_limit [m]
+};
+
+/// Drives the robot from `start` (moving at the speed set's speed, with the start's yaw rate) toward
+/// `destination` in closed loop: a planning step from the measured state every ticks_per_replan commands,
+/// the chosen tentacle's command (v_k, ω_j) at the control rate, ramped as the node ramps it, the commitment
+/// to the last chosen tentacle when every tentacle is blocked, else a stop. The footprint of `truth` (the
+/// robot as it is; the planner may check a padded one) is checked along the driven path without gaps: between
+/// two checked poses every footprint point moves less than their summed clearances, or the stretch is split
+/// until it does (down to 1e-4 of a control period; a stretch still unproven counts as a collision).
+ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
+                                   const MotionState& start, Vec2 destination, const RobotModelParams& model,
+                                   const ClosedLoopParams& params, std::vector<LoopTick>* trace = nullptr);
+
+/// The distance from the checker's footprint at `pose` to the nearest thing that a sweep would fail on: an
+/// obstacle cell's square, a boundary, the map's edge [m]. 0 when it touches or overlaps one; `limit` when
+/// nothing is nearer than that. Exact (to round-off) below the limit.
+double footprint_clearance(const CollisionChecker& checker, const Pose& pose, double limit);
+
+}  // namespace tentacles

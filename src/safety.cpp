@@ -1,0 +1,292 @@
+#include "tentacles/safety.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "check.hpp"
+#include "tentacles/speed_set.hpp"
+
+namespace tentacles {
+
+std::vector<SafetyModel> safety_models(double track_width) {
+  RobotModelParams thesis;
+  thesis.track_width = track_width;
+  RobotModelParams realistic = thesis;
+  realistic.kind = RobotModelKind::realistic;
+  realistic.command_latency = 0.05;
+  realistic.motor_time_constant = 0.1;
+  realistic.wheel_acceleration_limit = 1.0;
+  realistic.wheel_speed_noise = 0.005;
+  return {{"thesis", thesis}, {"realistic", realistic}};
+}
+
+PlannerConfig chair_planner_config() {
+  PlannerConfig config;
+  config.pattern.length_scale = 0.1;
+  config.goal_weight = 4.0;
+  config.time_weight = 0.25;
+  config.arrival_tolerance = 0.5;
+  return config;
+}
+
+void validate(const SafetyMapParams& m) {
+  detail::require_positive("min_side", m.min_side);
+  if (!(m.max_side >= m.min_side && m.max_side <= 1000.0))
+    detail::fail("max_side", m.max_side, "in [min_side, 1000] m");
+  if (!(m.resolution >= 0.005 && m.resolution <= 0.1))
+    detail::fail("resolution", m.resolution, "in [0.005, 0.1] m");
+  if (m.min_obstacles < 0) detail::fail("min_obstacles", m.min_obstacles, ">= 0");
+  if (m.max_obstacles < m.min_obstacles || m.max_obstacles > 1000)
+    detail::fail("max_obstacles", m.max_obstacles, "in [min_obstacles, 1000]");
+  detail::require_positive("min_obstacle", m.min_obstacle);
+  if (!(m.max_obstacle >= m.min_obstacle)) detail::fail("max_obstacle", m.max_obstacle, ">= min_obstacle");
+  if (m.max_walls < 0 || m.max_walls > 100) detail::fail("max_walls", m.max_walls, "in 0..100");
+  detail::require_positive("min_wall", m.min_wall);
+  if (!(m.max_wall >= m.min_wall)) detail::fail("max_wall", m.max_wall, ">= min_wall");
+  detail::require_positive("min_goal_distance", m.min_goal_distance);
+  if (!(m.max_goal_distance >= m.min_goal_distance))
+    detail::fail("max_goal_distance", m.max_goal_distance, ">= min_goal_distance");
+  detail::require_non_negative("keep_clear", m.keep_clear);
+  detail::require_non_negative("edge_margin", m.edge_margin);
+  // The start and a destination must fit: the smallest map holds the longest start-to-destination distance.
+  if (!(m.max_goal_distance < m.min_side - 2.0 * m.edge_margin))
+    detail::fail(
+        "max_goal_distance", m.max_goal_distance,
+        "< min_side - 2 edge_margin = " + detail::format_number(m.min_side - 2.0 * m.edge_margin) + " m");
+}
+
+void validate(const SafetyParams& p) {
+  if (p.cases < 1 || p.cases > 10'000'000) detail::fail("cases", p.cases, "in 1..10000000");
+  if (p.jobs < 1 || p.jobs > 1024) detail::fail("jobs", p.jobs, "in 1..1024");
+  if (p.speed_sets.empty()) throw InvalidArgument("speed_sets: must name at least one set");
+  for (int k : p.speed_sets) validate_speed_set(p.planner.pattern, k);
+  detail::require_positive("min_alpha", p.min_alpha);
+  if (!(p.max_alpha >= p.min_alpha && std::isfinite(p.max_alpha)))
+    detail::fail("max_alpha", p.max_alpha, "a finite number >= min_alpha");
+  if (p.methods.empty()) throw InvalidArgument("methods: must name at least one method");
+  if (p.models.empty()) throw InvalidArgument("models: must name at least one robot model");
+  for (const SafetyModel& model : p.models) validate(model.params);
+  if (p.robots.empty()) throw InvalidArgument("robots: must name at least one robot");
+  for (const Robot& robot : p.robots) validate(robot);
+  validate(p.planner);
+  validate(p.loop);
+  validate(p.map);
+}
+
+SafetyCase make_safety_case(const SafetyParams& p, int index) {
+  const SafetyMapParams& m = p.map;
+  SafetyCase c;
+  c.index = index;
+  c.seed = sweep_map_seed(p.seed, index);
+  // std::mt19937_64 is specified bit for bit; the distributions are not, so draw uniforms by hand.
+  std::mt19937_64 rng(c.seed);
+  auto uniform = [&](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+  };
+  auto count = [&](int lo, int hi) {  // lo..hi
+    return std::min(hi, lo + static_cast<int>(uniform(0.0, 1.0) * (hi - lo + 1)));
+  };
+  const auto set_count = static_cast<int>(p.speed_sets.size());
+  c.speed_set = p.speed_sets[static_cast<std::size_t>(count(0, set_count - 1))];
+  c.alpha = uniform(p.min_alpha, p.max_alpha);
+  const double width = uniform(m.min_side, m.max_side), height = uniform(m.min_side, m.max_side);
+
+  // A third of the maps have no boundary, a third a sidewalk's line, a third a road's two (4-10 m apart),
+  // across the map at any angle.
+  std::vector<Boundary> boundaries;
+  const double kind = uniform(0.0, 1.0);
+  if (kind >= 1.0 / 3.0) {
+    const Vec2 centre{uniform(0.3 * width, 0.7 * width), uniform(0.3 * height, 0.7 * height)};
+    const double angle = uniform(0.0, std::numbers::pi);
+    const Vec2 along{std::cos(angle), std::sin(angle)}, left{-along.y, along.x};
+    const double reach = width + height;  // past the map at both ends
+    if (kind < 2.0 / 3.0) {
+      boundaries.push_back({{centre - reach * along, centre + reach * along}, DrivableSide::left});
+    } else {
+      const double half_width = uniform(2.0, 5.0);
+      const Vec2 right_edge = centre - half_width * left, left_edge = centre + half_width * left;
+      boundaries.push_back({{right_edge - reach * along, right_edge + reach * along}, DrivableSide::left});
+      boundaries.push_back({{left_edge - reach * along, left_edge + reach * along}, DrivableSide::right});
+    }
+  }
+  auto placeable = [&](Vec2 q) {
+    if (!(q.x >= m.edge_margin && q.x <= width - m.edge_margin && q.y >= m.edge_margin &&
+          q.y <= height - m.edge_margin))
+      return false;
+    return std::all_of(boundaries.begin(), boundaries.end(), [&](const Boundary& b) {
+      return !violates(b, {q}) && distance_to(b, q) >= m.keep_clear;
+    });
+  };
+  constexpr int kAttempts = 10000;
+  bool placed = false;
+  Vec2 start{}, goal{};
+  for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+    start = {uniform(0.0, width), uniform(0.0, height)};
+    const double distance = uniform(m.min_goal_distance, m.max_goal_distance);
+    const double bearing = uniform(-std::numbers::pi, std::numbers::pi);
+    goal = start + distance * Vec2{std::cos(bearing), std::sin(bearing)};
+    placed = placeable(start) && placeable(goal);
+  }
+  if (!placed)
+    throw InvalidArgument("case " + std::to_string(index) + ": cannot place a start and a destination " +
+                          detail::format_number(m.min_goal_distance) + "-" +
+                          detail::format_number(m.max_goal_distance) + " m apart on the map");
+  const SpeedSet set(p.planner.pattern, c.speed_set);
+  const double max_yaw_rate = set.speed() * std::abs(set.curvature(0));  // the tightest tentacle's, unzoomed
+  c.start = {{start.x, start.y, uniform(-std::numbers::pi, std::numbers::pi)},
+             uniform(-max_yaw_rate, max_yaw_rate)};
+  c.destination = goal;
+
+  RandomMapParams clutter;
+  clutter.obstacle_count = count(m.min_obstacles, m.max_obstacles);
+  clutter.width = width;
+  clutter.height = height;
+  clutter.resolution = m.resolution;
+  clutter.min_size = m.min_obstacle;
+  clutter.max_size = m.max_obstacle;
+  clutter.rotate_rectangles = true;
+  clutter.keep_clear = m.keep_clear;
+  clutter.seed = sweep_map_seed(c.seed, 0);
+  World world = random_obstacle_world(clutter, {start, goal});
+  const int walls = count(0, m.max_walls);
+  for (int w = 0; w < walls; ++w)
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const Shape wall = Rectangle{{uniform(0.0, width), uniform(0.0, height)},
+                                   uniform(m.min_wall, m.max_wall),
+                                   uniform(0.1, 0.3),
+                                   uniform(0.0, std::numbers::pi)};
+      if (distance_to(wall, start) < m.keep_clear || distance_to(wall, goal) < m.keep_clear) continue;
+      world.obstacles.push_back(wall);
+      rasterize(world.grid, wall);
+      break;
+    }
+  world.boundaries = std::move(boundaries);
+  c.world = std::make_shared<const World>(std::move(world));
+  return c;
+}
+
+namespace {
+
+// The noise seed of a run: its own per case and model, the same for every method and robot, so that the
+// methods meet the same wheels.
+std::uint64_t noise_seed(const SafetyCase& c, std::size_t model) {
+  return sweep_map_seed(c.seed, 1 + static_cast<int>(model));
+}
+
+std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
+  const auto map = std::make_shared<const CollisionMap>(c.world);
+  {
+    // Every case is valid for Norma, the largest robot: a bug, not bad input, if not.
+    PlannerConfig config = p.planner;
+    config.speed_set = c.speed_set;
+    const Planner check(map, norma(), config);
+    const DestinationCheck destination = check.check_destination(c.destination);
+    if (!destination.valid)
+      throw std::logic_error("safety case " + std::to_string(c.index) + ": " + destination.reason);
+    if (check.checker().check_pose(c.start.pose) != Elimination::none)
+      throw std::logic_error("safety case " + std::to_string(c.index) + ": the start collides");
+  }
+  std::vector<SafetyRow> rows;
+  for (Method method : p.methods)
+    for (std::size_t k = 0; k < p.models.size(); ++k)
+      for (const Robot& robot : p.robots) {
+        PlannerConfig config = p.planner;
+        config.method = method;
+        config.speed_set = c.speed_set;
+        config.pattern.rotational_acceleration = c.alpha;
+        const Planner planner(map, robot, config);
+        const CollisionChecker truth(map, robot);
+        RobotModelParams model = p.models[k].params;
+        model.track_width = robot.track_width;
+        model.rotational_acceleration = c.alpha;
+        model.seed = noise_seed(c, k);
+        SafetyRow row;
+        row.case_index = c.index;
+        row.case_seed = c.seed;
+        row.speed_set = c.speed_set;
+        row.alpha = c.alpha;
+        row.method = method;
+        row.model = p.models[k].name;
+        row.robot = robot.name;
+        row.start = c.start;
+        row.destination = c.destination;
+        row.result = drive_closed_loop(planner, truth, c.start, c.destination, model, p.loop);
+        rows.push_back(std::move(row));
+      }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<SafetyRow> run_safety(const SafetyParams& p, const std::function<void(int done)>& progress,
+                                  const std::atomic<bool>* cancel) {
+  validate(p);
+  std::vector<std::vector<SafetyRow>> per_case(static_cast<std::size_t>(p.cases));
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  int done = 0;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    while (true) {
+      if (cancel && cancel->load()) return;
+      const int index = next.fetch_add(1);
+      if (index >= p.cases) return;
+      try {
+        per_case[static_cast<std::size_t>(index)] = run_case(p, make_safety_case(p, index));
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = p.cases;
+        return;
+      }
+      std::lock_guard lock(mutex);
+      ++done;
+      if (progress) progress(done);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min(p.jobs, p.cases); ++j) threads.emplace_back(worker);
+  for (auto& thread : threads) thread.join();
+  if (failure) std::rethrow_exception(failure);
+  std::vector<SafetyRow> rows;
+  for (auto& case_rows : per_case)
+    for (auto& row : case_rows) rows.push_back(std::move(row));
+  return rows;
+}
+
+std::vector<SafetySummary> summarize_safety(const std::vector<SafetyRow>& rows, const SafetyParams& p) {
+  std::vector<SafetySummary> summary;
+  for (Method method : p.methods)
+    for (const SafetyModel& model : p.models)
+      for (const Robot& robot : p.robots) {
+        SafetySummary s;
+        s.method = method;
+        s.model = model.name;
+        s.robot = robot.name;
+        s.closest.fill(p.loop.clearance_limit);
+        for (const SafetyRow& row : rows) {
+          if (row.method != method || row.model != model.name || row.robot != robot.name) continue;
+          const ClosedLoopResult& r = row.result;
+          ++s.runs;
+          s.arrived += r.outcome == LoopOutcome::arrived;
+          s.blocked += r.outcome == LoopOutcome::blocked;
+          s.no_progress += r.outcome == LoopOutcome::no_progress;
+          s.time_limit += r.outcome == LoopOutcome::time_limit;
+          for (std::size_t c = 0; c < kClaimKinds; ++c) {
+            s.collided[c] += r.collision[c].has_value();
+            s.closest[c] = std::min(s.closest[c], r.closest[c]);
+          }
+          s.claimed += r.collision[static_cast<std::size_t>(Claim::chosen)].has_value() ||
+                       r.collision[static_cast<std::size_t>(Claim::committed)].has_value();
+        }
+        summary.push_back(s);
+      }
+  return summary;
+}
+
+}  // namespace tentacles
