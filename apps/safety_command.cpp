@@ -30,6 +30,8 @@ struct SafetyOptions {
   int cases = 1000;
   std::uint64_t seed = 1;
   std::vector<int> speed_sets = {0, 1, 2};
+  std::vector<std::string> methods = {"modified", "classic"};
+  std::vector<std::string> models = {"thesis", "realistic"};
   std::vector<std::string> robots = {"norma"};
   int jobs = 0;
   std::string out;
@@ -50,6 +52,13 @@ void run_safety_command(const SafetyOptions& o, int& exit_code) {
   if (o.jobs < 0 || o.jobs > 1024)
     throw UsageError(fmt::format("--jobs = {}: must be in 1..1024, or 0 for one per core", o.jobs));
   params.jobs = o.jobs == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : o.jobs;
+  params.methods.clear();
+  for (const std::string& name : o.methods) params.methods.push_back(parse_method(name));
+  const std::vector<SafetyModel> known = params.models;
+  params.models.clear();
+  for (const std::string& name : o.models)
+    for (const SafetyModel& model : known)
+      if (model.name == name) params.models.push_back(model);
   params.robots.clear();
   for (const std::string& name : o.robots) params.robots.push_back(name == "point" ? point_robot() : norma());
   validate(params);
@@ -141,6 +150,15 @@ void add_safety_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o->seed, "Seed of the experiment")->capture_default_str();
   cmd->add_option("--speed-sets", o->speed_sets, "Speed sets that the cases draw from, comma-separated")
       ->delimiter(',');
+  cmd->add_option("--methods", o->methods, "Methods, comma-separated: modified, classic")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"modified", "classic"}));
+  cmd->add_option(
+         "--models", o->models,
+         "Robot models, comma-separated: thesis (the yaw rate slews at α), realistic (0.05 s latency, "
+         "0.1 s motor lag, 1 m/s² wheel acceleration limit, 0.005 m/s wheel noise)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"thesis", "realistic"}));
   cmd->add_option("--robots", o->robots, "Robots, comma-separated: norma, point")
       ->delimiter(',')
       ->check(CLI::IsMember({"norma", "point"}));

@@ -5,6 +5,7 @@
 #include <deque>
 #include <stdexcept>
 
+#include "angles.hpp"
 #include "check.hpp"
 #include "grid_geometry.hpp"
 #include "tentacles/pattern.hpp"
@@ -143,6 +144,23 @@ double footprint_clearance(const CollisionChecker& checker, const Pose& pose, do
   return std::min(limit, best * resolution);
 }
 
+double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
+                       double footprint_radius) {
+  validate(model);
+  validate(params);
+  detail::require_non_negative("speed", speed);
+  detail::require_non_negative("footprint_radius", footprint_radius);
+  if (model.kind == RobotModelKind::thesis) return 0.0;
+  constexpr double kDeviations = 6.0;
+  const double horizon =
+      model.command_latency + model.motor_time_constant + params.ticks_per_replan / params.control_rate;
+  const double speed_error = kDeviations * model.wheel_speed_noise;
+  const double yaw_rate_error = 2.0 * kDeviations * model.wheel_speed_noise / model.track_width +
+                                2.0 * model.rotational_acceleration * model.motor_time_constant;
+  return speed_error * horizon + (speed + speed_error) * yaw_rate_error * horizon * horizon / 2.0 +
+         footprint_radius * yaw_rate_error * horizon;
+}
+
 namespace {
 
 // Watches the driven footprint between successive states of the simulator, and records per claim the
@@ -241,11 +259,149 @@ class FootprintMonitor {
   double clearance_ = 0.0;  // at the simulator's current state
 };
 
+// Drives a pose for `duration` seconds at `speed` while the yaw rate moves linearly from w0 to w1.
+Pose drive_ramp(const Pose& pose, double speed, double w0, double w1, double duration) {
+  if (speed <= 0.0) return {pose.x, pose.y, detail::wrap_angle(pose.theta + 0.5 * (w0 + w1) * duration)};
+  return advance(pose, w0 / speed, (w1 - w0) / (duration * speed * speed), speed * duration);
+}
+
 bool at_rest(const RobotState& s) {
   constexpr double kWheelAtRest = 1e-3;  // [m/s]
   return std::abs(s.left_wheel) < kWheelAtRest && std::abs(s.right_wheel) < kWheelAtRest &&
          s.reference_yaw_rate == 0.0;
 }
+
+// What the loop knows of the robot: the commands it sent, and the robot model's documented figures (α, the
+// latency, the motor lag and the wheels' acceleration limit; not its noise). From these it foresees where the
+// robot will be when a command takes effect, and what the robot will drive under a decision.
+class Forecast {
+ public:
+  struct Asked {
+    double
+        yaw_rate;  // what the robot's reference reaches by the tick's end: the command as α slews it [rad/s]
+    VelocityCommand sent;
+  };
+  struct Ahead {
+    MotionState state;
+    double length = 0.0;  // driven meanwhile [m]
+  };
+
+  Forecast(const RobotModelParams& model, const MotionState& start, double speed, double period, double alpha,
+           bool ramp)
+      : model_(model),
+        start_{start.yaw_rate, {speed, start.yaw_rate}},
+        period_(period),
+        alpha_(alpha),
+        ramp_(ramp) {
+    latency_ = model.kind == RobotModelKind::realistic ? model.command_latency : 0.0;
+    // The robot answers a command this late: the latency, then the motor lag, which turns a slew-limited yaw
+    // rate into the same ramp about one time constant later.
+    delay_ = latency_ + (model.kind == RobotModelKind::realistic ? model.motor_time_constant : 0.0);
+  }
+
+  double latency() const { return latency_; }
+
+  /// What to send at `tick` under a decision (none: stop). The yaw rate ramps at α from what the robot was
+  /// last asked for (the node ramps from the last yaw rate it sent, and from 0 after a stop and at the start,
+  /// which drove a robot that was still turning back toward 0 first, off the tentacle planned from its
+  /// measured yaw rate). A stop is never ramped: the robot's own α slews it.
+  Asked next(long tick, const std::optional<VelocityCommand>& decision) const {
+    const double previous = at(tick - 1).yaw_rate, step = alpha_ * period_;
+    const double target = decision ? decision->yaw_rate : 0.0;
+    const double slewed = std::clamp(target, previous - step, previous + step);
+    if (!decision) return {slewed, {0.0, 0.0}};
+    return {slewed, {decision->speed, ramp_ ? slewed : target}};
+  }
+  void record(const Asked& asked) { asked_.push_back(asked); }
+
+  /// The robot's reference yaw rate at the start of `tick`: what was asked, as it takes effect.
+  double reference_at(long tick) const {
+    const double time = static_cast<double>(tick) * period_ - latency_;
+    const long m = static_cast<long>(std::floor(time / period_ + 1e-9));
+    const double fraction = (time - static_cast<double>(m) * period_) / period_;
+    if (fraction <= 1e-9) return at(m - 1).yaw_rate;  // reached at the end of tick m - 1
+    return at(m - 1).yaw_rate + (at(m).yaw_rate - at(m - 1).yaw_rate) * fraction;
+  }
+
+  /// The state from which a command sent at `tick` is driven: the measured pose carried on, over the delay,
+  /// along what was asked before, and the yaw rate last asked for.
+  Ahead predict(const Pose& measured, long tick) const {
+    Ahead ahead{{measured, at(tick - 1).yaw_rate}, 0.0};
+    const double end = static_cast<double>(tick) * period_;
+    double time = end - delay_;
+    while (time < end - 1e-12) {
+      // Within tick m the yaw rate moves linearly from what tick m - 1 asked to what tick m asked.
+      const long m = static_cast<long>(std::floor(time / period_ + 1e-9));
+      const double m_start = static_cast<double>(m) * period_, piece_end = std::min(end, m_start + period_);
+      const double w_start = at(m - 1).yaw_rate, w_end = at(m).yaw_rate;
+      auto yaw_rate = [&](double t) { return w_start + (w_end - w_start) * (t - m_start) / period_; };
+      const double v = at(m).sent.speed;
+      ahead.state.pose =
+          drive_ramp(ahead.state.pose, v, yaw_rate(time), yaw_rate(piece_end), piece_end - time);
+      ahead.length += v * (piece_end - time);
+      time = piece_end;
+    }
+    return ahead;
+  }
+
+  /// Whether the footprint of `checker` is proven free along what the robot model, without its noise,
+  /// drives from the measured state under the commands already sent and then `ticks` commands of the
+  /// decision, until the last of them has been in effect for a period; and, with `then_stop`, on through a
+  /// stop sent after them until the robot is at rest.
+  bool drives_free(const RobotState& measured, long tick, const VelocityCommand& decision, int ticks,
+                   bool then_stop, const CollisionChecker& checker, double limit, double reach) const {
+    RobotModelParams model = model_;
+    model.wheel_speed_noise = 0.0;
+    model.command_latency = 0.0;  // the commands go in when they take effect
+    const double now = static_cast<double>(tick) * period_;
+    auto effect = [&](long m) { return static_cast<double>(m) * period_ + latency_ - now; };
+    long first = tick - 1;  // the command in effect now, then those in flight
+    while (first >= 0 && effect(first) > 1e-12) --first;
+    // The wheels as measured, the reference as asked.
+    RobotState known = measured;
+    known.time = 0.0;
+    known.reference_yaw_rate = reference_at(tick);
+    known.left_wheel = measured.speed - measured.yaw_rate * model.track_width / 2.0;
+    known.right_wheel = measured.speed + measured.yaw_rate * model.track_width / 2.0;
+    DifferentialDriveSimulator robot(model);
+    robot.reset(known, at(first).sent);
+    ClosedLoopResult scratch;
+    FootprintMonitor monitor(checker, limit, reach, scratch);
+    monitor.begin(robot.state());
+    auto go = [&](double until, const VelocityCommand& command) {
+      monitor.advance(robot, until - robot.state().time, Claim::none);
+      robot.command(command);
+    };
+    for (long m = first + 1; m < tick; ++m) go(effect(m), at(m).sent);
+    Forecast ahead = *this;
+    for (long m = tick; m < tick + ticks; ++m) {
+      const Asked asked = ahead.next(m, decision);
+      ahead.record(asked);
+      go(effect(m), asked.sent);
+    }
+    const std::size_t none = static_cast<std::size_t>(Claim::none);
+    if (!then_stop) {
+      monitor.advance(robot, effect(tick + ticks) - robot.state().time, Claim::none);
+      return !scratch.collision[none] && scratch.closest[none] > 0.0;
+    }
+    go(effect(tick + ticks), VelocityCommand{});
+    // The monitor splits these pieces where it must.
+    constexpr double kPiece = 0.1, kLongestStop = 60.0;  // [s]
+    while (!at_rest(robot.state()) && robot.state().time < kLongestStop && !scratch.collision[none])
+      monitor.advance(robot, kPiece, Claim::none);
+    return !scratch.collision[none] && scratch.closest[none] > 0.0 && at_rest(robot.state());
+  }
+
+ private:
+  Asked at(long tick) const { return tick < 0 ? start_ : asked_.at(static_cast<std::size_t>(tick)); }
+
+  RobotModelParams model_;
+  Asked start_;  // before the first tick: the start's own motion
+  double period_, alpha_;
+  bool ramp_;
+  double latency_ = 0.0, delay_ = 0.0;
+  std::vector<Asked> asked_;
+};
 
 }  // namespace
 
@@ -256,9 +412,7 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   validate(model);
   const PlannerConfig& config = planner.config();
   const double speed = planner.speed_set().speed();
-  const double alpha = config.pattern.rotational_acceleration;
   const double period = 1.0 / params.control_rate;
-  const double latency = model.kind == RobotModelKind::realistic ? model.command_latency : 0.0;
 
   ClosedLoopResult result;
   // How fast a footprint point can move: the speed, and the largest yaw rate (the start's, or the tightest
@@ -273,21 +427,21 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   DifferentialDriveSimulator simulator(model);
   simulator.reset(start, speed);
   monitor.begin(simulator.state());
+  Forecast forecast(model, start, speed, period, config.pattern.rotational_acceleration,
+                    params.ramp_yaw_rate);
 
-  // The node's state (PlannerNode::Goal, command_, committed_, last_yaw_rate_).
-  struct Commitment {
-    VelocityCommand command;
-    double until = 0.0;  // `travelled` at the end of the tentacle's checked length [m]
-  };
+  // The node's state (PlannerNode::Goal, command_, committed_).
   const double total_distance = std::hypot(destination.x - start.pose.x, destination.y - start.pose.y);
   double travelled = 0.0, best_distance = total_distance, best_time = 0.0;
   Pose last_pose = start.pose;
   std::optional<VelocityCommand> command;
   Claim command_claim = Claim::chosen;
+  struct Commitment {
+    TentacleSpec spec;   // of the last chosen tentacle, its length aside
+    double until = 0.0;  // `travelled` at the end of its checked length [m]
+  };
   std::optional<Commitment> committed;
-  double last_yaw_rate = 0.0;  // the yaw rate last sent [rad/s]
   bool finished = false;
-
   auto finish = [&](LoopOutcome outcome) {
     finished = true;
     result.outcome = outcome;
@@ -297,8 +451,17 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   auto distance_to_goal = [&](const Pose& pose) {
     return std::hypot(destination.x - pose.x, destination.y - pose.y);
   };
-  // PlannerNode::replan(); true when every tentacle is blocked and there is nothing to drive on along.
-  auto replan = [&](const RobotState& state) {
+  // A decision holds until the next one takes effect, ticks_per_replan periods later.
+  const double claim_length = speed * period * params.ticks_per_replan;
+  auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision) {
+    return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free,
+                                planner.checker(), params.clearance_limit, reach);
+  };
+
+  // PlannerNode::replan(), from the state predicted for when the command takes effect, each decision checked
+  // along what the robot model drives under it; true when every tentacle is blocked and there is nothing to
+  // drive on along.
+  auto replan = [&](const RobotState& state, long tick) {
     travelled += std::hypot(state.pose.x - last_pose.x, state.pose.y - last_pose.y);
     last_pose = state.pose;
     const double distance = distance_to_goal(state.pose);
@@ -313,26 +476,45 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
       finish(LoopOutcome::no_progress);
       return false;
     }
-    const double zoom = zoom_in_rate(distance, total_distance, config.sigma);
-    const StepResult step = planner.step({state.pose, state.yaw_rate}, destination, zoom, travelled);
+    const Forecast::Ahead ahead = forecast.predict(state.pose, tick);
+    const double travelled_ahead = travelled + ahead.length;
+    const double zoom = zoom_in_rate(distance_to_goal(ahead.state.pose), total_distance, config.sigma);
+    const StepResult step = planner.step(ahead.state, destination, zoom, travelled_ahead);
     ++result.steps;
-    if (!step.chosen) {
-      if (committed && travelled < committed->until) {
-        command = committed->command;
+    if (step.chosen) {
+      const Tentacle& t = step.tentacles[*step.chosen];
+      const double checked = step.verdicts[*step.chosen].checked_length;
+      const VelocityCommand decision{t.speed(), t.yaw_rate()};
+      if (drives_free(state, tick, decision)) {
+        command = decision;
+        command_claim = Claim::chosen;
+        committed = Commitment{{t.index(), t.speed(), t.curvature(), t.length(), t.rotational_acceleration()},
+                               travelled_ahead + checked};
+        return false;
+      }
+      ++result.vetoed;
+    }
+    // Drive on along the last chosen tentacle while what is left of it, from where the robot will be, is free
+    // and lasts until the next decision; else stop.
+    if (committed) {
+      const double left = committed->until - travelled_ahead;
+      TentacleSpec rest = committed->spec;
+      rest.length = left;
+      const VelocityCommand decision{rest.speed, rest.speed * rest.curvature};
+      if (left >= claim_length &&
+          planner.checker().sweep(Tentacle(config.method, ahead.state, rest), left).reason ==
+              Elimination::none &&
+          drives_free(state, tick, decision)) {
+        command = decision;
         command_claim = Claim::committed;
         ++result.committed_steps;
         return false;
       }
-      command.reset();
-      committed.reset();
-      ++result.stops;
-      return true;
     }
-    const Tentacle& chosen = step.tentacles[*step.chosen];
-    command = VelocityCommand{chosen.speed(), chosen.yaw_rate()};
-    command_claim = Claim::chosen;
-    committed = Commitment{*command, travelled + step.verdicts[*step.chosen].checked_length};
-    return false;
+    command.reset();
+    committed.reset();
+    ++result.stops;
+    return true;
   };
 
   // The claim of each command sent, from when it takes effect at the robot.
@@ -352,31 +534,19 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
       break;
     }
     if (finished && in_effect == Claim::stopping && at_rest(now)) break;
-    if (!finished && tick % params.ticks_per_replan == 0) {
-      const bool blocked = replan(now);
-      if (blocked && in_effect == Claim::stopping && at_rest(now)) {
-        result.outcome = LoopOutcome::blocked;
-        break;
-      }
+    const bool planning = !finished && tick % params.ticks_per_replan == 0;
+    if (planning && replan(now, tick) && in_effect == Claim::stopping && at_rest(now)) {
+      result.outcome = LoopOutcome::blocked;
+      break;
     }
     // PlannerNode::on_control() and drive().
     if (!finished && distance_to_goal(now.pose) <= config.arrival_tolerance) finish(LoopOutcome::arrived);
-    VelocityCommand sent;
-    Claim claim = Claim::stopping;
-    if (command) {
-      sent = *command;
-      claim = command_claim;
-      if (params.ramp_yaw_rate) {
-        const double step = alpha * period;
-        sent.yaw_rate = std::clamp(sent.yaw_rate, last_yaw_rate - step, last_yaw_rate + step);
-      }
-    }
-    last_yaw_rate = sent.yaw_rate;  // a stop is never ramped
-    if (trace)
-      trace->push_back({now, sent, claim, in_effect, !finished && tick % params.ticks_per_replan == 0,
-                        monitor.clearance()});
-    simulator.command(sent);
-    pending.emplace_back(simulator.state().time + latency, claim);
+    const Forecast::Asked asked = forecast.next(tick, command);
+    forecast.record(asked);
+    const Claim claim = command ? command_claim : Claim::stopping;
+    if (trace) trace->push_back({now, asked.sent, claim, in_effect, planning, monitor.clearance()});
+    simulator.command(asked.sent);
+    pending.emplace_back(simulator.state().time + forecast.latency(), claim);
     // On to the next tick, split where a command's claim takes effect.
     const double tick_end = static_cast<double>(tick + 1) * period;
     while (true) {

@@ -172,10 +172,12 @@ SafetyCase make_safety_case(const SafetyParams& p, int index) {
 
 namespace {
 
-// The noise seed of a run: its own per case and model, the same for every method and robot, so that the
-// methods meet the same wheels.
-std::uint64_t noise_seed(const SafetyCase& c, std::size_t model) {
-  return sweep_map_seed(c.seed, 1 + static_cast<int>(model));
+// The noise seed of a run: its own per case and model (by name, so that it does not depend on which models
+// run), the same for every method and robot, so that the methods meet the same wheels.
+std::uint64_t noise_seed(const SafetyCase& c, const std::string& model) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;  // FNV-1a
+  for (unsigned char ch : model) hash = (hash ^ ch) * 0x100000001b3ULL;
+  return sweep_map_seed(c.seed ^ hash, 1);
 }
 
 std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
@@ -199,12 +201,17 @@ std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
         config.method = method;
         config.speed_set = c.speed_set;
         config.pattern.rotational_acceleration = c.alpha;
-        const Planner planner(map, robot, config);
-        const CollisionChecker truth(map, robot);
         RobotModelParams model = p.models[k].params;
         model.track_width = robot.track_width;
         model.rotational_acceleration = c.alpha;
-        model.seed = noise_seed(c, k);
+        model.seed = noise_seed(c, p.models[k].name);
+        // The planner checks the footprint grown by what the robot may stray from the checked path.
+        Robot padded = robot;
+        padded.footprint = inflate(
+            robot.footprint, tracking_margin(model, p.loop, SpeedSet(config.pattern, c.speed_set).speed(),
+                                             robot.footprint.circumscribed_radius()));
+        const Planner planner(map, padded, config);
+        const CollisionChecker truth(map, robot);
         SafetyRow row;
         row.case_index = c.index;
         row.case_seed = c.seed;

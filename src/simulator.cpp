@@ -46,6 +46,18 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   left_noise_ = right_noise_ = 0.0;
 }
 
+void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCommand& active) {
+  for (double value : {state.time, state.pose.x, state.pose.y, state.pose.theta, state.speed, state.yaw_rate,
+                       state.reference_yaw_rate, state.left_wheel, state.right_wheel})
+    detail::require_finite("state", value);
+  detail::require_finite("active.speed", active.speed);
+  detail::require_finite("active.yaw_rate", active.yaw_rate);
+  state_ = state;
+  active_ = active;
+  pending_.clear();
+  left_noise_ = right_noise_ = 0.0;
+}
+
 void DifferentialDriveSimulator::command(const VelocityCommand& command) {
   detail::require_finite("command.speed", command.speed);
   detail::require_finite("command.yaw_rate", command.yaw_rate);

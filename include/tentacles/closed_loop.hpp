@@ -25,6 +25,7 @@ struct ClosedLoopParams {
   double progress_timeout = 30.0;  // give up when the goal comes no nearer by min_progress for this long [s]
   double time_limit = 300.0;       // robot time after which a run ends, whatever it is doing [s]
   bool ramp_yaw_rate = true;     // the commanded yaw rate moves toward ω_j at no more than α, as the node's
+  bool keep_stop_free = true;    // a decision also needs a free stop after it, as the robot model brakes
   double clearance_limit = 0.3;  // the closest approach is measured up to this distance [m]
 };
 
@@ -66,6 +67,7 @@ struct ClosedLoopResult {
   int steps = 0;               // planning steps
   int committed_steps = 0;     // steps that found every tentacle blocked and drove on along the commitment
   int stops = 0;               // steps that found every tentacle blocked and nothing to drive on along
+  int vetoed = 0;  // chosen tentacles refused because what the robot would drive under them is not free
   std::array<std::optional<LoopCollision>, kClaimKinds> collision;  // the first, per claim
   std::array<double, kClaimKinds>
       closest;  // least footprint clearance per claim, at most clearance_limit [m]
@@ -92,6 +94,21 @@ struct LoopTick {
 ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
                                    const MotionState& start, Vec2 destination, const RobotModelParams& model,
                                    const ClosedLoopParams& params, std::vector<LoopTick>* trace = nullptr);
+
+/// A bound on how far any point of the footprint strays, over one decision of the loop, from the path that
+/// the loop predicts and the planner checks [m]: from the measured state, through the delay that the loop
+/// predicts over (the model's latency and motor lag), to when the next decision takes effect. Pad the
+/// planner's footprint by it (as the ROS node's footprint_padding pads it). The thesis model drives the
+/// prediction exactly: 0. For the realistic model the bound adds, over that horizon H:
+///  - wheel noise: at most 6 standard deviations on each wheel (a draw beyond has odds below 2e-9): a speed
+///    error e_v = 6σ and a yaw-rate error 12σ/ℓ;
+///  - the motor lag τ taken as a pure delay of the slew-limited yaw rate: a first-order lag follows a signal
+///    whose slope is at most α within 2ατ of that signal delayed by τ;
+/// so a yaw-rate error e_ω = 12σ/ℓ + 2ατ, and any footprint point at most e_v H + (v + e_v) e_ω H²/2 +
+/// r e_ω H off, r being its distance from the axle midpoint. It assumes a constant speed: the wheels' lag and
+/// acceleration limit while the speed changes (starting from rest) are not covered.
+double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
+                       double footprint_radius);
 
 /// The distance from the checker's footprint at `pose` to the nearest thing that a sweep would fail on: an
 /// obstacle cell's square, a boundary, the map's edge [m]. 0 when it touches or overlaps one; `limit` when

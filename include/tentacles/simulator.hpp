@@ -60,6 +60,9 @@ class DifferentialDriveSimulator {
   /// Puts the robot at a state, moving at `speed` with yaw rate state.yaw_rate, as if it had been for a
   /// while.
   void reset(const MotionState& state, double speed);
+  /// Puts the robot at a whole state (its time, reference yaw rate and wheel speeds included), under the
+  /// command `active`, with nothing in flight: to foresee from what is known of a robot what it will do.
+  void reset(const RobotState& state, const VelocityCommand& active);
   /// The command that takes effect now (or after the latency), until the next one.
   void command(const VelocityCommand& command);
   /// Advances time by `duration` seconds under the current command.

@@ -17,7 +17,7 @@ std::size_t at(Claim claim) {
 std::string safety_to_csv(const std::vector<SafetyRow>& rows) {
   std::string out =
       "case,case_seed,speed_set,alpha,method,model,robot,start_x,start_y,start_theta,start_yaw_rate,"
-      "destination_x,destination_y,outcome,time,driven_length,steps,committed_steps,stops";
+      "destination_x,destination_y,outcome,time,driven_length,steps,committed_steps,stops,vetoed";
   for (Claim claim : kClaims) {
     const auto name = to_string(claim);
     out += fmt::format(
@@ -28,11 +28,11 @@ std::string safety_to_csv(const std::vector<SafetyRow>& rows) {
   out += "\n";
   for (const SafetyRow& row : rows) {
     const ClosedLoopResult& r = row.result;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", row.case_index,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", row.case_index,
                        row.case_seed, row.speed_set, row.alpha, to_string(row.method), row.model, row.robot,
                        row.start.pose.x, row.start.pose.y, row.start.pose.theta, row.start.yaw_rate,
                        row.destination.x, row.destination.y, to_string(r.outcome), r.time, r.driven_length,
-                       r.steps, r.committed_steps, r.stops);
+                       r.steps, r.committed_steps, r.stops, r.vetoed);
     for (Claim claim : kClaims) {
       const auto& collision = r.collision[at(claim)];
       out += fmt::format(",{},{}", r.duration[at(claim)], r.closest[at(claim)]);

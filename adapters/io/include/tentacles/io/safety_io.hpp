@@ -10,7 +10,8 @@ namespace tentacles::io {
 
 /// One CSV row per run (case, method, model, robot) with a header line: the case (seed, speed set, α, start,
 /// destination), the outcome, the time, the driven length, the planning steps, and per claim the time spent
-/// under it, the least clearance, and where the footprint first collided (empty when it did not).
+/// under it, the least clearance, and where the footprint first collided (empty when it did not); `vetoed`
+/// counts chosen tentacles refused because what the robot would drive under them is not free.
 std::string safety_to_csv(const std::vector<SafetyRow>& rows);
 
 /// The summary per method, model and robot.
