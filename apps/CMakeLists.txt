@@ -9,6 +9,7 @@ add_executable(tentacles_cli
   sweep_command.cpp
   corridor_command.cpp
   safety_command.cpp
+  progress.cpp
 )
 set_target_properties(tentacles_cli PROPERTIES OUTPUT_NAME tentacles)
 target_link_libraries(tentacles_cli PRIVATE tentacles::tentacles tentacles::io tentacles::plot CLI11::CLI11 fmt::fmt)

@@ -61,12 +61,7 @@ void run_demo(const DemoOptions& o, int& exit_code) {
 
   RobotModelParams thesis_model;
   thesis_model.track_width = robot.track_width;
-  RobotModelParams realistic = thesis_model;
-  realistic.kind = RobotModelKind::realistic;
-  realistic.command_latency = 0.05;
-  realistic.motor_time_constant = 0.1;
-  realistic.wheel_acceleration_limit = 1.0;
-  realistic.wheel_speed_noise = 0.005;
+  RobotModelParams realistic = documented_realistic_model(robot.track_width);
   realistic.seed = o.seed;
 
   std::vector<DemoRow> rows;

@@ -1,10 +1,8 @@
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -13,6 +11,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "progress.hpp"
 #include "tentacles/io/files.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/io/safety_io.hpp"
@@ -20,11 +19,6 @@
 namespace tentacles::cli {
 
 namespace {
-
-std::atomic<bool> interrupted{false};
-extern "C" void on_safety_interrupt(int) {
-  interrupted = true;
-}
 
 struct SafetyOptions {
   int cases = 1000;
@@ -36,11 +30,6 @@ struct SafetyOptions {
   int jobs = 0;
   std::string out;
 };
-
-std::string clock_text(double seconds) {
-  const auto s = static_cast<long>(seconds + 0.5);
-  return fmt::format("{}:{:02}", s / 60, s % 60);
-}
 
 void run_safety_command(const SafetyOptions& o, int& exit_code) {
   SafetyParams params;
@@ -64,35 +53,18 @@ void run_safety_command(const SafetyOptions& o, int& exit_code) {
   validate(params);
   const std::filesystem::path out = prepare_output_directory(o.out);
 
-  const bool terminal = ::isatty(STDERR_FILENO) != 0;
   const auto started = std::chrono::steady_clock::now();
-  auto last_report = started;
-  int last_decile = 0;
-  auto progress = [&](int done) {
-    const auto now = std::chrono::steady_clock::now();
-    const double elapsed = std::chrono::duration<double>(now - started).count();
-    const double left = elapsed / done * (o.cases - done);
-    const int decile = static_cast<int>(10LL * done / o.cases);
-    const std::string line = fmt::format("safety: {}/{} cases ({:.0f}%), {} elapsed, ~{} left", done, o.cases,
-                                         100.0 * done / o.cases, clock_text(elapsed), clock_text(left));
-    if (terminal) {
-      if (done == o.cases || now - last_report > std::chrono::milliseconds(250)) {
-        std::cerr << "\r" << line << std::flush;
-        last_report = now;
-      }
-    } else if (decile > last_decile || done == o.cases) {
-      std::cerr << line << "\n";
-      last_decile = decile;
+  ProgressLine progress("safety", "cases", o.cases);
+  std::vector<SafetyRow> rows;
+  {
+    const InterruptGuard guard;
+    rows = run_safety(params, std::ref(progress), guard.flag());
+    progress.finish();
+    if (guard.interrupted()) {
+      std::cerr << "safety: interrupted; nothing written\n";
+      exit_code = kExitInterrupted;
+      return;
     }
-  };
-  auto previous = std::signal(SIGINT, on_safety_interrupt);
-  const std::vector<SafetyRow> rows = run_safety(params, progress, &interrupted);
-  std::signal(SIGINT, previous);
-  if (terminal) std::cerr << "\n";
-  if (interrupted) {
-    std::cerr << "safety: interrupted; nothing written\n";
-    exit_code = kExitInterrupted;
-    return;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 

@@ -1,10 +1,8 @@
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -14,6 +12,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "model_options.hpp"
+#include "progress.hpp"
 #include "tentacles/io/files.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
@@ -21,11 +20,6 @@
 namespace tentacles::cli {
 
 namespace {
-
-std::atomic<bool> interrupted{false};
-extern "C" void on_interrupt(int) {
-  interrupted = true;
-}
 
 struct SweepOptions {
   int maps = 100;
@@ -37,11 +31,6 @@ struct SweepOptions {
   ModelOptions model;
   std::string out;
 };
-
-std::string clock_text(double seconds) {
-  const auto s = static_cast<long>(seconds + 0.5);
-  return fmt::format("{}:{:02}", s / 60, s % 60);
-}
 
 void run_sweep_command(const SweepOptions& o, int& exit_code) {
   SweepParams params;
@@ -66,35 +55,18 @@ void run_sweep_command(const SweepOptions& o, int& exit_code) {
   params.execution = execution_params(o.model, fastest, o.resolution);
   const std::filesystem::path out = prepare_output_directory(o.out);
 
-  const bool terminal = ::isatty(STDERR_FILENO) != 0;
   const auto started = std::chrono::steady_clock::now();
-  auto last_report = started;
-  int last_decile = 0;
-  auto progress = [&](int done) {
-    const auto now = std::chrono::steady_clock::now();
-    const double elapsed = std::chrono::duration<double>(now - started).count();
-    const double left = elapsed / done * (o.maps - done);
-    const int decile = done * 10 / o.maps;
-    const std::string line = fmt::format("sweep: {}/{} maps ({:.0f}%), {} elapsed, ~{} left", done, o.maps,
-                                         100.0 * done / o.maps, clock_text(elapsed), clock_text(left));
-    if (terminal) {
-      if (done == o.maps || now - last_report > std::chrono::milliseconds(250)) {
-        std::cerr << "\r" << line << std::flush;
-        last_report = now;
-      }
-    } else if (decile > last_decile || done == o.maps) {
-      std::cerr << line << "\n";
-      last_decile = decile;
+  ProgressLine progress("sweep", "maps", o.maps);
+  std::vector<SweepRow> rows;
+  {
+    const InterruptGuard guard;
+    rows = run_sweep(params, std::ref(progress), guard.flag());
+    progress.finish();
+    if (guard.interrupted()) {
+      std::cerr << "sweep: interrupted; nothing written\n";
+      exit_code = kExitInterrupted;
+      return;
     }
-  };
-  auto previous = std::signal(SIGINT, on_interrupt);
-  std::vector<SweepRow> rows = run_sweep(params, progress, &interrupted);
-  std::signal(SIGINT, previous);
-  if (terminal) std::cerr << "\n";
-  if (interrupted) {
-    std::cerr << "sweep: interrupted; nothing written\n";
-    exit_code = kExitInterrupted;
-    return;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 

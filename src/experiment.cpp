@@ -42,6 +42,38 @@ std::uint64_t sweep_map_seed(std::uint64_t seed, int index) {
   return z ^ (z >> 31);
 }
 
+void run_in_parallel(int count, int jobs, const std::function<void(int index)>& work,
+                     const std::function<void(int done)>& progress, const std::atomic<bool>* cancel) {
+  if (count < 0) detail::fail("count", count, ">= 0");
+  if (jobs < 1) detail::fail("jobs", jobs, ">= 1");
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  int done = 0;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    while (true) {
+      if (cancel && cancel->load()) return;
+      const int index = next.fetch_add(1);
+      if (index >= count) return;
+      try {
+        work(index);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = count;
+        return;
+      }
+      std::lock_guard lock(mutex);
+      ++done;
+      if (progress) progress(done);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min(jobs, count); ++j) threads.emplace_back(worker);
+  for (auto& thread : threads) thread.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<void(int done)>& progress,
                                 const std::atomic<bool>* cancel) {
   if (params.maps < 1) detail::fail("maps", params.maps, ">= 1");
@@ -53,58 +85,36 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
   validate(params.execution);
 
   std::vector<std::vector<SweepRow>> per_map(params.maps);
-  std::atomic<int> next{0};
-  std::mutex progress_mutex;
-  int done = 0;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    while (true) {
-      if (cancel && cancel->load()) return;
-      const int index = next.fetch_add(1);
-      if (index >= params.maps) return;
-      try {
-        RandomMapParams map_params = params.map;
-        map_params.seed = sweep_map_seed(params.seed, index);
-        auto world = std::make_shared<const World>(random_obstacle_world(
-            map_params, {{params.start.pose.x, params.start.pose.y}, params.destination}));
-        auto map = std::make_shared<const CollisionMap>(world);
-        for (int k : params.speed_sets)
-          for (Method method : {Method::modified, Method::classic}) {
-            PlannerConfig config = params.planner;
-            config.speed_set = k;
-            config.method = method;
-            const Planner planner(map, params.robot, config);
-            const Run run =
-                plan_and_drive(planner, params.start, params.destination, params.model, params.execution);
-            SweepRow row;
-            row.map = index;
-            row.map_seed = map_params.seed;
-            row.speed_set = k;
-            row.method = method;
-            row.status = run.plan.status;
-            row.segments = static_cast<int>(run.plan.segments.size());
-            row.length = run.plan.length();
-            row.max_deviation = run.deviation.max_time_aligned;
-            row.rms_deviation = run.deviation.rms_time_aligned;
-            row.max_cross_track = run.deviation.max_cross_track;
-            row.collided = run.collision.has_value();
-            per_map[index].push_back(row);
-          }
-      } catch (...) {
-        std::lock_guard lock(progress_mutex);
-        if (!failure) failure = std::current_exception();
-        next = params.maps;
-        return;
+  auto run_map = [&](int index) {
+    RandomMapParams map_params = params.map;
+    map_params.seed = sweep_map_seed(params.seed, index);
+    auto world = std::make_shared<const World>(
+        random_obstacle_world(map_params, {{params.start.pose.x, params.start.pose.y}, params.destination}));
+    auto map = std::make_shared<const CollisionMap>(world);
+    for (int k : params.speed_sets)
+      for (Method method : {Method::modified, Method::classic}) {
+        PlannerConfig config = params.planner;
+        config.speed_set = k;
+        config.method = method;
+        const Planner planner(map, params.robot, config);
+        const Run run =
+            plan_and_drive(planner, params.start, params.destination, params.model, params.execution);
+        SweepRow row;
+        row.map = index;
+        row.map_seed = map_params.seed;
+        row.speed_set = k;
+        row.method = method;
+        row.status = run.plan.status;
+        row.segments = static_cast<int>(run.plan.segments.size());
+        row.length = run.plan.length();
+        row.max_deviation = run.deviation.max_time_aligned;
+        row.rms_deviation = run.deviation.rms_time_aligned;
+        row.max_cross_track = run.deviation.max_cross_track;
+        row.collided = run.collision.has_value();
+        per_map[static_cast<std::size_t>(index)].push_back(row);
       }
-      std::lock_guard lock(progress_mutex);
-      ++done;
-      if (progress) progress(done);
-    }
   };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min(params.jobs, params.maps); ++j) threads.emplace_back(worker);
-  for (auto& thread : threads) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  run_in_parallel(params.maps, params.jobs, run_map, progress, cancel);
   std::vector<SweepRow> rows;
   for (auto& map_rows : per_map) rows.insert(rows.end(), map_rows.begin(), map_rows.end());
   return rows;

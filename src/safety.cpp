@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <numbers>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include "check.hpp"
 #include "tentacles/speed_set.hpp"
@@ -16,13 +14,7 @@ namespace tentacles {
 std::vector<SafetyModel> safety_models(double track_width) {
   RobotModelParams thesis;
   thesis.track_width = track_width;
-  RobotModelParams realistic = thesis;
-  realistic.kind = RobotModelKind::realistic;
-  realistic.command_latency = 0.05;
-  realistic.motor_time_constant = 0.1;
-  realistic.wheel_acceleration_limit = 1.0;
-  realistic.wheel_speed_noise = 0.005;
-  return {{"thesis", thesis}, {"realistic", realistic}};
+  return {{"thesis", thesis}, {"realistic", documented_realistic_model(track_width)}};
 }
 
 PlannerConfig chair_planner_config() {
@@ -234,32 +226,10 @@ std::vector<SafetyRow> run_safety(const SafetyParams& p, const std::function<voi
                                   const std::atomic<bool>* cancel) {
   validate(p);
   std::vector<std::vector<SafetyRow>> per_case(static_cast<std::size_t>(p.cases));
-  std::atomic<int> next{0};
-  std::mutex mutex;
-  int done = 0;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    while (true) {
-      if (cancel && cancel->load()) return;
-      const int index = next.fetch_add(1);
-      if (index >= p.cases) return;
-      try {
-        per_case[static_cast<std::size_t>(index)] = run_case(p, make_safety_case(p, index));
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = p.cases;
-        return;
-      }
-      std::lock_guard lock(mutex);
-      ++done;
-      if (progress) progress(done);
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < std::min(p.jobs, p.cases); ++j) threads.emplace_back(worker);
-  for (auto& thread : threads) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  run_in_parallel(
+      p.cases, p.jobs,
+      [&](int index) { per_case[static_cast<std::size_t>(index)] = run_case(p, make_safety_case(p, index)); },
+      progress, cancel);
   std::vector<SafetyRow> rows;
   for (auto& case_rows : per_case)
     for (auto& row : case_rows) rows.push_back(std::move(row));

@@ -29,6 +29,17 @@ void validate(const RobotModelParams& p) {
   detail::require_non_negative("wheel_speed_noise", p.wheel_speed_noise);
 }
 
+RobotModelParams documented_realistic_model(double track_width) {
+  RobotModelParams p;
+  p.kind = RobotModelKind::realistic;
+  p.track_width = track_width;
+  p.command_latency = 0.05;
+  p.motor_time_constant = 0.1;
+  p.wheel_acceleration_limit = 1.0;
+  p.wheel_speed_noise = 0.005;
+  return p;
+}
+
 DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
     : params_((validate(params), params)), rng_(params.seed) {}
 

@@ -8,6 +8,7 @@ add_executable(tentacles_tests
   test_collision.cpp
   test_planner.cpp
   test_simulator.cpp
+  test_safety.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
@@ -17,6 +18,7 @@ if(TENTACLES_BUILD_APPS)
     test_cli_pattern.cpp
     test_cli_plan.cpp
     test_cli_simulate.cpp
+    test_cli_safety.cpp
   )
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io nlohmann_json::nlohmann_json
                         GTest::gtest GTest::gtest_main)

@@ -60,6 +60,12 @@ struct SweepRow {
   bool collided = false;
 };
 
+/// Runs work(i) once for each i in [0, count) on `jobs` threads (at most count). `progress` (may be empty) is
+/// called from the workers, serialised, with the number done; `cancel`, when set, stops them early. The first
+/// exception thrown by work stops the others and is rethrown.
+void run_in_parallel(int count, int jobs, const std::function<void(int index)>& work,
+                     const std::function<void(int done)>& progress, const std::atomic<bool>* cancel);
+
 /// The seed of map number `index` in a sweep seeded with `seed` (splitmix64, so neighbouring maps are
 /// unrelated).
 std::uint64_t sweep_map_seed(std::uint64_t seed, int index);

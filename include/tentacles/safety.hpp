@@ -24,9 +24,8 @@ struct SafetyModel {
   RobotModelParams params;  // its seed is replaced per run
 };
 
-/// The models every case is driven by: `thesis` (the yaw rate slews at α) and `realistic` at the figures
-/// that `tentacles demo` and the README document (0.05 s latency, 0.1 s motor lag, 1 m/s² wheel acceleration
-/// limit, 0.005 m/s wheel speed noise).
+/// The models every case is driven by: `thesis` (the yaw rate slews at α) and `realistic` at its documented
+/// figures (documented_realistic_model()).
 std::vector<SafetyModel> safety_models(double track_width);
 
 /// The planner at wheelchair scale, as scenarios/corridor.yaml and the ROS node's config/norma_corridor.yaml

@@ -37,6 +37,10 @@ struct RobotModelParams {
 /// Throws InvalidArgument naming the field.
 void validate(const RobotModelParams& params);
 
+/// The realistic model at the figures that `tentacles demo`, `tentacles safety` and the README use: 0.05 s
+/// latency, 0.1 s motor lag, 1 m/s² wheel acceleration limit, 0.005 m/s wheel speed noise.
+RobotModelParams documented_realistic_model(double track_width);
+
 /// What the simulator knows about the robot at an instant.
 struct RobotState {
   double time = 0.0;  // [s]
