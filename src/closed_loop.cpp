@@ -60,27 +60,35 @@ void validate(const ClosedLoopParams& p) {
 
 namespace {
 
-// The distance between a point and the closed unit square of cell (i, j), in cells.
-double point_cell_distance(Vec2 p, int i, int j) {
+// Squared distances, in cells: a point and the closed unit square of cell (i, j); a point and a segment.
+double point_cell_distance2(Vec2 p, int i, int j) {
   const double dx = std::max({0.0, i - p.x, p.x - (i + 1.0)});
   const double dy = std::max({0.0, j - p.y, p.y - (j + 1.0)});
-  return std::hypot(dx, dy);
+  return dx * dx + dy * dy;
 }
 
-// The distance between a convex polygon (counter-clockwise, or a single point) and the unit square of cell
-// (i, j), in cells: 0 when they overlap, else attained between a vertex of one and an edge of the other.
-double polygon_cell_distance(const std::vector<Vec2>& polygon, int i, int j, double min_x, double max_x,
-                             double min_y, double max_y) {
-  if (polygon.size() == 1) return point_cell_distance(polygon[0], i, j);
+double point_segment_distance2(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double length2 = dot(ab, ab);
+  const double t = length2 > 0.0 ? std::clamp(dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
+  const Vec2 d = p - (a + t * ab);
+  return dot(d, d);
+}
+
+// The squared distance between a convex polygon (counter-clockwise, or a single point) and the unit square of
+// cell (i, j): 0 when they overlap, else attained between a vertex of one and an edge of the other.
+double polygon_cell_distance2(const std::vector<Vec2>& polygon, int i, int j, double min_x, double max_x,
+                              double min_y, double max_y) {
+  if (polygon.size() == 1) return point_cell_distance2(polygon[0], i, j);
   if (detail::cell_meets_polygon(i, j, polygon, min_x, max_x, min_y, max_y)) return 0.0;
   double best = INFINITY;
   const double fi = i, fj = j;
   const Vec2 square[4] = {{fi, fj}, {fi + 1.0, fj}, {fi + 1.0, fj + 1.0}, {fi, fj + 1.0}};
   const std::size_t n = polygon.size();
   for (std::size_t k = 0; k < n; ++k) {
-    best = std::min(best, point_cell_distance(polygon[k], i, j));
+    best = std::min(best, point_cell_distance2(polygon[k], i, j));
     for (const Vec2& corner : square)
-      best = std::min(best, distance_to_segment(corner, polygon[k], polygon[(k + 1) % n]));
+      best = std::min(best, point_segment_distance2(corner, polygon[k], polygon[(k + 1) % n]));
   }
   return best;
 }
@@ -111,7 +119,7 @@ double footprint_clearance(const CollisionChecker& checker, const Pose& pose, do
     }
   }
   // In cells from here: the map's edge (a convex outline is nearest to it at a vertex), then obstacle
-  // squares.
+  // squares, in squared distances.
   best /= resolution;
   std::vector<Vec2> polygon;
   polygon.reserve(outline.size());
@@ -130,18 +138,19 @@ double footprint_clearance(const CollisionChecker& checker, const Pose& pose, do
   const int x0 = cell_index(min_x - best, grid.width()), x1 = cell_index(max_x + best, grid.width());
   const int y0 = cell_index(min_y - best, grid.height()), y1 = cell_index(max_y + best, grid.height());
   const CollisionMap& map = checker.map();
+  double best2 = best * best;
   for (int y = y0; y <= y1; ++y) {
     const double dy = std::max({0.0, min_y - (y + 1.0), y - max_y});
-    if (dy >= best || !map.obstacle_in_row(y, x0, x1)) continue;
+    if (dy * dy >= best2 || !map.obstacle_in_row(y, x0, x1)) continue;
     for (int x = x0; x <= x1; ++x) {
       if (!map.obstacle(x, y)) continue;
       const double dx = std::max({0.0, min_x - (x + 1.0), x - max_x});
-      if (std::hypot(dx, dy) >= best) continue;
-      best = std::min(best, polygon_cell_distance(polygon, x, y, min_x, max_x, min_y, max_y));
-      if (best <= 0.0) return 0.0;
+      if (dx * dx + dy * dy >= best2) continue;
+      best2 = std::min(best2, polygon_cell_distance2(polygon, x, y, min_x, max_x, min_y, max_y));
+      if (best2 <= 0.0) return 0.0;
     }
   }
-  return std::min(limit, best * resolution);
+  return std::min(limit, std::sqrt(best2) * resolution);
 }
 
 double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
@@ -386,9 +395,9 @@ class Forecast {
     }
     go(effect(tick + ticks), VelocityCommand{});
     // The monitor splits these pieces where it must.
-    constexpr double kPiece = 0.1, kLongestStop = 60.0;  // [s]
-    while (!at_rest(robot.state()) && robot.state().time < kLongestStop && !scratch.collision[none])
-      monitor.advance(robot, kPiece, Claim::none);
+    const double piece = period_, longest = 60.0;  // [s]
+    while (!at_rest(robot.state()) && robot.state().time < longest && !scratch.collision[none])
+      monitor.advance(robot, piece, Claim::none);
     return !scratch.collision[none] && scratch.closest[none] > 0.0 && at_rest(robot.state());
   }
 

@@ -254,6 +254,8 @@ std::vector<SafetySummary> summarize_safety(const std::vector<SafetyRow>& rows, 
           s.blocked += r.outcome == LoopOutcome::blocked;
           s.no_progress += r.outcome == LoopOutcome::no_progress;
           s.time_limit += r.outcome == LoopOutcome::time_limit;
+          s.steps += r.steps;
+          s.vetoed += r.vetoed;
           for (std::size_t c = 0; c < kClaimKinds; ++c) {
             s.collided[c] += r.collision[c].has_value();
             s.closest[c] = std::min(s.closest[c], r.closest[c]);

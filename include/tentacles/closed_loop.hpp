@@ -26,7 +26,7 @@ struct ClosedLoopParams {
   double time_limit = 300.0;       // robot time after which a run ends, whatever it is doing [s]
   bool ramp_yaw_rate = true;     // the commanded yaw rate moves toward ω_j at no more than α, as the node's
   bool keep_stop_free = true;    // a decision also needs a free stop after it, as the robot model brakes
-  double clearance_limit = 0.3;  // the closest approach is measured up to this distance [m]
+  double clearance_limit = 0.2;  // the closest approach is measured up to this distance [m]
 };
 
 /// Throws InvalidArgument naming the field and the value.

@@ -106,6 +106,7 @@ struct SafetySummary {
   std::string robot;
   int runs = 0;
   int arrived = 0, blocked = 0, no_progress = 0, time_limit = 0;
+  long steps = 0, vetoed = 0;  // planning steps, and chosen tentacles refused for what the robot would drive
   std::array<int, kClaimKinds> collided{};  // runs whose footprint collided under each claim
   int claimed = 0;  // runs that collided while chosen or committed: the number that must be 0
   std::array<double, kClaimKinds> closest{};  // least clearance under each claim over the runs [m]

@@ -64,6 +64,8 @@ nlohmann::json safety_summary_to_json(const std::vector<SafetySummary>& summary)
                     {"blocked", s.blocked},
                     {"no_progress", s.no_progress},
                     {"time_limit", s.time_limit},
+                    {"steps", s.steps},
+                    {"vetoed", s.vetoed},
                     {"collided_while_claimed_safe", s.claimed},
                     {"collided", collided},
                     {"closest", closest}});
@@ -74,14 +76,15 @@ nlohmann::json safety_summary_to_json(const std::vector<SafetySummary>& summary)
 std::string safety_summary_to_markdown(const std::vector<SafetySummary>& summary) {
   std::string out =
       "| method | model | robot | runs | arrived | blocked | no progress | collided while claimed safe | "
-      "closest while claimed safe [m] | collided while stopping | closest while stopping [m] |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "closest while claimed safe [m] | collided while stopping | closest while stopping [m] | vetoed |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const SafetySummary& s : summary) {
     const double claimed_closest = std::min(s.closest[at(Claim::chosen)], s.closest[at(Claim::committed)]);
     out +=
-        fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.4f} | {} | {:.4f} |\n", to_string(s.method),
-                    s.model, s.robot, s.runs, s.arrived, s.blocked, s.no_progress + s.time_limit, s.claimed,
-                    claimed_closest, s.collided[at(Claim::stopping)], s.closest[at(Claim::stopping)]);
+        fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.4f} | {} | {:.4f} | {:.2f}% |\n",
+                    to_string(s.method), s.model, s.robot, s.runs, s.arrived, s.blocked,
+                    s.no_progress + s.time_limit, s.claimed, claimed_closest, s.collided[at(Claim::stopping)],
+                    s.closest[at(Claim::stopping)], s.steps > 0 ? 100.0 * s.vetoed / s.steps : 0.0);
   }
   return out;
 }

@@ -17,8 +17,9 @@ std::string safety_to_csv(const std::vector<SafetyRow>& rows);
 /// The summary per method, model and robot.
 nlohmann::json safety_summary_to_json(const std::vector<SafetySummary>& summary);
 
-/// The summary as a Markdown table: runs, arrived, blocked, no progress, collisions while claimed safe, while
-/// stopping, and the closest approach of each.
+/// The summary as a Markdown table: runs, arrived, blocked, no progress (or the time limit), runs that collided
+/// while claimed safe and while stopping, the closest approach of each, and the share of planning steps whose
+/// chosen tentacle was vetoed.
 std::string safety_summary_to_markdown(const std::vector<SafetySummary>& summary);
 
 }  // namespace tentacles::io
