@@ -85,12 +85,22 @@ struct LoopTick {
 };
 
 /// Drives the robot from `start` (moving at the speed set's speed, with the start's yaw rate) toward
-/// `destination` in closed loop: a planning step from the measured state every ticks_per_replan commands,
-/// the chosen tentacle's command (v_k, ω_j) at the control rate, ramped as the node ramps it, the commitment
-/// to the last chosen tentacle when every tentacle is blocked, else a stop. The footprint of `truth` (the
-/// robot as it is; the planner may check a padded one) is checked along the driven path without gaps: between
-/// two checked poses every footprint point moves less than their summed clearances, or the stretch is split
-/// until it does (down to 1e-4 of a control period; a stretch still unproven counts as a collision).
+/// `destination` in closed loop, as the node does: a planning step every ticks_per_replan commands, the
+/// chosen tentacle's command (v_k, ω_j) at the control rate with its yaw rate ramped at α, the commitment to
+/// the last chosen tentacle when every tentacle is blocked, else a stop; arrival and no progress end it with
+/// a stop. Beyond the node, from what the robot will really drive:
+///  - the ramp starts from the yaw rate that the robot is asked for (the node's starts from 0 after a stop);
+///  - each step plans from the state predicted for when its command takes effect: the measured pose carried
+///    on along what was already asked, over the model's latency and motor lag;
+///  - a decision (chosen or committed) is sent only if what the robot model (its noise aside) drives under
+///  it,
+///    from the measured state, until the next decision takes effect, and then (keep_stop_free) through a stop
+///    to rest, is proven free for the planner's footprint; pad that by tracking_margin() for the noise;
+///  - the commitment is checked again from the predicted state each step, and ends before the robot would
+///    drive past its checked end.
+/// The footprint of `truth` (the robot as it is) is checked along the driven path without gaps: between two
+/// checked poses every footprint point moves less than their summed clearances, or the stretch is split until
+/// it does (down to 1/1024 of a control period; a stretch still unproven counts as a collision).
 ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
                                    const MotionState& start, Vec2 destination, const RobotModelParams& model,
                                    const ClosedLoopParams& params, std::vector<LoopTick>* trace = nullptr);
