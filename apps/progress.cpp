@@ -3,27 +3,16 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <csignal>
-#include <iostream>
-
 namespace tentacles::cli {
-
-namespace {
-
-std::atomic<bool> interrupted_flag{false};
-extern "C" void on_interrupt(int) {
-  interrupted_flag = true;
-}
-
-}  // namespace
 
 std::string clock_text(double seconds) {
   const auto s = static_cast<long>(seconds + 0.5);
   return fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
-ProgressLine::ProgressLine(std::string command, std::string items, int total)
-    : command_(std::move(command)),
+ProgressLine::ProgressLine(std::ostream& err, std::string command, std::string items, int total)
+    : err_(err),
+      command_(std::move(command)),
       items_(std::move(items)),
       total_(total),
       terminal_(::isatty(STDERR_FILENO) != 0),
@@ -39,34 +28,17 @@ void ProgressLine::operator()(int done) {
                                        items_, 100.0 * done / total_, clock_text(elapsed), clock_text(left));
   if (terminal_) {
     if (done == total_ || now - last_report_ > std::chrono::milliseconds(250)) {
-      std::cerr << "\r" << line << std::flush;
+      err_ << "\r" << line << std::flush;
       last_report_ = now;
     }
   } else if (decile > last_decile_ || done == total_) {
-    std::cerr << line << "\n";
+    err_ << line << "\n";
     last_decile_ = decile;
   }
 }
 
 void ProgressLine::finish() const {
-  if (terminal_) std::cerr << "\n";
-}
-
-InterruptGuard::InterruptGuard() {
-  interrupted_flag = false;
-  previous_ = std::signal(SIGINT, on_interrupt);
-}
-
-InterruptGuard::~InterruptGuard() {
-  std::signal(SIGINT, previous_);
-}
-
-const std::atomic<bool>* InterruptGuard::flag() const {
-  return &interrupted_flag;
-}
-
-bool InterruptGuard::interrupted() const {
-  return interrupted_flag.load();
+  if (terminal_) err_ << "\n";
 }
 
 }  // namespace tentacles::cli

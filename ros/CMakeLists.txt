@@ -2,10 +2,12 @@
 # CMakeLists.txt adds this directory unless -DTENTACLES_BUILD_ROS=OFF, once pkg-config has found roscpp, nav_msgs,
 # geometry_msgs, visualization_msgs and tf2_ros (the target PkgConfig::ROS). Everything comes from Debian 12's ROS packages; there is no catkin workspace.
 
-# std_msgs (Bool, Float64, String, Empty) and tf2 (LinearMath) have pkg-config names of their own.
-pkg_check_modules(ROS_EXTRA QUIET IMPORTED_TARGET std_msgs tf2)
+# std_msgs (Bool, Float64, String, Empty), tf2 (LinearMath), diagnostic_msgs (the planner's counters on
+# /diagnostics) and rosgraph_msgs (the simulator's /clock) have pkg-config names of their own.
+pkg_check_modules(ROS_EXTRA QUIET IMPORTED_TARGET std_msgs tf2 diagnostic_msgs rosgraph_msgs)
 if(NOT ROS_EXTRA_FOUND)
-  message(FATAL_ERROR "ros/: pkg-config finds no std_msgs or tf2 (Debian: libstd-msgs-dev, libtf2-dev): run "
+  message(FATAL_ERROR "ros/: pkg-config finds no std_msgs, tf2, diagnostic_msgs or rosgraph_msgs (Debian: "
+                      "libstd-msgs-dev, libtf2-dev, libdiagnostic-msgs-dev, libros-rosgraph-msgs-dev): run "
                       "scripts/install-deps.sh, or configure with -DTENTACLES_BUILD_ROS=OFF")
 endif()
 
@@ -30,8 +32,8 @@ target_include_directories(tentacles_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(tentacles_ros_core PRIVATE tentacles::tentacles tentacles::io)
 target_compile_options(tentacles_ros_core PRIVATE -Wall -Wextra -Wpedantic)
 
-# Messages <-> core types, and parameters (C++17).
-add_library(tentacles_ros STATIC src/convert.cpp src/params.cpp)
+# Messages <-> core types, the checks of every incoming message, and parameters (C++17).
+add_library(tentacles_ros STATIC src/convert.cpp src/inputs.cpp src/params.cpp)
 target_link_libraries(tentacles_ros PUBLIC tentacles_ros_core PkgConfig::ROS PkgConfig::ROS_EXTRA)
 
 add_executable(tentacles_planner src/planner_node.cpp)
@@ -44,6 +46,21 @@ foreach(target tentacles_ros tentacles_planner tentacles_sim)
   set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endforeach()
+
+# The fuzz target of the planner's message handlers (fuzz/CMakeLists.txt defines tentacles_add_fuzz_target when
+# the tests or the fuzzers are built): its seed corpus is fuzz/corpus/ros_messages/, written by fuzz/make_corpus.py.
+if(COMMAND tentacles_add_fuzz_target)
+  tentacles_add_fuzz_target(ros_messages SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ros_messages.cpp
+                            LIBRARIES tentacles_ros)
+  foreach(target fuzz_ros_messages_target fuzz_ros_messages_replay fuzz_ros_messages)
+    if(TARGET ${target})
+      set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+    endif()
+  endforeach()
+  if(TARGET fuzz_ros_messages)  # where scripts/fuzz.sh looks for every fuzzer
+    set_target_properties(fuzz_ros_messages PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endif()
+endif()
 
 # Installed as catkin lays a package out: with the prefix /usr, Debian's roslaunch finds it as it is.
 install(TARGETS tentacles_planner tentacles_sim RUNTIME DESTINATION lib/tentacles_ros)
@@ -59,7 +76,7 @@ if(TENTACLES_BUILD_TESTS)
   target_link_libraries(tentacles_ros_core_tests PRIVATE tentacles_ros_core tentacles::tentacles tentacles::io
                         GTest::gtest GTest::gtest_main)
   target_include_directories(tentacles_ros_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  add_executable(tentacles_ros_tests test/test_convert.cpp)
+  add_executable(tentacles_ros_tests test/test_convert.cpp test/test_inputs.cpp)
   target_link_libraries(tentacles_ros_tests PRIVATE tentacles_ros GTest::gtest GTest::gtest_main)
   set_target_properties(tentacles_ros_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   foreach(target tentacles_ros_core_tests tentacles_ros_tests)
@@ -83,4 +100,21 @@ if(TENTACLES_BUILD_TESTS)
     set_tests_properties(RosCorridor.${mode} PROPERTIES TIMEOUT 200 LABELS ros
                          RESOURCE_LOCK ros_real_time)
   endforeach()
+
+  # Faults injected between the simulator and the planner, one test each (test/fault_test.py lists what each
+  # asserts): 8-16 s each in real time; the script stops itself after 90 s.
+  foreach(fault odom_stops odom_jump odom_out_of_order odom_nan odom_nan_thesis odom_huge_yaw_rate map_obstacle
+                map_obstacle_partial map_huge goal_replaced goal_rejected goal_cancelled step_deadline plan_deadline)
+    add_test(NAME RosFault.${fault}
+             COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/fault_test.py
+                     --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
+    set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros RESOURCE_LOCK ros_real_time)
+  endforeach()
+
+  # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
+  # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
+  add_test(NAME RosSoak.short
+           COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/soak.py
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --robot-seconds 60)
+  set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 300 LABELS ros RESOURCE_LOCK ros_real_time)
 endif()

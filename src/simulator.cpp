@@ -21,12 +21,14 @@ RobotModelKind parse_robot_model(std::string_view text) {
 }
 
 void validate(const RobotModelParams& p) {
-  detail::require_positive("track_width", p.track_width);
-  detail::require_positive("rotational_acceleration", p.rotational_acceleration);
-  detail::require_non_negative("command_latency", p.command_latency);
-  detail::require_non_negative("motor_time_constant", p.motor_time_constant);
-  detail::require_non_negative("wheel_acceleration_limit", p.wheel_acceleration_limit);
-  detail::require_non_negative("wheel_speed_noise", p.wheel_speed_noise);
+  detail::require_in("track_width", p.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
+  detail::require_in("rotational_acceleration", p.rotational_acceleration, kMinRotationalAcceleration,
+                     kMaxRotationalAcceleration, "rad/s^2");
+  detail::require_in("command_latency", p.command_latency, 0.0, kMaxDelay, "s");
+  detail::require_in("motor_time_constant", p.motor_time_constant, 0.0, kMaxDelay, "s");
+  detail::require_in("wheel_acceleration_limit", p.wheel_acceleration_limit, 0.0, kMaxWheelAcceleration,
+                     "m/s^2");
+  detail::require_in("wheel_speed_noise", p.wheel_speed_noise, 0.0, kMaxWheelSpeedNoise, "m/s");
 }
 
 RobotModelParams documented_realistic_model(double track_width) {
@@ -44,7 +46,8 @@ DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
     : params_((validate(params), params)), rng_(params.seed) {}
 
 void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
-  detail::require_finite("speed", speed);
+  validate(state, "state");
+  detail::require_in("speed", speed, -kMaxSpeed, kMaxSpeed, "m/s");
   state_ = RobotState{};
   state_.pose = state.pose;
   state_.speed = speed;
@@ -55,6 +58,7 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   active_ = {speed, state.yaw_rate};
   pending_.clear();
   left_noise_ = right_noise_ = 0.0;
+  integration_steps_ = 0;
 }
 
 void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCommand& active) {
@@ -70,8 +74,8 @@ void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCo
 }
 
 void DifferentialDriveSimulator::command(const VelocityCommand& command) {
-  detail::require_finite("command.speed", command.speed);
-  detail::require_finite("command.yaw_rate", command.yaw_rate);
+  detail::require_in("command.speed", command.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("command.yaw_rate", command.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
   if (params_.kind == RobotModelKind::realistic && params_.wheel_speed_noise > 0.0) {
     std::normal_distribution<double> noise(0.0, params_.wheel_speed_noise);
     left_noise_ = noise(rng_);
@@ -90,7 +94,7 @@ void DifferentialDriveSimulator::apply_due_commands() {
 }
 
 void DifferentialDriveSimulator::advance(double duration) {
-  detail::require_non_negative("duration", duration);
+  detail::require_in("duration", duration, 0.0, kMaxAdvance, "s");
   double remaining = duration;
   // Split where a delayed command takes effect.
   while (remaining > 0.0) {
@@ -116,12 +120,16 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
   const double ramp_time = std::min(duration, std::abs(target - w0) / alpha);
   const double slope = target > w0 ? alpha : -alpha;
   const double w_ramp_end = ramp_time < std::abs(target - w0) / alpha ? w0 + slope * ramp_time : target;
-  if (v != 0.0) {
+  // Below this speed the robot moves less than 1e-99 m in the at most kMaxAdvance seconds of an advance, far
+  // below the round-off of any position, while the curvature and its rate, ω / v and α / v², would overflow.
+  constexpr double kStill = 1e-100;  // [m/s]
+  if (std::abs(v) >= kStill) {
     // In arc length: κ = ω / v, dκ/ds = (dω/dt) / v^2; a reverse speed runs the same curve backwards.
     const double length_ramp = std::abs(v) * ramp_time;
     Pose pose = state_.pose;
     const double direction = v > 0.0 ? 1.0 : -1.0;
     auto move = [&](double curvature, double curvature_rate, double length) {
+      ++integration_steps_;
       if (direction > 0.0) {
         pose = tentacles::advance(pose, curvature, curvature_rate, length);
       } else {
@@ -136,6 +144,7 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
     if (rest > 0.0) move(w_ramp_end / v, 0.0, std::abs(v) * rest);
     state_.pose = pose;
   } else {
+    ++integration_steps_;
     const double turned =
         w0 * ramp_time + 0.5 * slope * ramp_time * ramp_time + w_ramp_end * (duration - ramp_time);
     state_.pose.theta = detail::wrap_angle(state_.pose.theta + turned);
@@ -154,6 +163,7 @@ void DifferentialDriveSimulator::advance_realistic(double duration) {
   const double alpha = params_.rotational_acceleration;
   const auto steps = std::max<long>(1, static_cast<long>(std::ceil(duration / kStep - 1e-9)));
   const double h = duration / static_cast<double>(steps);
+  integration_steps_ += steps;
   for (long n = 0; n < steps; ++n) {
     // The slew-limited reference yaw rate, exact over the step.
     const double w_ref0 = state_.reference_yaw_rate;

@@ -1,8 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "run_command.hpp"
 
@@ -10,14 +8,8 @@ namespace tentacles {
 namespace {
 
 using test::read_json;
+using test::read_text;
 using test::run_tentacles;
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 TEST(CliSafety, WritesTheRunsAndTheSummaryTheSameForAnyNumberOfJobs) {
   const auto dir = test::fresh_directory("safety");
@@ -60,6 +52,7 @@ TEST(CliSafety, ChoosesMethodsModelsAndRobots) {
   std::filesystem::remove_all(dir);
 }
 
+// The options' ranges are in test_cli_limits.cpp; here the real binary, which must write nothing.
 TEST(CliSafety, RejectsBadInputInOneLineAndWritesNothing) {
   const auto dir = std::filesystem::temp_directory_path() / "tentacles-safety-never";
   std::filesystem::remove_all(dir);
@@ -67,6 +60,8 @@ TEST(CliSafety, RejectsBadInputInOneLineAndWritesNothing) {
        {std::vector<std::string>{"safety", "--cases", "0", "--out", dir.string()},
         std::vector<std::string>{"safety", "--cases", "2", "--speed-sets", "16", "--out", dir.string()},
         std::vector<std::string>{"safety", "--cases", "2", "--models", "perfect", "--out", dir.string()},
+        std::vector<std::string>{"safety", "--cases", "2", "--methods", "classic,classic", "--out",
+                                 dir.string()},
         std::vector<std::string>{"safety", "--cases", "2", "--jobs", "-1", "--out", dir.string()}}) {
     const auto r = run_tentacles(args);
     EXPECT_EQ(r.exit_code, 2) << args[3] << ": " << r.err;
