@@ -45,17 +45,13 @@ std::string_view to_string(LoopOutcome outcome) {
 }
 
 void validate(const ClosedLoopParams& p) {
-  if (!(p.control_rate > 0.0 && p.control_rate <= 1000.0))
-    detail::fail("control_rate", p.control_rate, "in (0, 1000] Hz");
-  if (p.ticks_per_replan < 1 || p.ticks_per_replan > 1000)
-    detail::fail("ticks_per_replan", p.ticks_per_replan, "in 1..1000");
-  detail::require_positive("progress_timeout", p.progress_timeout);
-  detail::require_positive("time_limit", p.time_limit);
-  // Bounded work: at most 1e7 control ticks a run.
-  if (p.time_limit * p.control_rate > 1e7)
-    detail::fail("time_limit", p.time_limit,
-                 "at most 1e7 control periods (" + detail::format_number(1e7 / p.control_rate) + " s)");
-  detail::require_positive("clearance_limit", p.clearance_limit);
+  detail::require_in("control_rate", p.control_rate, kMinControlRate, kMaxControlRate, "Hz");
+  detail::require_count("ticks_per_replan", p.ticks_per_replan, 1, kMaxTicksPerReplan);
+  detail::require_above("progress_timeout", p.progress_timeout, 0.0, kMaxLoopTime, "s");
+  detail::require_above("time_limit", p.time_limit, 0.0, kMaxLoopTime, "s");
+  detail::require_at_most("control ticks", std::ceil(p.time_limit * p.control_rate), kMaxLoopTicks,
+                          "time_limit x control_rate");
+  detail::require_above("clearance_limit", p.clearance_limit, 0.0, kMaxClearanceLimit, "m");
 }
 
 namespace {
@@ -102,7 +98,7 @@ double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
 }  // namespace
 
 double footprint_clearance(const CollisionChecker& checker, const Pose& pose, double limit) {
-  detail::require_positive("limit", limit);
+  detail::require_above("limit", limit, 0.0, kMaxClearanceLimit, "m");
   // The covering discs give a cheap lower bound; far from everything it settles the answer.
   if (checker.free_arc_length(pose, 0.0) >= limit) return limit;
   const OccupancyGrid& grid = checker.map().grid();
@@ -157,8 +153,8 @@ double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& pa
                        double footprint_radius) {
   validate(model);
   validate(params);
-  detail::require_non_negative("speed", speed);
-  detail::require_non_negative("footprint_radius", footprint_radius);
+  detail::require_in("speed", speed, 0.0, kMaxSpeed, "m/s");
+  detail::require_in("footprint_radius", footprint_radius, 0.0, 2.0 * kMaxFootprintExtent, "m");
   if (model.kind == RobotModelKind::thesis) return 0.0;
   constexpr double kDeviations = 6.0;
   const double horizon =
@@ -419,6 +415,9 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
                                    const ClosedLoopParams& params, std::vector<LoopTick>* trace) {
   validate(params);
   validate(model);
+  validate(start, "start");
+  detail::require_coordinate("destination.x", destination.x);
+  detail::require_coordinate("destination.y", destination.y);
   const PlannerConfig& config = planner.config();
   const double speed = planner.speed_set().speed();
   const double period = 1.0 / params.control_rate;

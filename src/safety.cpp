@@ -27,24 +27,24 @@ PlannerConfig chair_planner_config() {
 }
 
 void validate(const SafetyMapParams& m) {
-  detail::require_positive("min_side", m.min_side);
-  if (!(m.max_side >= m.min_side && m.max_side <= 1000.0))
-    detail::fail("max_side", m.max_side, "in [min_side, 1000] m");
-  if (!(m.resolution >= 0.005 && m.resolution <= 0.1))
-    detail::fail("resolution", m.resolution, "in [0.005, 0.1] m");
-  if (m.min_obstacles < 0) detail::fail("min_obstacles", m.min_obstacles, ">= 0");
-  if (m.max_obstacles < m.min_obstacles || m.max_obstacles > 1000)
-    detail::fail("max_obstacles", m.max_obstacles, "in [min_obstacles, 1000]");
-  detail::require_positive("min_obstacle", m.min_obstacle);
-  if (!(m.max_obstacle >= m.min_obstacle)) detail::fail("max_obstacle", m.max_obstacle, ">= min_obstacle");
-  if (m.max_walls < 0 || m.max_walls > 100) detail::fail("max_walls", m.max_walls, "in 0..100");
-  detail::require_positive("min_wall", m.min_wall);
-  if (!(m.max_wall >= m.min_wall)) detail::fail("max_wall", m.max_wall, ">= min_wall");
-  detail::require_positive("min_goal_distance", m.min_goal_distance);
-  if (!(m.max_goal_distance >= m.min_goal_distance))
-    detail::fail("max_goal_distance", m.max_goal_distance, ">= min_goal_distance");
-  detail::require_non_negative("keep_clear", m.keep_clear);
-  detail::require_non_negative("edge_margin", m.edge_margin);
+  detail::require_above("min_side", m.min_side, 0.0, kMaxSafetyMapSide, "m");
+  detail::require_in("max_side", m.max_side, m.min_side, kMaxSafetyMapSide, "m");
+  detail::require_in("resolution", m.resolution, kMinResolution, kMaxResolution, "m/cell");
+  const double side_cells = std::ceil(m.max_side / m.resolution - 1e-9);
+  detail::require_at_most("cells", side_cells * side_cells, kMaxCells,
+                          "the largest map, " + detail::format_number(m.max_side) + " m square at " +
+                              detail::format_number(m.resolution) + " m/cell");
+  detail::require_count("min_obstacles", m.min_obstacles, 0, kMaxRandomObstacles);
+  detail::require_count("max_obstacles", m.max_obstacles, m.min_obstacles, kMaxRandomObstacles);
+  detail::require_above("min_obstacle", m.min_obstacle, 0.0, kMaxShapeSize, "m");
+  detail::require_in("max_obstacle", m.max_obstacle, m.min_obstacle, kMaxShapeSize, "m");
+  detail::require_count("max_walls", m.max_walls, 0, kMaxSafetyWalls);
+  detail::require_above("min_wall", m.min_wall, 0.0, kMaxShapeSize, "m");
+  detail::require_in("max_wall", m.max_wall, m.min_wall, kMaxShapeSize, "m");
+  detail::require_above("min_goal_distance", m.min_goal_distance, 0.0, kMaxSafetyMapSide, "m");
+  detail::require_in("max_goal_distance", m.max_goal_distance, m.min_goal_distance, kMaxSafetyMapSide, "m");
+  detail::require_in("keep_clear", m.keep_clear, 0.0, kMaxSafetyMapSide, "m");
+  detail::require_in("edge_margin", m.edge_margin, 0.0, kMaxSafetyMapSide, "m");
   // The start and a destination must fit: the smallest map holds the longest start-to-destination distance.
   if (!(m.max_goal_distance < m.min_side - 2.0 * m.edge_margin))
     detail::fail(
@@ -52,25 +52,92 @@ void validate(const SafetyMapParams& m) {
         "< min_side - 2 edge_margin = " + detail::format_number(m.min_side - 2.0 * m.edge_margin) + " m");
 }
 
-void validate(const SafetyParams& p) {
-  if (p.cases < 1 || p.cases > 10'000'000) detail::fail("cases", p.cases, "in 1..10000000");
-  if (p.jobs < 1 || p.jobs > 1024) detail::fail("jobs", p.jobs, "in 1..1024");
+namespace {
+
+// A run's planner configuration and robot model, and the robot as its planner checks it: the footprint grown
+// by what the robot may stray from the checked path.
+struct RunSetup {
+  PlannerConfig config;
+  RobotModelParams model;
+  Robot padded;
+};
+
+RunSetup run_setup(const SafetyParams& p, Method method, int speed_set, double alpha,
+                   const SafetyModel& model, const Robot& robot) {
+  RunSetup run;
+  run.config = p.planner;
+  run.config.method = method;
+  run.config.speed_set = speed_set;
+  run.config.pattern.rotational_acceleration = alpha;
+  run.model = model.params;
+  run.model.track_width = robot.track_width;
+  run.model.rotational_acceleration = alpha;
+  run.padded = robot;
+  run.padded.footprint = inflate(
+      robot.footprint, tracking_margin(run.model, p.loop, SpeedSet(run.config.pattern, speed_set).speed(),
+                                       robot.footprint.circumscribed_radius()));
+  return run;
+}
+
+// What a case draws from: the speed sets, α and the map.
+void validate_draws(const SafetyParams& p) {
   if (p.speed_sets.empty()) throw InvalidArgument("speed_sets: must name at least one set");
   for (int k : p.speed_sets) validate_speed_set(p.planner.pattern, k);
-  detail::require_positive("min_alpha", p.min_alpha);
-  if (!(p.max_alpha >= p.min_alpha && std::isfinite(p.max_alpha)))
-    detail::fail("max_alpha", p.max_alpha, "a finite number >= min_alpha");
-  if (p.methods.empty()) throw InvalidArgument("methods: must name at least one method");
-  if (p.models.empty()) throw InvalidArgument("models: must name at least one robot model");
-  for (const SafetyModel& model : p.models) validate(model.params);
-  if (p.robots.empty()) throw InvalidArgument("robots: must name at least one robot");
-  for (const Robot& robot : p.robots) validate(robot);
-  validate(p.planner);
-  validate(p.loop);
+  detail::require_in("min_alpha", p.min_alpha, kMinRotationalAcceleration, kMaxRotationalAcceleration,
+                     "rad/s^2");
+  detail::require_in("max_alpha", p.max_alpha, p.min_alpha, kMaxRotationalAcceleration, "rad/s^2");
   validate(p.map);
 }
 
+template <typename T, typename Key>
+void require_each_once(std::string_view field, const std::vector<T>& items, Key key) {
+  for (std::size_t i = 0; i < items.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (key(items[i]) == key(items[j]))
+        throw InvalidArgument(std::string(field) + ": must name each once (" + std::string(key(items[i])) +
+                              " twice)");
+}
+
+}  // namespace
+
+void validate(const SafetyParams& p) {
+  detail::require_count("cases", p.cases, 1, kMaxSafetyCases);
+  detail::require_count("jobs", p.jobs, 1, kMaxSweepJobs);
+  validate_draws(p);
+  if (p.methods.empty()) throw InvalidArgument("methods: must name at least one method");
+  if (p.models.empty()) throw InvalidArgument("models: must name at least one robot model");
+  if (p.robots.empty()) throw InvalidArgument("robots: must name at least one robot");
+  require_each_once("methods", p.methods, [](Method m) { return to_string(m); });
+  require_each_once("models", p.models, [](const SafetyModel& m) { return std::string_view(m.name); });
+  require_each_once("robots", p.robots, [](const Robot& r) { return std::string_view(r.name); });
+  detail::require_at_most("runs",
+                          static_cast<double>(p.cases) * static_cast<double>(p.methods.size()) *
+                              static_cast<double>(p.models.size()) * static_cast<double>(p.robots.size()),
+                          kMaxSafetyRuns, "cases x methods x models x robots");
+  validate(p.loop);
+  validate(p.planner);
+  for (const SafetyModel& model : p.models) validate(model.params);
+  for (const Robot& robot : p.robots) validate(robot);
+  const auto probe = std::make_shared<const CollisionMap>(
+      std::make_shared<const World>(empty_world(p.map.resolution, p.map.resolution, p.map.resolution)));
+  for (int k : p.speed_sets)
+    for (Method method : p.methods)
+      for (const SafetyModel& model : p.models)
+        for (const Robot& robot : p.robots)
+          for (double alpha : {p.min_alpha, p.max_alpha}) try {
+              const RunSetup run = run_setup(p, method, k, alpha, model, robot);
+              const Planner planner(probe, run.padded, run.config);
+              validate(run.model);
+            } catch (const InvalidArgument& e) {
+              throw InvalidArgument("speed set " + std::to_string(k) + ", " + std::string(to_string(method)) +
+                                    ", model " + model.name + ", robot " + robot.name + ", alpha " +
+                                    detail::format_number(alpha) + ": " + e.what());
+            }
+}
+
 SafetyCase make_safety_case(const SafetyParams& p, int index) {
+  detail::require_count("case index", index, 0, kMaxSafetyCases - 1);
+  validate_draws(p);
   const SafetyMapParams& m = p.map;
   SafetyCase c;
   c.index = index;
@@ -129,7 +196,8 @@ SafetyCase make_safety_case(const SafetyParams& p, int index) {
                           detail::format_number(m.min_goal_distance) + "-" +
                           detail::format_number(m.max_goal_distance) + " m apart on the map");
   const SpeedSet set(p.planner.pattern, c.speed_set);
-  const double max_yaw_rate = set.speed() * std::abs(set.curvature(0));  // the tightest tentacle's, unzoomed
+  // The tightest tentacle's, unzoomed, in the core's range.
+  const double max_yaw_rate = std::min(kMaxYawRate, set.speed() * std::abs(set.curvature(0)));
   c.start = {{start.x, start.y, uniform(-std::numbers::pi, std::numbers::pi)},
              uniform(-max_yaw_rate, max_yaw_rate)};
   c.destination = goal;
@@ -189,20 +257,9 @@ std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
   for (Method method : p.methods)
     for (std::size_t k = 0; k < p.models.size(); ++k)
       for (const Robot& robot : p.robots) {
-        PlannerConfig config = p.planner;
-        config.method = method;
-        config.speed_set = c.speed_set;
-        config.pattern.rotational_acceleration = c.alpha;
-        RobotModelParams model = p.models[k].params;
-        model.track_width = robot.track_width;
-        model.rotational_acceleration = c.alpha;
-        model.seed = noise_seed(c, p.models[k].name);
-        // The planner checks the footprint grown by what the robot may stray from the checked path.
-        Robot padded = robot;
-        padded.footprint = inflate(
-            robot.footprint, tracking_margin(model, p.loop, SpeedSet(config.pattern, c.speed_set).speed(),
-                                             robot.footprint.circumscribed_radius()));
-        const Planner planner(map, padded, config);
+        RunSetup run = run_setup(p, method, c.speed_set, c.alpha, p.models[k], robot);
+        run.model.seed = noise_seed(c, p.models[k].name);
+        const Planner planner(map, run.padded, run.config);
         const CollisionChecker truth(map, robot);
         SafetyRow row;
         row.case_index = c.index;
@@ -214,7 +271,7 @@ std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
         row.robot = robot.name;
         row.start = c.start;
         row.destination = c.destination;
-        row.result = drive_closed_loop(planner, truth, c.start, c.destination, model, p.loop);
+        row.result = drive_closed_loop(planner, truth, c.start, c.destination, run.model, p.loop);
         rows.push_back(std::move(row));
       }
   return rows;

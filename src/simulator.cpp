@@ -62,15 +62,22 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
 }
 
 void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCommand& active) {
-  for (double value : {state.time, state.pose.x, state.pose.y, state.pose.theta, state.speed, state.yaw_rate,
-                       state.reference_yaw_rate, state.left_wheel, state.right_wheel})
-    detail::require_finite("state", value);
-  detail::require_finite("active.speed", active.speed);
-  detail::require_finite("active.yaw_rate", active.yaw_rate);
+  detail::require_non_negative("state.time", state.time);
+  validate(MotionState{state.pose, state.yaw_rate}, "state");
+  detail::require_in("state.speed", state.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("state.reference_yaw_rate", state.reference_yaw_rate, -kMaxYawRate, kMaxYawRate,
+                     "rad/s");
+  // A wheel of the widest robot at the highest speed and yaw rate.
+  const double max_wheel = kMaxSpeed + kMaxYawRate * kMaxTrackWidth / 2.0;
+  detail::require_in("state.left_wheel", state.left_wheel, -max_wheel, max_wheel, "m/s");
+  detail::require_in("state.right_wheel", state.right_wheel, -max_wheel, max_wheel, "m/s");
+  detail::require_in("active.speed", active.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("active.yaw_rate", active.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
   state_ = state;
   active_ = active;
   pending_.clear();
   left_noise_ = right_noise_ = 0.0;
+  integration_steps_ = 0;
 }
 
 void DifferentialDriveSimulator::command(const VelocityCommand& command) {

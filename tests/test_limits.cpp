@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <charconv>
 #include <climits>
 #include <cmath>
 #include <functional>
@@ -13,12 +14,14 @@
 #include <string>
 
 #include "reference.hpp"
+#include "tentacles/closed_loop.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/execution.hpp"
 #include "tentacles/experiment.hpp"
 #include "tentacles/limits.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/safety.hpp"
 
 namespace tentacles {
 namespace {
@@ -276,6 +279,102 @@ TEST(Limits, SweepRunsAndValuesAreChecked) {
     EXPECT_STREQ(e.what(), "runs = 1200000: must be at most 1000000 (maps x speed sets x 2 methods)");
   }
   EXPECT_THROW(spread({1.0, std::nan(""), 2.0}), InvalidArgument);
+}
+
+// The shortest decimal text that reads back as `value`, as the library's messages print it.
+std::string shortest(double value) {
+  char text[64];
+  const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+  return std::string(text, end);
+}
+
+// The safety experiment's realistic model at α = 0.1 rad/s² with another wheel noise.
+RobotModelParams noisy(double wheel_speed_noise) {
+  RobotModelParams model = documented_realistic_model(norma().track_width);
+  model.rotational_acceleration = 0.1;
+  model.wheel_speed_noise = wheel_speed_noise;
+  return model;
+}
+
+TEST(Limits, ClosedLoopAndSafetyRangesAcceptTheirEdgesAndRefuseBeyond) {
+  const double int_max = INT_MAX;
+  auto safety = [](auto change) {
+    return [change](double value) {
+      SafetyParams params;
+      params.cases = 1;
+      params.speed_sets = {0};
+      change(params, value);
+      validate(params);
+    };
+  };
+  for (const RangeCase& c : {
+           RangeCase{"control_rate", field_of(&ClosedLoopParams::control_rate), 1000.0, 1001.0,
+                     "control_rate = 1001: must be in [1, 1000] Hz"},
+           RangeCase{"control_rate low", field_of(&ClosedLoopParams::control_rate), 1.0, 0.5,
+                     "control_rate = 0.5: must be in [1, 1000] Hz"},
+           RangeCase{"ticks_per_replan", field_of(&ClosedLoopParams::ticks_per_replan), 1000, int_max,
+                     "ticks_per_replan = 2147483647: must be in 1..1000"},
+           RangeCase{"progress_timeout", field_of(&ClosedLoopParams::progress_timeout), 1e4, 1e300,
+                     "progress_timeout = 1e+300: must be in (0, 10000] s"},
+           RangeCase{"time_limit", field_of(&ClosedLoopParams::time_limit), 1e4, 0.0,
+                     "time_limit = 0: must be in (0, 10000] s"},
+           RangeCase{"clearance_limit", field_of(&ClosedLoopParams::clearance_limit), 10.0, 10.5,
+                     "clearance_limit = 10.5: must be in (0, 10] m"},
+           RangeCase{"min_side", field_of(&SafetyMapParams::min_side), 20.0, std::nan(""),
+                     "min_side = nan: must be in (0, 1000] m"},
+           RangeCase{"max_side", field_of(&SafetyMapParams::max_side), 1000.0, 1000.5,
+                     "max_side = 1000.5: must be in [20, 1000] m"},
+           RangeCase{"resolution", field_of(&SafetyMapParams::resolution), 0.001, 0.0005,
+                     "resolution = 0.0005: must be in [0.001, 10] m/cell"},
+           RangeCase{"max_obstacles", field_of(&SafetyMapParams::max_obstacles), 1000, 1001,
+                     "max_obstacles = 1001: must be in 8..1000"},
+           RangeCase{"max_walls", field_of(&SafetyMapParams::max_walls), 100, -1,
+                     "max_walls = -1: must be in 0..100"},
+           RangeCase{"max_goal_distance", field_of(&SafetyMapParams::max_goal_distance), 16.99, 17.0,
+                     "max_goal_distance = 17: must be < min_side - 2 edge_margin = 17 m"},
+           RangeCase{"cases", safety([](SafetyParams&p, double v) { p.cases = static_cast<int>(v); }), 100000,
+                     100001, "cases = 100001: must be in 1..100000"},
+           RangeCase{"jobs", safety([](SafetyParams&p, double v) { p.jobs = static_cast<int>(v); }), 256, 257,
+                     "jobs = 257: must be in 1..256"},
+           RangeCase{"max_alpha", safety([](SafetyParams&p, double v) { p.max_alpha = v; }), 100.0, 0.05,
+                     "max_alpha = 0.05: must be in [0.1, 100] rad/s^2"},
+           // Every planner a run would build is built first: here the realistic model's tracking margin, 6
+           // standard deviations of a 9 m/s wheel noise over 0.25 s, is more than inflate() takes.
+           RangeCase{"wheel noise",
+                     safety([](SafetyParams&p, double v) { p.models[1].params.wheel_speed_noise = v; }), 0.1,
+                     9.0,
+                     "speed set 0, modified, model realistic, robot norma, alpha 0.1: margin = " +
+                         shortest(tracking_margin(noisy(9.0), ClosedLoopParams{}, 0.25,
+                                                  norma().footprint.circumscribed_radius())) +
+                         ": must be in [0, 50] m"},
+       })
+    expect_range(c);
+  // The largest map's cells.
+  SafetyMapParams map;
+  map.max_side = 1000.0;
+  map.resolution = 0.01;
+  EXPECT_THROW(validate(map), InvalidArgument);
+  // Runs, and each method, model and robot once.
+  SafetyParams params;
+  params.cases = 100000;
+  params.robots = {norma(), point_robot()};
+  EXPECT_NO_THROW(validate(params));
+  params.models.push_back({"noisier", params.models[1].params});
+  params.models.back().params.wheel_speed_noise = 0.01;
+  try {
+    validate(params);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "runs = 1200000: must be at most 1000000 (cases x methods x models x robots)");
+  }
+  params.cases = 1;
+  params.models.back().name = "thesis";
+  try {
+    validate(params);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "models: must name each once (thesis twice)");
+  }
 }
 
 // The model's range bounds the transient to 2 ω_max / α_min = 2000 s and its phase to (ω_max + √α_min) 2000 s

@@ -225,6 +225,27 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
   }
 }
 
+// A command that takes effect 9.9 s late at 1 Hz, the edges of the ranges: ten commands are in flight when a
+// decision is checked, and until the first takes effect the robot drives 9.9 s on its start's motion, close
+// to the simulator's longest advance (10 s). The loop drives the late robot without a collision while it
+// claims the way safe.
+TEST(ClosedLoop, LongLatenciesStayWithinTheSimulatorsRange) {
+  const auto map = prepare(empty_world(30.0, 10.0, 0.05));
+  const Planner planner(map, norma(), chair_planner_config());
+  ClosedLoopParams loop;
+  loop.control_rate = 1.0;
+  loop.time_limit = 200.0;
+  RobotModelParams late;
+  late.kind = RobotModelKind::realistic;
+  late.command_latency = 9.9;  // [s]
+  const ClosedLoopResult r =
+      drive_closed_loop(planner, planner.checker(), {{2.0, 5.0, 0.0}, 0.0}, {20.0, 5.0}, late, loop);
+  EXPECT_GE(r.steps, 10);
+  EXPECT_FALSE(r.collision[static_cast<std::size_t>(Claim::chosen)]);
+  EXPECT_FALSE(r.collision[static_cast<std::size_t>(Claim::committed)]);
+  EXPECT_GT(r.driven_length, 5.0);
+}
+
 TEST(Safety, CasesAreReproducibleAndValid) {
   const SafetyParams params = small_safety(200);
   for (int index = 0; index < params.cases; ++index) {
@@ -297,6 +318,10 @@ TEST(Safety, RejectsBadParameters) {
   params = small_safety(1);
   params.loop.time_limit = 1e9;
   EXPECT_THROW(run_safety(params), InvalidArgument);
+  params = small_safety(1);
+  params.speed_sets.clear();
+  EXPECT_THROW(make_safety_case(params, 0), InvalidArgument);
+  EXPECT_THROW(make_safety_case(small_safety(1), 100000), InvalidArgument);
   params = small_safety(1);
   params.models.clear();
   EXPECT_THROW(run_safety(params), InvalidArgument);

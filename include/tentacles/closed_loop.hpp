@@ -20,13 +20,15 @@ namespace tentacles {
 
 /// The loop's settings, with the node's defaults.
 struct ClosedLoopParams {
-  double control_rate = 30.0;      // commands per second, the node's cmd_vel [Hz]
-  int ticks_per_replan = 3;        // a planning step every this many commands: 10 Hz at 30 Hz
-  double progress_timeout = 30.0;  // give up when the goal comes no nearer by min_progress for this long [s]
-  double time_limit = 300.0;       // robot time after which a run ends, whatever it is doing [s]
-  bool ramp_yaw_rate = true;     // the commanded yaw rate moves toward ω_j at no more than α, as the node's
-  bool keep_stop_free = true;    // a decision also needs a free stop after it, as the robot model brakes
-  double clearance_limit = 0.2;  // the closest approach is measured up to this distance [m]
+  double control_rate = 30.0;      // commands per second, the node's cmd_vel [Hz], in [1, 1000]
+  int ticks_per_replan = 3;        // a planning step every this many commands (10 Hz at 30 Hz), in 1..1000
+  double progress_timeout = 30.0;  // give up when the goal comes no nearer by min_progress for this long [s],
+                                   // in (0, 10000]
+  double time_limit = 300.0;   // robot time after which a run ends, whatever it is doing [s], in (0, 10000];
+                               // with control_rate, at most 1e7 control ticks
+  bool ramp_yaw_rate = true;   // the commanded yaw rate moves toward ω_j at no more than α, as the node's
+  bool keep_stop_free = true;  // a decision also needs a free stop after it, as the robot model brakes
+  double clearance_limit = 0.2;  // the closest approach is measured up to this distance [m], in (0, 10]
 };
 
 /// Throws InvalidArgument naming the field and the value.
@@ -101,6 +103,15 @@ struct LoopTick {
 /// The footprint of `truth` (the robot as it is) is checked along the driven path without gaps: between two
 /// checked poses every footprint point moves less than their summed clearances, or the stretch is split until
 /// it does (down to 1/1024 of a control period; a stretch still unproven counts as a collision).
+///
+/// `start` as validate(MotionState) takes it, `destination` within 1e8 m. Work: at most time_limit x
+/// control_rate <= 1e7 ticks; a tick advances the simulator to where commands take effect (the realistic
+/// model: 1 ms RK4 steps) and looks at the footprint's clearance at each piece's end, splitting a piece that
+/// it cannot prove free in halves, at most 10 times deep (2,047 looks); a planning step is one Planner::step,
+/// a prediction over the model's latency and lag, and for each decision (the chosen tentacle, then the
+/// commitment) one forecast of ticks_per_replan ticks and then of the stop until rest, at most 60 s of robot
+/// time (a model that brakes slower than that gets no decision: the loop stops). `trace`, when given, gets
+/// one LoopTick a tick.
 ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
                                    const MotionState& start, Vec2 destination, const RobotModelParams& model,
                                    const ClosedLoopParams& params, std::vector<LoopTick>* trace = nullptr);
@@ -117,12 +128,13 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
 /// so a yaw-rate error e_ω = 12σ/ℓ + 2ατ, and any footprint point at most e_v H + (v + e_v) e_ω H²/2 +
 /// r e_ω H off, r being its distance from the axle midpoint. It assumes a constant speed: the wheels' lag and
 /// acceleration limit while the speed changes (starting from rest) are not covered.
+/// `speed` in [0, 50] m/s, `footprint_radius` in [0, 100] m.
 double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
                        double footprint_radius);
 
 /// The distance from the checker's footprint at `pose` to the nearest thing that a sweep would fail on: an
 /// obstacle cell's square, a boundary, the map's edge [m]. 0 when it touches or overlaps one; `limit` when
-/// nothing is nearer than that. Exact (to round-off) below the limit.
+/// nothing is nearer than that, `limit` in (0, 10] m. Exact (to round-off) below the limit.
 double footprint_clearance(const CollisionChecker& checker, const Pose& pose, double limit);
 
 }  // namespace tentacles

@@ -54,6 +54,17 @@ inline constexpr int kMaxSweepMaps = 100000;
 inline constexpr int kMaxSweepJobs = 256;
 inline constexpr double kMaxSweepRuns = 1e6;  // maps x speed sets x 2 methods
 
+// The closed loop and the safety experiment.
+inline constexpr int kMaxTicksPerReplan = 1000;
+inline constexpr double kMaxLoopTime =
+    1e4;  // robot time of one closed-loop run, and its progress timeout [s]
+inline constexpr double kMaxLoopTicks = 1e7;         // control ticks of one closed-loop run
+inline constexpr double kMaxClearanceLimit = 10.0;   // how far the closest approach is measured [m]
+inline constexpr double kMaxSafetyMapSide = 1000.0;  // [m]
+inline constexpr int kMaxSafetyWalls = 100;
+inline constexpr int kMaxSafetyCases = kMaxSweepMaps;  // each case's seed is sweep_map_seed's
+inline constexpr double kMaxSafetyRuns = 1e6;          // cases x methods x models x robots
+
 // Work bounds: what one call may cost at most; a request beyond them is an InvalidArgument.
 inline constexpr int kMaxQuadraturePanels = 65536;  // of one clothoid advance (8 nodes each)
 inline constexpr double kMaxSweepSamples = 1e6;     // lattice samples of one collision sweep

@@ -36,37 +36,45 @@ PlannerConfig chair_planner_config();
 /// The random maps: a rectangle of chair-sized clutter (discs, boxes, thin walls), sometimes a sidewalk's
 /// boundary or a road's two.
 struct SafetyMapParams {
-  double min_side = 20.0, max_side = 30.0;                   // each side of the map [m]
-  double resolution = 0.05;                                  // [m/cell]
-  int min_obstacles = 8, max_obstacles = 30;                 // discs and boxes
-  double min_obstacle = 0.2, max_obstacle = 2.0;             // disc radius and box side [m]
-  int max_walls = 4;                                         // thin walls, 0..max_walls of them
-  double min_wall = 2.0, max_wall = 8.0;                     // wall length [m]
-  double min_goal_distance = 4.0, max_goal_distance = 12.0;  // start to destination [m]
-  double keep_clear = 1.0;   // no obstacle or boundary this near the start or the destination [m]
-  double edge_margin = 1.5;  // the start and the destination keep this far from the map's edge [m]
+  double min_side = 20.0, max_side = 30.0;  // each side of the map [m], in (0, 1000], max >= min; the largest
+                                            // map at most 1e9 cells
+  double resolution = 0.05;                 // [m/cell], in [0.001, 10]
+  int min_obstacles = 8, max_obstacles = 30;      // discs and boxes, in 0..1000, max >= min
+  double min_obstacle = 0.2, max_obstacle = 2.0;  // disc radius and box side [m], in (0, 1e9], max >= min
+  int max_walls = 4;                              // thin walls, 0..max_walls of them, in 0..100
+  double min_wall = 2.0, max_wall = 8.0;          // wall length [m], in (0, 1e9], max >= min
+  double min_goal_distance = 4.0, max_goal_distance = 12.0;  // start to destination [m], in (0, 1000],
+                                                             // max >= min and < min_side - 2 edge_margin
+  double keep_clear = 1.0;   // no obstacle or boundary this near the start or the destination [m], [0, 1000]
+  double edge_margin = 1.5;  // the start and the destination keep this far from the map's edge [m], [0, 1000]
 };
 
+/// Throws InvalidArgument naming the field and the value.
 void validate(const SafetyMapParams& params);
 
 struct SafetyParams {
-  int cases = 1000;
-  std::uint64_t seed = 1;
-  int jobs = 2;                             // worker threads; the rows do not depend on it
-  std::vector<int> speed_sets = {0, 1, 2};  // each case draws one: 0.25, 0.63, 1.12 m/s
-  double min_alpha = 0.1, max_alpha = 0.3;  // each case draws α (the thesis's comfortable range) [rad/s²]
-  std::vector<Method> methods = {Method::modified, Method::classic};
-  std::vector<SafetyModel> models = safety_models(norma().track_width);
-  std::vector<Robot> robots = {norma()};
+  int cases = 1000;                         // in 1..100000; cases x methods x models x robots at most 1e6
+  std::uint64_t seed = 1;                   // any
+  int jobs = 2;                             // worker threads, in 1..256; the rows do not depend on it
+  std::vector<int> speed_sets = {0, 1, 2};  // each case draws one (0.25, 0.63, 1.12 m/s); each valid
+  double min_alpha = 0.1, max_alpha = 0.3;  // each case draws α (the thesis's comfortable range) [rad/s²],
+                                            // in [0.01, 100], max >= min
+  std::vector<Method> methods = {Method::modified, Method::classic};     // each at most once
+  std::vector<SafetyModel> models = safety_models(norma().track_width);  // names each at most once
+  std::vector<Robot> robots = {norma()};                                 // names each at most once
   PlannerConfig planner = chair_planner_config();  // method, speed set and α are set per run
   ClosedLoopParams loop;
   SafetyMapParams map;
 };
 
+/// Throws InvalidArgument naming the field and the value. Every planner that the runs will build (each speed
+/// set, method, model and robot, at both ends of α, the footprint padded by its tracking margin) is built
+/// first on a one-cell map of the cases' resolution, so that a configuration that no run could use fails
+/// before any case is made; the message then says which run it is.
 void validate(const SafetyParams& params);
 
 /// One random case: its world, start and destination, the speed set and α. The same seed and parameters
-/// give the same case on every machine.
+/// give the same case on every machine. `index` in 0..99999.
 struct SafetyCase {
   int index = 0;
   std::uint64_t seed = 0;

@@ -70,7 +70,10 @@ class DifferentialDriveSimulator {
   /// yaw rate state.yaw_rate, as if it had been for a while.
   void reset(const MotionState& state, double speed);
   /// Puts the robot at a whole state (its time, reference yaw rate and wheel speeds included), under the
-  /// command `active`, with nothing in flight: to foresee from what is known of a robot what it will do.
+  /// command `active`, with nothing in flight: to foresee from what is known of a robot what it will do. The
+  /// state's pose and yaw rate as validate(MotionState) takes them, its time finite and >= 0, speed in [-50,
+  /// 50] m/s, reference yaw rate in [-10, 10] rad/s, wheels in [-100, 100] m/s; `active` as command() takes
+  /// it.
   void reset(const RobotState& state, const VelocityCommand& active);
   /// The command that takes effect now (or after the latency), until the next one.
   void command(const VelocityCommand& command);
