@@ -61,9 +61,11 @@ void run_safety_command(const SafetyOptions& o, Context& context) {
 
   const std::vector<SafetySummary> summary = summarize_safety(rows, params);
   int claimed = 0, before_first_command = 0;
+  long unusable = 0;
   for (const SafetySummary& s : summary) {
     claimed += s.claimed;
     before_first_command += s.collided[static_cast<std::size_t>(Claim::none)];
+    unusable += s.unusable_measurements;
   }
   nlohmann::json models = nlohmann::json::array();
   for (const SafetyModel& m : params.models)
@@ -94,6 +96,10 @@ void run_safety_command(const SafetyOptions& o, Context& context) {
   if (before_first_command > 0)
     print_line(context.out,
                fmt::format("{} runs collided before their first command took effect", before_first_command));
+  if (unusable > 0)
+    print_line(context.out, fmt::format("{} planning steps skipped for a measured state out of the core's "
+                                        "range (the loop stopped instead; safety.csv has each run's count)",
+                                        unusable));
   print_line(
       context.out,
       fmt::format("safety: {} runs in {:.1f} s on {} threads, {} collided while the planner claimed the "

@@ -182,7 +182,9 @@ class FootprintMonitor {
   void begin(const RobotState& state) { clearance_ = look(state, Claim::none); }
   double clearance() const { return clearance_; }
 
-  /// Advances the simulator by `duration` under `claim`, checking the footprint all the way.
+  /// Advances the simulator by `duration` under `claim`, checking the footprint all the way. The loop
+  /// advances at most a control period (1 s) at a time, or before the first command takes effect the model's
+  /// latency: within the simulator's 10 s either way.
   void advance(DifferentialDriveSimulator& simulator, double duration, Claim claim) {
     if (duration <= 0.0) return;
     const RobotState before = simulator.state();
@@ -194,10 +196,13 @@ class FootprintMonitor {
     const RobotState& after = simulator.state();
     clearance_ = look(after, claim);
     if (!proven_free(before, clearance_before, after, clearance_, duration)) {
-      if (!copy)
-        throw std::logic_error("closed loop: a footprint point moved faster than the run's bound of " +
-                               detail::format_number(reach_) + " m/s");
-      refine(*copy, before, clearance_before, duration, claim, duration * kFinest);
+      if (copy) {
+        refine(*copy, before, clearance_before, duration, claim, duration * kFinest);
+      } else {
+        // Faster than the run's bound (wheel noise beyond six deviations): nothing to look closer with, so
+        // the stretch counts as unproven.
+        record_unproven(before, claim);
+      }
     }
     result_.duration[static_cast<std::size_t>(claim)] += duration;
     result_.driven_length += std::hypot(after.pose.x - before.pose.x, after.pose.y - before.pose.y);
@@ -205,6 +210,13 @@ class FootprintMonitor {
 
  private:
   static constexpr double kFinest = 1.0 / 1024.0;  // of a stretch: the shortest piece looked at
+
+  void record_unproven(const RobotState& start, Claim claim) {
+    const std::size_t c = static_cast<std::size_t>(claim);
+    if (result_.collision[c]) return;
+    result_.collision[c] = LoopCollision{Elimination::none, start.time, start.pose};
+    result_.closest[c] = 0.0;
+  }
 
   // The most that any footprint point can move between two states `duration` apart: twice the larger of the
   // two speeds (within a control period the speed and yaw rate move monotonically, or by the motor lag's
@@ -224,11 +236,9 @@ class FootprintMonitor {
 
   void refine(DifferentialDriveSimulator& simulator, const RobotState& start, double clearance_start,
               double duration, Claim claim, double finest) {
-    const std::size_t c = static_cast<std::size_t>(claim);
-    if (result_.collision[c]) return;  // already counted: nothing more to learn here
+    if (result_.collision[static_cast<std::size_t>(claim)]) return;  // already counted: nothing to learn
     if (duration < finest) {
-      result_.collision[c] = LoopCollision{Elimination::none, start.time, start.pose};
-      result_.closest[c] = 0.0;
+      record_unproven(start, claim);
       return;
     }
     const double half = 0.5 * duration;
@@ -408,6 +418,17 @@ class Forecast {
   std::vector<Asked> asked_;
 };
 
+// Why a measured state cannot be planned from, if it cannot: outside the core's range of a state.
+std::optional<std::string> unusable_measurement(const RobotState& state) {
+  try {
+    validate(MotionState{state.pose, state.yaw_rate}, "measured");
+    detail::require_in("measured.speed", state.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
@@ -470,6 +491,12 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   // along what the robot model drives under it; true when every tentacle is blocked and there is nothing to
   // drive on along.
   auto replan = [&](const RobotState& state, long tick) {
+    if (const std::optional<std::string> reason = unusable_measurement(state)) {
+      if (result.unusable_measurements++ == 0) result.unusable_reason = *reason;
+      command.reset();
+      committed.reset();
+      return false;
+    }
     travelled += std::hypot(state.pose.x - last_pose.x, state.pose.y - last_pose.y);
     last_pose = state.pose;
     const double distance = distance_to_goal(state.pose);

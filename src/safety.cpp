@@ -313,6 +313,7 @@ std::vector<SafetySummary> summarize_safety(const std::vector<SafetyRow>& rows, 
           s.time_limit += r.outcome == LoopOutcome::time_limit;
           s.steps += r.steps;
           s.vetoed += r.vetoed;
+          s.unusable_measurements += r.unusable_measurements;
           for (std::size_t c = 0; c < kClaimKinds; ++c) {
             s.collided[c] += r.collision[c].has_value();
             s.closest[c] = std::min(s.closest[c], r.closest[c]);

@@ -225,6 +225,32 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
   }
 }
 
+// A robot model whose noise throws the measured yaw rate far beyond the core's 10 rad/s: the loop never
+// hands such a state to the planner (which would refuse it), it skips the step, sends a stop and says why.
+TEST(ClosedLoop, AMeasuredStateOutOfTheCoresRangeIsNotPlannedFrom) {
+  const auto map = prepare(empty_world(30.0, 30.0, 0.05));
+  const Planner planner(map, norma(), chair_planner_config());
+  RobotModelParams wild = documented_realistic_model(norma().track_width);
+  wild.wheel_speed_noise = 10.0;  // [m/s]: the yaw rate's noise has a deviation of 26 rad/s
+  ClosedLoopParams loop;
+  loop.time_limit = 10.0;
+  std::vector<LoopTick> trace;
+  const ClosedLoopResult r = drive_closed_loop(planner, planner.checker(), {{15.0, 15.0, 0.0}, 0.0},
+                                               {25.0, 15.0}, wild, loop, &trace);
+  int out_of_range = 0;
+  for (const LoopTick& tick : trace) {
+    if (!tick.planned || (std::abs(tick.state.yaw_rate) <= 10.0 && std::abs(tick.state.speed) <= 50.0))
+      continue;
+    ++out_of_range;
+    EXPECT_EQ(tick.sent, Claim::stopping) << "at " << tick.state.time;
+    EXPECT_EQ(tick.command.speed, 0.0) << "at " << tick.state.time;
+  }
+  EXPECT_EQ(r.unusable_measurements, out_of_range);
+  EXPECT_GT(out_of_range, 10);
+  EXPECT_EQ(r.unusable_reason.rfind("measured.", 0), 0u) << r.unusable_reason;
+  EXPECT_NE(r.unusable_reason.find(": must be in [-"), std::string::npos) << r.unusable_reason;
+}
+
 // A command that takes effect 9.9 s late at 1 Hz, the edges of the ranges: ten commands are in flight when a
 // decision is checked, and until the first takes effect the robot drives 9.9 s on its start's motion, close
 // to the simulator's longest advance (10 s). The loop drives the late robot without a collision while it

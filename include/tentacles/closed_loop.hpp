@@ -3,6 +3,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -70,6 +71,12 @@ struct ClosedLoopResult {
   int committed_steps = 0;     // steps that found every tentacle blocked and drove on along the commitment
   int stops = 0;               // steps that found every tentacle blocked and nothing to drive on along
   int vetoed = 0;  // chosen tentacles refused because what the robot would drive under them is not free
+  // Planning steps skipped because the measured state was outside the core's range (|v| <= 50 m/s, |ω| <= 10
+  // rad/s, |x|, |y| <= 1e8 m), as a robot model with absurd noise can make it: the loop sends a stop instead,
+  // as the ROS node drops such odometry. The first one's reason, "measured yaw_rate = 26.1: must be in
+  // [-10, 10] rad/s".
+  int unusable_measurements = 0;
+  std::string unusable_reason;
   std::array<std::optional<LoopCollision>, kClaimKinds> collision;  // the first, per claim
   std::array<double, kClaimKinds>
       closest;  // least footprint clearance per claim, at most clearance_limit [m]

@@ -115,6 +115,7 @@ struct SafetySummary {
   int runs = 0;
   int arrived = 0, blocked = 0, no_progress = 0, time_limit = 0;
   long steps = 0, vetoed = 0;  // planning steps, and chosen tentacles refused for what the robot would drive
+  long unusable_measurements = 0;  // planning steps skipped for a measured state out of the core's range
   std::array<int, kClaimKinds> collided{};  // runs whose footprint collided under each claim
   int claimed = 0;  // runs that collided while chosen or committed: the number that must be 0
   std::array<double, kClaimKinds> closest{};  // least clearance under each claim over the runs [m]

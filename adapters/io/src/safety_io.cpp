@@ -17,7 +17,8 @@ std::size_t at(Claim claim) {
 std::string safety_to_csv(const std::vector<SafetyRow>& rows) {
   std::string out =
       "case,case_seed,speed_set,alpha,method,model,robot,start_x,start_y,start_theta,start_yaw_rate,"
-      "destination_x,destination_y,outcome,time,driven_length,steps,committed_steps,stops,vetoed";
+      "destination_x,destination_y,outcome,time,driven_length,steps,committed_steps,stops,vetoed,"
+      "unusable_measurements";
   for (Claim claim : kClaims) {
     const auto name = to_string(claim);
     out += fmt::format(
@@ -28,11 +29,11 @@ std::string safety_to_csv(const std::vector<SafetyRow>& rows) {
   out += "\n";
   for (const SafetyRow& row : rows) {
     const ClosedLoopResult& r = row.result;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", row.case_index,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", row.case_index,
                        row.case_seed, row.speed_set, row.alpha, to_string(row.method), row.model, row.robot,
                        row.start.pose.x, row.start.pose.y, row.start.pose.theta, row.start.yaw_rate,
                        row.destination.x, row.destination.y, to_string(r.outcome), r.time, r.driven_length,
-                       r.steps, r.committed_steps, r.stops, r.vetoed);
+                       r.steps, r.committed_steps, r.stops, r.vetoed, r.unusable_measurements);
     for (Claim claim : kClaims) {
       const auto& collision = r.collision[at(claim)];
       out += fmt::format(",{},{}", r.duration[at(claim)], r.closest[at(claim)]);
@@ -66,6 +67,7 @@ nlohmann::json safety_summary_to_json(const std::vector<SafetySummary>& summary)
                     {"time_limit", s.time_limit},
                     {"steps", s.steps},
                     {"vetoed", s.vetoed},
+                    {"unusable_measurements", s.unusable_measurements},
                     {"collided_while_claimed_safe", s.claimed},
                     {"collided", collided},
                     {"closest", closest}});
