@@ -116,7 +116,7 @@ void add_safety_command(CLI::App& app, Context& context) {
       "safety",
       "Closed loop over random chair-sized maps: both methods, every robot model; counts collisions");
   cmd->add_option("--cases", o->cases, "Number of random cases (map, start, destination)")
-      ->transform(whole_number_in("--cases", 1, kMaxSweepMaps))
+      ->transform(whole_number_in("--cases", 1, kMaxSafetyCases))
       ->capture_default_str();
   add_seed_option(*cmd, o->seed, "Seed of the experiment");
   add_speed_sets_option(*cmd, o->speed_sets);

@@ -67,6 +67,9 @@ std::vector<std::string> simulate(const std::vector<std::string>& extra,
 std::vector<std::string> sweep(const std::vector<std::string>& extra) {
   return with({"sweep", "--out", kOut}, extra);
 }
+std::vector<std::string> safety(const std::vector<std::string>& extra) {
+  return with({"safety", "--out", kOut}, extra);
+}
 std::vector<std::string> corridor(const std::vector<std::string>& extra) {
   return with({"corridor", "--scenario", kScenarios + "corridor.yaml", "--out", kOut}, extra);
 }
@@ -93,6 +96,18 @@ INSTANTIATE_TEST_SUITE_P(
         Refused{sweep({"--resolution", "0.005"}), "--resolution = 0.005: must be in [0.01, 1] m/cell"},
         Refused{sweep({"--speed-sets", "0,4,0"}), "--speed-sets = 0,4,0: must name each set once"},
         Refused{sweep({"--speed-sets", "16"}), "--speed-sets: speed_set = 16: must be in 0..15"},
+        Refused{safety({"--cases", "0"}), "--cases = 0: must be a whole number in 1..100000"},
+        Refused{safety({"--cases", "100001"}), "--cases = 100001"},
+        Refused{safety({"--cases", "4294967297"}), "--cases = 4294967297"},
+        Refused{safety({"--jobs", "65"}), "--jobs = 65: must be a whole number in 0..64"},
+        Refused{safety({"--seed", "-1"}), "--seed = -1"},
+        Refused{safety({"--speed-sets", "1,16"}), "--speed-sets: speed_set = 16: must be in 0..15"},
+        Refused{safety({"--speed-sets", "2,2"}), "--speed-sets = 2,2: must name each set once"},
+        Refused{safety({"--methods", "modified,classic,modified"}),
+                "--methods = modified,classic,modified: must name each method once"},
+        Refused{safety({"--models", "realistic,realistic"}), "--models = realistic,realistic"},
+        Refused{safety({"--robots", "point,point"}), "--robots = point,point: must name each robot once"},
+        Refused{safety({"--models", "perfect"}), "--models: perfect not in {thesis,realistic}"},
         Refused{corridor({"--runs", "0"}), "--runs = 0: must be a whole number in 1..100"},
         Refused{corridor({"--runs", "101"}), "--runs = 101"},
         // Integers never wrap: not into a smaller int, not from a negative into an unsigned seed.
@@ -150,6 +165,9 @@ TEST(CliLimits, TheEdgesOfEachRangeAreAccepted) {
            sweep({"--jobs", "64", "--resolution", "0.01", "--speed-sets", "0"}),
            sweep({"--jobs", "0", "--seed", "18446744073709551615"}),
            corridor({"--runs", "100", "--seed", "18446744073709551516"}),
+           safety({"--cases", "100000", "--jobs", "64", "--seed", "18446744073709551615"}),
+           safety({"--cases", "1", "--jobs", "0", "--speed-sets", "15,0", "--methods", "classic", "--models",
+                   "thesis", "--robots", "point,norma"}),
            {"demo", "--seed", "0", "--speed-sets", "15,0"}}) {
     const auto r = check_only(args);
     EXPECT_EQ(r.exit_code, 0) << args[0] << " " << args.back() << ": " << r.err;
