@@ -37,8 +37,9 @@ void ProgressLine::operator()(int done) {
   }
 }
 
-void ProgressLine::finish() const {
+double ProgressLine::finish() const {
   if (terminal_) err_ << "\n";
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
 }
 
 }  // namespace tentacles::cli

@@ -17,8 +17,8 @@ class ProgressLine {
   ProgressLine(std::ostream& err, std::string command, std::string items, int total);
   /// Call with the number done so far (serialised).
   void operator()(int done);
-  /// Ends the terminal's line.
-  void finish() const;
+  /// Ends the terminal's line; returns the seconds since the line was made, the command's work.
+  double finish() const;
 
  private:
   std::ostream& err_;

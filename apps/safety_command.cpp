@@ -1,6 +1,5 @@
 #include <fmt/format.h>
 
-#include <chrono>
 #include <functional>
 #include <string>
 #include <vector>
@@ -52,12 +51,10 @@ void run_safety_command(const SafetyOptions& o, Context& context) {
   io::OutputSet out = output_directory(o.out, {"safety.csv", "summary.json", "summary.md"});
   if (context.check_only()) return;
 
-  const auto started = std::chrono::steady_clock::now();
   ProgressLine progress(context.err, "safety", "cases", o.cases);
   // Ctrl-C ends the tool at once, with nothing written (main.cpp).
   const std::vector<SafetyRow> rows = run_safety(params, std::ref(progress));
-  progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds = progress.finish();
 
   const std::vector<SafetySummary> summary = summarize_safety(rows, params);
   int claimed = 0, before_first_command = 0;

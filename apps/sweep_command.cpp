@@ -1,6 +1,5 @@
 #include <fmt/format.h>
 
-#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -68,12 +67,10 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
       output_directory(o.out, {"sweep.csv", "summary.json", "summary.md", "sweep.png", "sweep.svg"});
   if (context.check_only()) return;
 
-  const auto started = std::chrono::steady_clock::now();
   ProgressLine progress(context.err, "sweep", "maps", o.maps);
   // Ctrl-C ends the tool at once, with nothing written (main.cpp).
   const std::vector<SweepRow> rows = run_sweep(params, std::ref(progress));
-  progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const double seconds = progress.finish();
 
   const auto summary = io::summarize(rows, o.speed_sets);
   out.add("sweep.csv", io::sweep_to_csv(rows));
