@@ -129,9 +129,7 @@ void add_safety_command(CLI::App& app, Context& context) {
   cmd->add_option("--robots", o->robots, "Robots, comma-separated, each once: norma, point")
       ->delimiter(',')
       ->check(CLI::IsMember({"norma", "point"}));
-  cmd->add_option("--jobs,-j", o->jobs, "Worker threads (0: one per core)")
-      ->transform(whole_number_in("--jobs", 0, kMaxJobs))
-      ->capture_default_str();
+  add_jobs_option(*cmd, o->jobs);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); its files are written all together or not at all")
       ->required();

@@ -115,9 +115,7 @@ void add_sweep_command(CLI::App& app, Context& context) {
       ->capture_default_str();
   add_seed_option(*cmd, o->seed, "Seed of the sweep");
   add_speed_sets_option(*cmd, o->speed_sets);
-  cmd->add_option("--jobs,-j", o->jobs, "Worker threads (0: one per core)")
-      ->transform(whole_number_in("--jobs", 0, kMaxJobs))
-      ->capture_default_str();
+  add_jobs_option(*cmd, o->jobs);
   cmd->add_option("--robot", o->robot, "Robot footprint")
       ->check(CLI::IsMember({"norma", "point"}))
       ->capture_default_str();

@@ -22,6 +22,12 @@ double round_up(double value) {
 
 }  // namespace
 
+CLI::Option* add_jobs_option(CLI::App& command, int& jobs) {
+  return command.add_option("--jobs,-j", jobs, "Worker threads (0: one per core)")
+      ->transform(whole_number_in("--jobs", 0, kMaxJobs))
+      ->capture_default_str();
+}
+
 int worker_threads(int jobs) {
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
   return jobs == 0 ? static_cast<int>(std::min<unsigned>(hardware, kMaxJobs)) : jobs;

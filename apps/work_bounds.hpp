@@ -3,6 +3,7 @@
 // The tool's bounds on the sizes that its options imply (docs/limits.md, "The command line"). Each is checked
 // before any work, with one error that names the option and the value that would work.
 
+#include <CLI/CLI.hpp>
 #include <string_view>
 
 #include "tentacles/execution.hpp"
@@ -21,7 +22,9 @@ inline constexpr double kMaxSubsteps = 1000;      // poses recorded per control 
 inline constexpr double kMaxSweepRuns = 1e6;      // maps x speed sets x 2 methods
 inline constexpr int kMaxJobs = 64;               // worker threads of sweep and safety
 
-/// The worker threads that --jobs asks for: 0 is one per core, at most kMaxJobs.
+/// Registers --jobs, -j (0..kMaxJobs); worker_threads() turns its value into threads: 0 is one per core, at
+/// most kMaxJobs.
+CLI::Option* add_jobs_option(CLI::App& command, int& jobs);
 int worker_threads(int jobs);
 
 /// The points of a pattern's JSON or CSV: one per `spacing` along each tentacle and its end. Throws
