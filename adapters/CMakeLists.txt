@@ -7,6 +7,7 @@ add_library(tentacles_io
   io/src/scenario.cpp
   io/src/plan_io.cpp
   io/src/run_io.cpp
+  io/src/safety_io.cpp
   io/src/map_server.cpp
   io/src/yaml_input.cpp
 )

@@ -11,6 +11,8 @@ add_library(tentacles_cli_commands STATIC
   demo_command.cpp
   sweep_command.cpp
   corridor_command.cpp
+  safety_command.cpp
+  progress.cpp
 )
 target_include_directories(tentacles_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tentacles_cli_commands PUBLIC tentacles::tentacles tentacles::io tentacles::plot CLI11::CLI11

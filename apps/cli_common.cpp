@@ -233,12 +233,18 @@ CLI::Option* add_speed_sets_option(CLI::App& command, std::vector<int>& speed_se
 }
 
 void check_speed_sets(const PatternParams& pattern, const std::vector<int>& speed_sets) {
-  for (std::size_t i = 0; i < speed_sets.size(); ++i) {
-    naming_option("--speed-sets", [&] { validate_speed_set(pattern, speed_sets[i]); });
-    if (std::find(speed_sets.begin(), speed_sets.begin() + static_cast<std::ptrdiff_t>(i), speed_sets[i]) !=
-        speed_sets.begin() + static_cast<std::ptrdiff_t>(i))
-      throw UsageError(fmt::format("--speed-sets = {}: must name each set once", fmt::join(speed_sets, ",")));
+  std::vector<std::string> names;
+  for (int k : speed_sets) {
+    naming_option("--speed-sets", [&] { validate_speed_set(pattern, k); });
+    names.push_back(std::to_string(k));
   }
+  check_each_once("--speed-sets", names, "set");
+}
+
+void check_each_once(std::string_view option, const std::vector<std::string>& values, std::string_view what) {
+  for (auto i = values.begin(); i != values.end(); ++i)
+    if (std::find(values.begin(), i, *i) != i)
+      throw UsageError(fmt::format("{} = {}: must name each {} once", option, fmt::join(values, ","), what));
 }
 
 double longest_tentacle(const PlannerConfig& config) {

@@ -107,6 +107,9 @@ CLI::Option* add_speed_sets_option(CLI::App& command, std::vector<int>& speed_se
 /// Checks a --speed-sets list: each a valid set, none twice.
 void check_speed_sets(const PatternParams& pattern, const std::vector<int>& speed_sets);
 
+/// Throws UsageError "--option = a,b,a: must name each <what> once" when a value of a list option repeats.
+void check_each_once(std::string_view option, const std::vector<std::string>& values, std::string_view what);
+
 /// A bound on the longest tentacle that a planner configuration drives [m]: its speed set's longest, plus
 /// what rounding to whole control periods can add.
 double longest_tentacle(const PlannerConfig& config);

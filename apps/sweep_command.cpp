@@ -1,17 +1,16 @@
 #include <fmt/format.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "model_options.hpp"
+#include "progress.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
 #include "work_bounds.hpp"
@@ -22,7 +21,7 @@ namespace {
 
 // Map resolution [m/cell]: a 100 x 100 m map of 10^4 to 10^8 cells, one per worker at a time.
 constexpr Range kResolution{0.01, 1.0, false, false, "m/cell"};
-constexpr int kMaxMaps = 100000, kMaxJobs = 64;
+constexpr int kMaxMaps = 100000;
 
 struct SweepOptions {
   int maps = 100;
@@ -34,11 +33,6 @@ struct SweepOptions {
   ModelOptions model;
   std::string out;
 };
-
-std::string clock_text(double seconds) {
-  const auto s = static_cast<long>(seconds + 0.5);
-  return fmt::format("{}:{:02}", s / 60, s % 60);
-}
 
 void run_sweep_command(const SweepOptions& o, Context& context) {
   SweepParams params;
@@ -53,8 +47,7 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
                     "make {} runs, more than {}",
                     o.maps, static_cast<long long>(kMaxSweepRuns / (2.0 * o.speed_sets.size())),
                     o.speed_sets.size(), o.maps, o.speed_sets.size(), runs, kMaxSweepRuns));
-  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  params.jobs = o.jobs == 0 ? static_cast<int>(std::min<unsigned>(hardware, kMaxJobs)) : o.jobs;
+  params.jobs = worker_threads(o.jobs);
   params.robot = o.robot == "point" ? point_robot() : norma();
   params.map.resolution = o.resolution;
   params.planner.control_period = 1.0 / o.model.control_rate;
@@ -74,31 +67,10 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
       output_directory(o.out, {"sweep.csv", "summary.json", "summary.md", "sweep.png", "sweep.svg"});
   if (context.check_only()) return;
 
-  const bool terminal = ::isatty(STDERR_FILENO) != 0;
-  const auto started = std::chrono::steady_clock::now();
-  auto last_report = started;
-  int last_decile = 0;
-  auto progress = [&](int done) {
-    const auto now = std::chrono::steady_clock::now();
-    const double elapsed = std::chrono::duration<double>(now - started).count();
-    const double left = elapsed / done * (o.maps - done);
-    const int decile = done * 10 / o.maps;
-    const std::string line = fmt::format("sweep: {}/{} maps ({:.0f}%), {} elapsed, ~{} left", done, o.maps,
-                                         100.0 * done / o.maps, clock_text(elapsed), clock_text(left));
-    if (terminal) {
-      if (done == o.maps || now - last_report > std::chrono::milliseconds(250)) {
-        context.err << "\r" << line << std::flush;
-        last_report = now;
-      }
-    } else if (decile > last_decile || done == o.maps) {
-      context.err << line << "\n";
-      last_decile = decile;
-    }
-  };
+  ProgressLine progress(context.err, "sweep", "maps", o.maps);
   // Ctrl-C ends the tool at once, with nothing written (main.cpp).
-  const std::vector<SweepRow> rows = run_sweep(params, progress);
-  if (terminal) context.err << "\n";
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const std::vector<SweepRow> rows = run_sweep(params, std::ref(progress));
+  const double seconds = progress.finish();
 
   const auto summary = io::summarize(rows, o.speed_sets);
   out.add("sweep.csv", io::sweep_to_csv(rows));
@@ -143,9 +115,7 @@ void add_sweep_command(CLI::App& app, Context& context) {
       ->capture_default_str();
   add_seed_option(*cmd, o->seed, "Seed of the sweep");
   add_speed_sets_option(*cmd, o->speed_sets);
-  cmd->add_option("--jobs,-j", o->jobs, "Worker threads (0: one per core)")
-      ->transform(whole_number_in("--jobs", 0, kMaxJobs))
-      ->capture_default_str();
+  add_jobs_option(*cmd, o->jobs);
   cmd->add_option("--robot", o->robot, "Robot footprint")
       ->check(CLI::IsMember({"norma", "point"}))
       ->capture_default_str();

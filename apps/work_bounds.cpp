@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "cli_common.hpp"
 #include "tentacles/speed_set.hpp"
@@ -19,6 +21,17 @@ double round_up(double value) {
 }
 
 }  // namespace
+
+CLI::Option* add_jobs_option(CLI::App& command, int& jobs) {
+  return command.add_option("--jobs,-j", jobs, "Worker threads (0: one per core)")
+      ->transform(whole_number_in("--jobs", 0, kMaxJobs))
+      ->capture_default_str();
+}
+
+int worker_threads(int jobs) {
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  return jobs == 0 ? static_cast<int>(std::min<unsigned>(hardware, kMaxJobs)) : jobs;
+}
 
 void check_pattern_points(const PatternParams& params, int speed_set, double spacing) {
   const SpeedSet set(params, speed_set);

@@ -31,6 +31,17 @@ void validate(const RobotModelParams& p) {
   detail::require_in("wheel_speed_noise", p.wheel_speed_noise, 0.0, kMaxWheelSpeedNoise, "m/s");
 }
 
+RobotModelParams documented_realistic_model(double track_width) {
+  RobotModelParams p;
+  p.kind = RobotModelKind::realistic;
+  p.track_width = track_width;
+  p.command_latency = 0.05;
+  p.motor_time_constant = 0.1;
+  p.wheel_acceleration_limit = 1.0;
+  p.wheel_speed_noise = 0.005;
+  return p;
+}
+
 DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
     : params_((validate(params), params)), rng_(params.seed) {}
 
@@ -45,6 +56,25 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   state_.left_wheel = speed - state.yaw_rate * params_.track_width / 2.0;
   state_.right_wheel = speed + state.yaw_rate * params_.track_width / 2.0;
   active_ = {speed, state.yaw_rate};
+  pending_.clear();
+  left_noise_ = right_noise_ = 0.0;
+  integration_steps_ = 0;
+}
+
+void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCommand& active) {
+  detail::require_non_negative("state.time", state.time);
+  validate(MotionState{state.pose, state.yaw_rate}, "state");
+  detail::require_in("state.speed", state.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("state.reference_yaw_rate", state.reference_yaw_rate, -kMaxYawRate, kMaxYawRate,
+                     "rad/s");
+  // A wheel of the widest robot at the highest speed and yaw rate.
+  const double max_wheel = kMaxSpeed + kMaxYawRate * kMaxTrackWidth / 2.0;
+  detail::require_in("state.left_wheel", state.left_wheel, -max_wheel, max_wheel, "m/s");
+  detail::require_in("state.right_wheel", state.right_wheel, -max_wheel, max_wheel, "m/s");
+  detail::require_in("active.speed", active.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("active.yaw_rate", active.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
+  state_ = state;
+  active_ = active;
   pending_.clear();
   left_noise_ = right_noise_ = 0.0;
   integration_steps_ = 0;

@@ -9,6 +9,7 @@ add_executable(tentacles_tests
   test_planner.cpp
   test_simulator.cpp
   test_limits.cpp
+  test_safety.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
@@ -21,6 +22,7 @@ if(TENTACLES_BUILD_APPS)
     test_cli_outputs.cpp
     test_cli_limits.cpp
     test_cli_errors.cpp
+    test_cli_safety.cpp
   )
   # The real binary for most tests; the commands library for the in-process checks (check-only mode).
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io tentacles_cli_commands

@@ -71,6 +71,14 @@ inline std::filesystem::path fresh_directory(const std::string& name) {
   return dir;
 }
 
+/// A whole file's bytes; empty when it cannot be read.
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 inline nlohmann::json read_json(const std::filesystem::path& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);

@@ -29,16 +29,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using test::count_lines;
+using test::read_text;
 using test::run_tentacles;
 
 const std::string kScenarios = TENTACLES_SOURCE_DIR "/scenarios/";
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
@@ -322,7 +316,8 @@ INSTANTIATE_TEST_SUITE_P(
                                    {"corridor.md"}},
                       Interruption{"sweep",
                                    {"sweep", "--maps", "40", "--resolution", "0.1", "--jobs", "2"},
-                                   {"sweep.csv", "summary.md"}}),
+                                   {"sweep.csv", "summary.md"}},
+                      Interruption{"safety", {"safety", "--cases", "40", "--jobs", "2"}, {"safety.csv"}}),
     [](const ::testing::TestParamInfo<Interruption>& info) { return info.param.name; });
 
 }  // namespace

@@ -38,6 +38,10 @@ struct RobotModelParams {
 /// Throws InvalidArgument naming the field.
 void validate(const RobotModelParams& params);
 
+/// The realistic model at the figures that `tentacles demo`, `tentacles safety` and the README use: 0.05 s
+/// latency, 0.1 s motor lag, 1 m/s² wheel acceleration limit, 0.005 m/s wheel speed noise.
+RobotModelParams documented_realistic_model(double track_width);
+
 /// What the simulator knows about the robot at an instant.
 struct RobotState {
   double time = 0.0;  // [s]
@@ -65,6 +69,12 @@ class DifferentialDriveSimulator {
   /// Puts the robot at a state (as validate(MotionState) takes it), moving at `speed` (in [-50, 50] m/s) with
   /// yaw rate state.yaw_rate, as if it had been for a while.
   void reset(const MotionState& state, double speed);
+  /// Puts the robot at a whole state (its time, reference yaw rate and wheel speeds included), under the
+  /// command `active`, with nothing in flight: to foresee from what is known of a robot what it will do. The
+  /// state's pose and yaw rate as validate(MotionState) takes them, its time finite and >= 0, speed in [-50,
+  /// 50] m/s, reference yaw rate in [-10, 10] rad/s, wheels in [-100, 100] m/s; `active` as command() takes
+  /// it.
+  void reset(const RobotState& state, const VelocityCommand& active);
   /// The command that takes effect now (or after the latency), until the next one.
   void command(const VelocityCommand& command);
   /// Advances time by `duration` seconds, in [0, 10], under the current command.

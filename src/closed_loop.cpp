@@ -1,0 +1,599 @@
+#include "tentacles/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <stdexcept>
+
+#include "angles.hpp"
+#include "check.hpp"
+#include "grid_geometry.hpp"
+#include "tentacles/pattern.hpp"
+
+namespace tentacles {
+
+std::string_view to_string(Claim claim) {
+  switch (claim) {
+    case Claim::none:
+      return "none";
+    case Claim::chosen:
+      return "chosen";
+    case Claim::committed:
+      return "committed";
+    case Claim::stopping:
+      return "stopping";
+  }
+  return "unknown";
+}
+
+bool claims_safety(Claim claim) {
+  return claim == Claim::chosen || claim == Claim::committed;
+}
+
+std::string_view to_string(LoopOutcome outcome) {
+  switch (outcome) {
+    case LoopOutcome::arrived:
+      return "arrived";
+    case LoopOutcome::blocked:
+      return "blocked";
+    case LoopOutcome::no_progress:
+      return "no_progress";
+    case LoopOutcome::time_limit:
+      return "time_limit";
+  }
+  return "unknown";
+}
+
+void validate(const ClosedLoopParams& p) {
+  detail::require_in("control_rate", p.control_rate, kMinControlRate, kMaxControlRate, "Hz");
+  detail::require_count("ticks_per_replan", p.ticks_per_replan, 1, kMaxTicksPerReplan);
+  detail::require_above("progress_timeout", p.progress_timeout, 0.0, kMaxLoopTime, "s");
+  detail::require_above("time_limit", p.time_limit, 0.0, kMaxLoopTime, "s");
+  detail::require_at_most("control ticks", std::ceil(p.time_limit * p.control_rate), kMaxLoopTicks,
+                          "time_limit x control_rate");
+  detail::require_above("clearance_limit", p.clearance_limit, 0.0, kMaxClearanceLimit, "m");
+}
+
+namespace {
+
+// Squared distances, in cells: a point and the closed unit square of cell (i, j); a point and a segment.
+double point_cell_distance2(Vec2 p, int i, int j) {
+  const double dx = std::max({0.0, i - p.x, p.x - (i + 1.0)});
+  const double dy = std::max({0.0, j - p.y, p.y - (j + 1.0)});
+  return dx * dx + dy * dy;
+}
+
+double point_segment_distance2(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double length2 = dot(ab, ab);
+  const double t = length2 > 0.0 ? std::clamp(dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
+  const Vec2 d = p - (a + t * ab);
+  return dot(d, d);
+}
+
+// The squared distance between a convex polygon (counter-clockwise, or a single point) and the unit square of
+// cell (i, j): 0 when they overlap, else attained between a vertex of one and an edge of the other.
+double polygon_cell_distance2(const std::vector<Vec2>& polygon, int i, int j, double min_x, double max_x,
+                              double min_y, double max_y) {
+  if (polygon.size() == 1) return point_cell_distance2(polygon[0], i, j);
+  if (detail::cell_meets_polygon(i, j, polygon, min_x, max_x, min_y, max_y)) return 0.0;
+  double best = INFINITY;
+  const double fi = i, fj = j;
+  const Vec2 square[4] = {{fi, fj}, {fi + 1.0, fj}, {fi + 1.0, fj + 1.0}, {fi, fj + 1.0}};
+  const std::size_t n = polygon.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    best = std::min(best, point_cell_distance2(polygon[k], i, j));
+    for (const Vec2& corner : square)
+      best = std::min(best, point_segment_distance2(corner, polygon[k], polygon[(k + 1) % n]));
+  }
+  return best;
+}
+
+// The distance between two segments that do not cross [m].
+double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  return std::min({distance_to_segment(a, c, d), distance_to_segment(b, c, d), distance_to_segment(c, a, b),
+                   distance_to_segment(d, a, b)});
+}
+
+}  // namespace
+
+double footprint_clearance(const CollisionChecker& checker, const Pose& pose, double limit) {
+  detail::require_above("limit", limit, 0.0, kMaxClearanceLimit, "m");
+  // The covering discs give a cheap lower bound; far from everything it settles the answer.
+  if (checker.free_arc_length(pose, 0.0) >= limit) return limit;
+  const OccupancyGrid& grid = checker.map().grid();
+  const double resolution = grid.resolution();
+  const std::vector<Vec2> outline = checker.robot().footprint.at(pose);
+  double best = limit;  // [m]
+  for (const Boundary& boundary : checker.map().world().boundaries) {
+    if (violates(boundary, outline)) return 0.0;
+    for (std::size_t i = 0; i + 1 < boundary.points.size(); ++i) {
+      const Vec2 a = boundary.points[i], b = boundary.points[i + 1];
+      if (outline.size() == 1) best = std::min(best, distance_to_segment(outline[0], a, b));
+      for (std::size_t k = 0; outline.size() > 1 && k < outline.size(); ++k)
+        best = std::min(best, segment_distance(outline[k], outline[(k + 1) % outline.size()], a, b));
+    }
+  }
+  // In cells from here: the map's edge (a convex outline is nearest to it at a vertex), then obstacle
+  // squares, in squared distances.
+  best /= resolution;
+  std::vector<Vec2> polygon;
+  polygon.reserve(outline.size());
+  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
+  for (const Vec2& v : outline) {
+    const GridPoint g = grid.to_grid(v.x, v.y);
+    if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return 0.0;
+    best = std::min({best, g.x, g.y, grid.width() - g.x, grid.height() - g.y});
+    polygon.push_back({g.x, g.y});
+    min_x = std::min(min_x, g.x), max_x = std::max(max_x, g.x);
+    min_y = std::min(min_y, g.y), max_y = std::max(max_y, g.y);
+  }
+  auto cell_index = [](double value, int cells) {
+    return static_cast<int>(std::clamp(std::floor(value), 0.0, static_cast<double>(cells - 1)));
+  };
+  const int x0 = cell_index(min_x - best, grid.width()), x1 = cell_index(max_x + best, grid.width());
+  const int y0 = cell_index(min_y - best, grid.height()), y1 = cell_index(max_y + best, grid.height());
+  const CollisionMap& map = checker.map();
+  double best2 = best * best;
+  for (int y = y0; y <= y1; ++y) {
+    const double dy = std::max({0.0, min_y - (y + 1.0), y - max_y});
+    if (dy * dy >= best2 || !map.obstacle_in_row(y, x0, x1)) continue;
+    for (int x = x0; x <= x1; ++x) {
+      if (!map.obstacle(x, y)) continue;
+      const double dx = std::max({0.0, min_x - (x + 1.0), x - max_x});
+      if (dx * dx + dy * dy >= best2) continue;
+      best2 = std::min(best2, polygon_cell_distance2(polygon, x, y, min_x, max_x, min_y, max_y));
+      if (best2 <= 0.0) return 0.0;
+    }
+  }
+  return std::min(limit, std::sqrt(best2) * resolution);
+}
+
+double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
+                       double footprint_radius) {
+  validate(model);
+  validate(params);
+  detail::require_in("speed", speed, 0.0, kMaxSpeed, "m/s");
+  detail::require_in("footprint_radius", footprint_radius, 0.0, 2.0 * kMaxFootprintExtent, "m");
+  if (model.kind == RobotModelKind::thesis) return 0.0;
+  constexpr double kDeviations = 6.0;
+  const double horizon =
+      model.command_latency + model.motor_time_constant + params.ticks_per_replan / params.control_rate;
+  const double speed_error = kDeviations * model.wheel_speed_noise;
+  const double yaw_rate_error = 2.0 * kDeviations * model.wheel_speed_noise / model.track_width +
+                                2.0 * model.rotational_acceleration * model.motor_time_constant;
+  return speed_error * horizon + (speed + speed_error) * yaw_rate_error * horizon * horizon / 2.0 +
+         footprint_radius * yaw_rate_error * horizon;
+}
+
+namespace {
+
+// Watches the driven footprint between successive states of the simulator, and records per claim the
+// closest approach and the first collision.
+class FootprintMonitor {
+ public:
+  // `reach` bounds how fast any footprint point can move during the run [m/s].
+  FootprintMonitor(const CollisionChecker& truth, double limit, double reach, ClosedLoopResult& result)
+      : truth_(truth), limit_(limit), reach_(reach), result_(result) {
+    radius_ = truth.robot().footprint.circumscribed_radius();
+    result_.closest.fill(limit);
+  }
+
+  void begin(const RobotState& state) { clearance_ = look(state, Claim::none); }
+  double clearance() const { return clearance_; }
+
+  /// Advances the simulator by `duration` under `claim`, checking the footprint all the way. The loop
+  /// advances at most a control period (1 s) at a time, or before the first command takes effect the model's
+  /// latency: within the simulator's 10 s either way.
+  void advance(DifferentialDriveSimulator& simulator, double duration, Claim claim) {
+    if (duration <= 0.0) return;
+    const RobotState before = simulator.state();
+    const double clearance_before = clearance_;
+    // A copy to look closer with, only when this stretch might need it.
+    std::optional<DifferentialDriveSimulator> copy;
+    if (clearance_before <= 2.0 * reach_ * duration) copy.emplace(simulator);
+    simulator.advance(duration);
+    const RobotState& after = simulator.state();
+    clearance_ = look(after, claim);
+    if (!proven_free(before, clearance_before, after, clearance_, duration)) {
+      if (copy) {
+        refine(*copy, before, clearance_before, duration, claim, duration * kFinest);
+      } else {
+        // Faster than the run's bound (wheel noise beyond six deviations): nothing to look closer with, so
+        // the stretch counts as unproven.
+        record_unproven(before, claim);
+      }
+    }
+    result_.duration[static_cast<std::size_t>(claim)] += duration;
+    result_.driven_length += std::hypot(after.pose.x - before.pose.x, after.pose.y - before.pose.y);
+  }
+
+ private:
+  static constexpr double kFinest = 1.0 / 1024.0;  // of a stretch: the shortest piece looked at
+
+  void record_unproven(const RobotState& start, Claim claim) {
+    const std::size_t c = static_cast<std::size_t>(claim);
+    if (result_.collision[c]) return;
+    result_.collision[c] = LoopCollision{Elimination::none, start.time, start.pose};
+    result_.closest[c] = 0.0;
+  }
+
+  // The most that any footprint point can move between two states `duration` apart: twice the larger of the
+  // two speeds (within a control period the speed and yaw rate move monotonically, or by the motor lag's
+  // little overshoot; twice is ample).
+  double travel_bound(const RobotState& a, const RobotState& b, double duration) const {
+    return 2.0 * duration *
+           (std::max(std::abs(a.speed), std::abs(b.speed)) +
+            radius_ * std::max(std::abs(a.yaw_rate), std::abs(b.yaw_rate)));
+  }
+
+  // The clearance is 1-Lipschitz in how far the footprint's points move, so it stays positive between two
+  // poses whose clearances add up to more than the points can travel.
+  bool proven_free(const RobotState& a, double clearance_a, const RobotState& b, double clearance_b,
+                   double duration) const {
+    return clearance_a + clearance_b > travel_bound(a, b, duration);
+  }
+
+  void refine(DifferentialDriveSimulator& simulator, const RobotState& start, double clearance_start,
+              double duration, Claim claim, double finest) {
+    if (result_.collision[static_cast<std::size_t>(claim)]) return;  // already counted: nothing to learn
+    if (duration < finest) {
+      record_unproven(start, claim);
+      return;
+    }
+    const double half = 0.5 * duration;
+    DifferentialDriveSimulator first = simulator;
+    simulator.advance(half);
+    const RobotState middle = simulator.state();
+    const double clearance_middle = look(middle, claim);
+    if (!proven_free(start, clearance_start, middle, clearance_middle, half))
+      refine(first, start, clearance_start, half, claim, finest);
+    DifferentialDriveSimulator second = simulator;
+    simulator.advance(half);
+    const RobotState end = simulator.state();
+    const double clearance_end = look(end, claim);
+    if (!proven_free(middle, clearance_middle, end, clearance_end, half))
+      refine(second, middle, clearance_middle, half, claim, finest);
+  }
+
+  // The clearance at a state, recorded under the claim; a pose in contact is checked for a collision.
+  double look(const RobotState& state, Claim claim) {
+    const std::size_t c = static_cast<std::size_t>(claim);
+    const double clearance = footprint_clearance(truth_, state.pose, limit_);
+    result_.closest[c] = std::min(result_.closest[c], clearance);
+    if (clearance <= 0.0 && !result_.collision[c]) {
+      const Elimination reason = truth_.check_pose(state.pose);
+      if (reason != Elimination::none) result_.collision[c] = LoopCollision{reason, state.time, state.pose};
+    }
+    return clearance;
+  }
+
+  const CollisionChecker& truth_;
+  double limit_, reach_, radius_;
+  ClosedLoopResult& result_;
+  double clearance_ = 0.0;  // at the simulator's current state
+};
+
+// Drives a pose for `duration` seconds at `speed` while the yaw rate moves linearly from w0 to w1.
+Pose drive_ramp(const Pose& pose, double speed, double w0, double w1, double duration) {
+  if (speed <= 0.0) return {pose.x, pose.y, detail::wrap_angle(pose.theta + 0.5 * (w0 + w1) * duration)};
+  return advance(pose, w0 / speed, (w1 - w0) / (duration * speed * speed), speed * duration);
+}
+
+bool at_rest(const RobotState& s) {
+  constexpr double kWheelAtRest = 1e-3;  // [m/s]
+  return std::abs(s.left_wheel) < kWheelAtRest && std::abs(s.right_wheel) < kWheelAtRest &&
+         s.reference_yaw_rate == 0.0;
+}
+
+// What the loop knows of the robot: the commands it sent, and the robot model's documented figures (α, the
+// latency, the motor lag and the wheels' acceleration limit; not its noise). From these it foresees where the
+// robot will be when a command takes effect, and what the robot will drive under a decision.
+class Forecast {
+ public:
+  struct Asked {
+    double
+        yaw_rate;  // what the robot's reference reaches by the tick's end: the command as α slews it [rad/s]
+    VelocityCommand sent;
+  };
+  struct Ahead {
+    MotionState state;
+    double length = 0.0;  // driven meanwhile [m]
+  };
+
+  Forecast(const RobotModelParams& model, const MotionState& start, double speed, double period, double alpha,
+           bool ramp)
+      : model_(model),
+        start_{start.yaw_rate, {speed, start.yaw_rate}},
+        period_(period),
+        alpha_(alpha),
+        ramp_(ramp) {
+    latency_ = model.kind == RobotModelKind::realistic ? model.command_latency : 0.0;
+    // The robot answers a command this late: the latency, then the motor lag, which turns a slew-limited yaw
+    // rate into the same ramp about one time constant later.
+    delay_ = latency_ + (model.kind == RobotModelKind::realistic ? model.motor_time_constant : 0.0);
+  }
+
+  double latency() const { return latency_; }
+
+  /// What to send at `tick` under a decision (none: stop). The yaw rate ramps at α from what the robot was
+  /// last asked for (the node ramps from the last yaw rate it sent, and from 0 after a stop and at the start,
+  /// which drove a robot that was still turning back toward 0 first, off the tentacle planned from its
+  /// measured yaw rate). A stop is never ramped: the robot's own α slews it.
+  Asked next(long tick, const std::optional<VelocityCommand>& decision) const {
+    const double previous = at(tick - 1).yaw_rate, step = alpha_ * period_;
+    const double target = decision ? decision->yaw_rate : 0.0;
+    const double slewed = std::clamp(target, previous - step, previous + step);
+    if (!decision) return {slewed, {0.0, 0.0}};
+    return {slewed, {decision->speed, ramp_ ? slewed : target}};
+  }
+  void record(const Asked& asked) { asked_.push_back(asked); }
+
+  /// The robot's reference yaw rate at the start of `tick`: what was asked, as it takes effect.
+  double reference_at(long tick) const {
+    const double time = static_cast<double>(tick) * period_ - latency_;
+    const long m = static_cast<long>(std::floor(time / period_ + 1e-9));
+    const double fraction = (time - static_cast<double>(m) * period_) / period_;
+    if (fraction <= 1e-9) return at(m - 1).yaw_rate;  // reached at the end of tick m - 1
+    return at(m - 1).yaw_rate + (at(m).yaw_rate - at(m - 1).yaw_rate) * fraction;
+  }
+
+  /// The state from which a command sent at `tick` is driven: the measured pose carried on, over the delay,
+  /// along what was asked before, and the yaw rate last asked for.
+  Ahead predict(const Pose& measured, long tick) const {
+    Ahead ahead{{measured, at(tick - 1).yaw_rate}, 0.0};
+    const double end = static_cast<double>(tick) * period_;
+    double time = end - delay_;
+    while (time < end - 1e-12) {
+      // Within tick m the yaw rate moves linearly from what tick m - 1 asked to what tick m asked.
+      const long m = static_cast<long>(std::floor(time / period_ + 1e-9));
+      const double m_start = static_cast<double>(m) * period_, piece_end = std::min(end, m_start + period_);
+      const double w_start = at(m - 1).yaw_rate, w_end = at(m).yaw_rate;
+      auto yaw_rate = [&](double t) { return w_start + (w_end - w_start) * (t - m_start) / period_; };
+      const double v = at(m).sent.speed;
+      ahead.state.pose =
+          drive_ramp(ahead.state.pose, v, yaw_rate(time), yaw_rate(piece_end), piece_end - time);
+      ahead.length += v * (piece_end - time);
+      time = piece_end;
+    }
+    return ahead;
+  }
+
+  /// Whether the footprint of `checker` is proven free along what the robot model, without its noise,
+  /// drives from the measured state under the commands already sent and then `ticks` commands of the
+  /// decision, until the last of them has been in effect for a period; and, with `then_stop`, on through a
+  /// stop sent after them until the robot is at rest.
+  bool drives_free(const RobotState& measured, long tick, const VelocityCommand& decision, int ticks,
+                   bool then_stop, const CollisionChecker& checker, double limit, double reach) const {
+    RobotModelParams model = model_;
+    model.wheel_speed_noise = 0.0;
+    model.command_latency = 0.0;  // the commands go in when they take effect
+    const double now = static_cast<double>(tick) * period_;
+    auto effect = [&](long m) { return static_cast<double>(m) * period_ + latency_ - now; };
+    long first = tick - 1;  // the command in effect now, then those in flight
+    while (first >= 0 && effect(first) > 1e-12) --first;
+    // The wheels as measured, the reference as asked.
+    RobotState known = measured;
+    known.time = 0.0;
+    known.reference_yaw_rate = reference_at(tick);
+    known.left_wheel = measured.speed - measured.yaw_rate * model.track_width / 2.0;
+    known.right_wheel = measured.speed + measured.yaw_rate * model.track_width / 2.0;
+    DifferentialDriveSimulator robot(model);
+    robot.reset(known, at(first).sent);
+    ClosedLoopResult scratch;
+    FootprintMonitor monitor(checker, limit, reach, scratch);
+    monitor.begin(robot.state());
+    auto go = [&](double until, const VelocityCommand& command) {
+      monitor.advance(robot, until - robot.state().time, Claim::none);
+      robot.command(command);
+    };
+    for (long m = first + 1; m < tick; ++m) go(effect(m), at(m).sent);
+    Forecast ahead = *this;
+    for (long m = tick; m < tick + ticks; ++m) {
+      const Asked asked = ahead.next(m, decision);
+      ahead.record(asked);
+      go(effect(m), asked.sent);
+    }
+    const std::size_t none = static_cast<std::size_t>(Claim::none);
+    if (!then_stop) {
+      monitor.advance(robot, effect(tick + ticks) - robot.state().time, Claim::none);
+      return !scratch.collision[none] && scratch.closest[none] > 0.0;
+    }
+    go(effect(tick + ticks), VelocityCommand{});
+    // The monitor splits these pieces where it must.
+    const double piece = period_, longest = 60.0;  // [s]
+    while (!at_rest(robot.state()) && robot.state().time < longest && !scratch.collision[none])
+      monitor.advance(robot, piece, Claim::none);
+    return !scratch.collision[none] && scratch.closest[none] > 0.0 && at_rest(robot.state());
+  }
+
+ private:
+  Asked at(long tick) const { return tick < 0 ? start_ : asked_.at(static_cast<std::size_t>(tick)); }
+
+  RobotModelParams model_;
+  Asked start_;  // before the first tick: the start's own motion
+  double period_, alpha_;
+  bool ramp_;
+  double latency_ = 0.0, delay_ = 0.0;
+  std::vector<Asked> asked_;
+};
+
+// Why a measured state cannot be planned from, if it cannot: outside the core's range of a state.
+std::optional<std::string> unusable_measurement(const RobotState& state) {
+  try {
+    validate(MotionState{state.pose, state.yaw_rate}, "measured");
+    detail::require_in("measured.speed", state.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
+                                   const MotionState& start, Vec2 destination, const RobotModelParams& model,
+                                   const ClosedLoopParams& params, std::vector<LoopTick>* trace) {
+  validate(params);
+  validate(model);
+  validate(start, "start");
+  detail::require_coordinate("destination.x", destination.x);
+  detail::require_coordinate("destination.y", destination.y);
+  const PlannerConfig& config = planner.config();
+  const double speed = planner.speed_set().speed();
+  const double period = 1.0 / params.control_rate;
+
+  ClosedLoopResult result;
+  // How fast a footprint point can move: the speed, and the largest yaw rate (the start's, or the tightest
+  // tentacle's at the smallest zoom), each with six standard deviations of the wheels' noise.
+  const double noise = model.kind == RobotModelKind::realistic ? 6.0 * model.wheel_speed_noise : 0.0;
+  const double max_yaw_rate =
+      std::max(std::abs(start.yaw_rate), speed * std::abs(planner.speed_set().curvature(0)) / config.sigma) +
+      2.0 * noise / model.track_width;
+  const double reach = speed + noise + truth.robot().footprint.circumscribed_radius() * max_yaw_rate;
+  FootprintMonitor monitor(truth, params.clearance_limit, reach, result);
+
+  DifferentialDriveSimulator simulator(model);
+  simulator.reset(start, speed);
+  monitor.begin(simulator.state());
+  Forecast forecast(model, start, speed, period, config.pattern.rotational_acceleration,
+                    params.ramp_yaw_rate);
+
+  // The node's state (PlannerNode::Goal, command_, committed_).
+  const double total_distance = std::hypot(destination.x - start.pose.x, destination.y - start.pose.y);
+  double travelled = 0.0, best_distance = total_distance, best_time = 0.0;
+  Pose last_pose = start.pose;
+  std::optional<VelocityCommand> command;
+  Claim command_claim = Claim::chosen;
+  struct Commitment {
+    TentacleSpec spec;   // of the last chosen tentacle, its length aside
+    double until = 0.0;  // `travelled` at the end of its checked length [m]
+  };
+  std::optional<Commitment> committed;
+  bool finished = false;
+  auto finish = [&](LoopOutcome outcome) {
+    finished = true;
+    result.outcome = outcome;
+    command.reset();
+    committed.reset();
+  };
+  auto distance_to_goal = [&](const Pose& pose) {
+    return std::hypot(destination.x - pose.x, destination.y - pose.y);
+  };
+  // A decision holds until the next one takes effect, ticks_per_replan periods later.
+  const double claim_length = speed * period * params.ticks_per_replan;
+  auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision) {
+    return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free,
+                                planner.checker(), params.clearance_limit, reach);
+  };
+
+  // PlannerNode::replan(), from the state predicted for when the command takes effect, each decision checked
+  // along what the robot model drives under it; true when every tentacle is blocked and there is nothing to
+  // drive on along.
+  auto replan = [&](const RobotState& state, long tick) {
+    if (const std::optional<std::string> reason = unusable_measurement(state)) {
+      if (result.unusable_measurements++ == 0) result.unusable_reason = *reason;
+      command.reset();
+      committed.reset();
+      return false;
+    }
+    travelled += std::hypot(state.pose.x - last_pose.x, state.pose.y - last_pose.y);
+    last_pose = state.pose;
+    const double distance = distance_to_goal(state.pose);
+    if (distance <= config.arrival_tolerance) {
+      finish(LoopOutcome::arrived);
+      return false;
+    }
+    if (distance < best_distance - config.min_progress) {
+      best_distance = distance;
+      best_time = state.time;
+    } else if (state.time - best_time > params.progress_timeout) {
+      finish(LoopOutcome::no_progress);
+      return false;
+    }
+    const Forecast::Ahead ahead = forecast.predict(state.pose, tick);
+    const double travelled_ahead = travelled + ahead.length;
+    const double zoom = zoom_in_rate(distance_to_goal(ahead.state.pose), total_distance, config.sigma);
+    const StepResult step = planner.step(ahead.state, destination, zoom, travelled_ahead);
+    ++result.steps;
+    if (step.chosen) {
+      const Tentacle& t = step.tentacles[*step.chosen];
+      const double checked = step.verdicts[*step.chosen].checked_length;
+      const VelocityCommand decision{t.speed(), t.yaw_rate()};
+      if (drives_free(state, tick, decision)) {
+        command = decision;
+        command_claim = Claim::chosen;
+        committed = Commitment{{t.index(), t.speed(), t.curvature(), t.length(), t.rotational_acceleration()},
+                               travelled_ahead + checked};
+        return false;
+      }
+      ++result.vetoed;
+    }
+    // Drive on along the last chosen tentacle while what is left of it, from where the robot will be, is free
+    // and lasts until the next decision; else stop.
+    if (committed) {
+      const double left = committed->until - travelled_ahead;
+      TentacleSpec rest = committed->spec;
+      rest.length = left;
+      const VelocityCommand decision{rest.speed, rest.speed * rest.curvature};
+      if (left >= claim_length &&
+          planner.checker().sweep(Tentacle(config.method, ahead.state, rest), left).reason ==
+              Elimination::none &&
+          drives_free(state, tick, decision)) {
+        command = decision;
+        command_claim = Claim::committed;
+        ++result.committed_steps;
+        return false;
+      }
+    }
+    command.reset();
+    committed.reset();
+    ++result.stops;
+    return true;
+  };
+
+  // The claim of each command sent, from when it takes effect at the robot.
+  std::deque<std::pair<double, Claim>> pending;
+  Claim in_effect = Claim::none;
+  auto apply_due = [&](double time) {
+    while (!pending.empty() && pending.front().first <= time + 1e-12) {
+      in_effect = pending.front().second;
+      pending.pop_front();
+    }
+  };
+
+  for (long tick = 0;; ++tick) {
+    const RobotState now = simulator.state();
+    if (now.time >= params.time_limit - 1e-9) {
+      if (!finished) result.outcome = LoopOutcome::time_limit;
+      break;
+    }
+    if (finished && in_effect == Claim::stopping && at_rest(now)) break;
+    const bool planning = !finished && tick % params.ticks_per_replan == 0;
+    if (planning && replan(now, tick) && in_effect == Claim::stopping && at_rest(now)) {
+      result.outcome = LoopOutcome::blocked;
+      break;
+    }
+    // PlannerNode::on_control() and drive().
+    if (!finished && distance_to_goal(now.pose) <= config.arrival_tolerance) finish(LoopOutcome::arrived);
+    const Forecast::Asked asked = forecast.next(tick, command);
+    forecast.record(asked);
+    const Claim claim = command ? command_claim : Claim::stopping;
+    if (trace) trace->push_back({now, asked.sent, claim, in_effect, planning, monitor.clearance()});
+    simulator.command(asked.sent);
+    pending.emplace_back(simulator.state().time + forecast.latency(), claim);
+    // On to the next tick, split where a command's claim takes effect.
+    const double tick_end = static_cast<double>(tick + 1) * period;
+    while (true) {
+      apply_due(simulator.state().time);
+      const double time = simulator.state().time;
+      if (time >= tick_end - 1e-12) break;
+      const double until = pending.empty() ? tick_end : std::min(tick_end, pending.front().first);
+      monitor.advance(simulator, until - time, in_effect);
+    }
+  }
+  result.time = simulator.state().time;
+  return result;
+}
+
+}  // namespace tentacles
