@@ -710,7 +710,7 @@ class PlannerNode {
     ++r.count;
     r.last = why;
     ROS_WARN("tentacles_planner: goal rejected: %s", why.c_str());
-    set_status("rejected", why);
+    set_status("rejected", why, Repeat::always);
   }
 
   void drop_goal() {
@@ -737,7 +737,7 @@ class PlannerNode {
       ROS_WARN("tentacles_planner: %s: %s", status.c_str(), detail.c_str());
     ++generation_;
     drop_goal();
-    set_status(status, detail);
+    set_status(status, detail, Repeat::always);
     publish_zero();
     marker_pub_.publish(markers_.clear(s_.map_frame, ros::Time::now()));
   }
@@ -973,10 +973,14 @@ class PlannerNode {
     cmd_pub_.publish(twist);
   }
 
-  void set_status(const std::string& status, const std::string& detail) {
+  /// Progress is published when it changes; a goal's answer (rejected, or how it ended) every time, so that
+  /// each goal hears one, even a second goal refused for the same reason as the first.
+  enum class Repeat { when_changed, always };
+  void set_status(const std::string& status, const std::string& detail,
+                  Repeat repeat = Repeat::when_changed) {
     std_msgs::String message;
     message.data = status + ": " + detail;
-    if (message.data == last_status_) return;
+    if (repeat == Repeat::when_changed && message.data == last_status_) return;
     last_status_ = message.data;
     status_pub_.publish(message);
   }
@@ -1041,13 +1045,15 @@ class PlannerNode {
   const Settings s_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
+  // Before the subscriptions and timers on it: they leave it as they are destroyed, so it must outlive them
+  // (declared after them, the node aborted on every shutdown with boost::lock_error).
+  ros::CallbackQueue planning_queue_;
+  ros::NodeHandle planning_nh_;
   ros::Publisher cmd_pub_, path_pub_, marker_pub_, footprint_pub_, status_pub_, diagnostics_pub_;
   ros::Subscriber map_sub_, odom_sub_, goal_sub_, cancel_sub_;
   ros::Timer control_timer_, replan_timer_;
 
   // The planning thread's own: the planner for the current map, and that map's stamp.
-  ros::CallbackQueue planning_queue_;
-  ros::NodeHandle planning_nh_;
   std::shared_ptr<const core::Planner> planner_;
   double map_stamp_ = 0.0;
 

@@ -3,7 +3,8 @@
 
 It starts roscore on a free port (rosharness.py), then
   1. tentacles_planner alone with a bad parameter: it must exit with code 2 and a one-line error;
-  2. tentacles_planner alone without a map: zero cmd_vel at the control rate, and a goal rejected for it;
+  2. tentacles_planner alone without a map: zero cmd_vel at the control rate, and a goal rejected for it, and
+     the same goal again rejected again (every goal hears its answer);
   3. roslaunch tentacles_ros corridor.launch mode:=<mode> (tentacles_sim on ros/maps/corridor.yaml, and the
      planner), a goal inside a wall and one in an unknown frame (both rejected, with the reason), then the goal
      (9, 7) as a PoseStamped on /move_base_simple/goal. Part way, it pauses the simulator's odometry and checks
@@ -72,7 +73,16 @@ def run(ctx):
     rejected = wait_for("the goal's rejection without a map",
                         lambda: next((s for s in lonely_status if s.startswith("rejected")), None), 10.0)
     check("no map yet" in rejected, f"without a map the goal was rejected for another reason: {rejected}")
+    # The same goal again: it hears its own answer, though the reason is word for word the first one's (the
+    # soak once waited ten minutes for the answer to a second goal sent before the planner had odometry).
+    answers = sum(1 for s in lonely_status if s.startswith("rejected"))
+    goal.header.seq += 1
+    lonely_goal.publish(goal)
+    wait_for("the second goal's rejection without a map",
+             lambda: sum(1 for s in lonely_status if s.startswith("rejected")) > answers, 10.0)
     ctx.processes.stop(lonely)
+    # Ctrl-C ends it cleanly (its callback queue once went before the subscriptions on it: abort, code -6).
+    check(lonely.returncode == 0, f"the planner ended with {lonely.returncode} on SIGINT, not 0")
 
     # --- 3: the corridor ---------------------------------------------------------------------------------
     rec.subscribe()

@@ -186,7 +186,6 @@ def soak_map(ctx, rec, name, rng, robot_seconds, totals):
                 outcome = next((s for _, s in rec.status[n:]
                                 if s.startswith(("arrived", "failed", "rejected", "cancelled"))), None)
             if outcome is None and rec.now() - sent > GOAL_BOUND:
-                stats["endless"] += 1
                 check(False, f"{name}: the goal ({gx:.2f}, {gy:.2f}) neither arrived nor ended in "
                              f"{GOAL_BOUND:.0f} s of robot time; last status: {rec.last_status()}")
                 outcome = "endless"
