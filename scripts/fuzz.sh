@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Fuzzes the project with libFuzzer (Debian's clang 14 and libclang-rt-14-dev): builds every target in fuzz/ under
 # AddressSanitizer and UBSan in build-fuzz/, then runs each for SECONDS (default 60) on a scratch copy of its seed
-# corpus. Any crash, hang over 10 s, leak, sanitizer report or memory use over 2 GiB fails; the input that did it
-# is kept in build-fuzz/findings/<target>/ (add it to fuzz/regressions/<target>/ once it is fixed).
+# corpus, JOBS (default 2) targets at once. Any crash, hang over 10 s, leak, sanitizer report or memory use over
+# 2 GiB fails; the input that did it is kept in build-fuzz/findings/<target>/ (add it to
+# fuzz/regressions/<target>/ once it is fixed).
 #
 #   scripts/fuzz.sh                        # every target, 60 s each
 #   scripts/fuzz.sh --time 600 map_yaml    # one target for ten minutes
@@ -41,24 +42,43 @@ cmake --build "$build_dir" -j "${JOBS:-2}" --target fuzzers
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:allocator_may_return_null=1
 export LSAN_OPTIONS=suppressions=$PWD/.ci/lsan.supp
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-failed=()
-for target in "${targets[@]}"; do
+# One target: its verdict in $findings.status, so that targets can run side by side.
+fuzz_one() {
+  local target=$1 scratch findings dictionary=()
   scratch=$(mktemp -d)
   findings="$build_dir/findings/$target"
   mkdir -p "$findings"
-  dictionary=()
   [[ -f "fuzz/$target.dict" ]] && dictionary=(-dict="fuzz/$target.dict")
-  echo "== fuzz $target for ${seconds} s"
   if "$build_dir/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -malloc_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$findings/" "${dictionary[@]}" \
       "$scratch" "fuzz/corpus/$target" >"$findings.log" 2>&1; then
+    echo "== fuzz $target for ${seconds} s: no finding"
     grep -E '^stat::number_of_executed_units|^#[0-9]+ *DONE' "$findings.log" | tail -n 2 || true
+    echo ok >"$findings.status"
   else
     echo "fuzz.sh: $target FAILED; the input is in $findings/, the log in $findings.log:" >&2
     grep -E 'ERROR|SUMMARY|Test unit written|runtime error' "$findings.log" | head -n 20 >&2 || true
-    failed+=("$target")
+    echo failed >"$findings.status"
   fi
   rm -rf "$scratch"
+}
+
+# Each libFuzzer process uses one core: run as many targets at once as there are jobs.
+jobs=${JOBS:-2}
+running=0
+for target in "${targets[@]}"; do
+  rm -f "$build_dir/findings/$target.status"
+  if ((running >= jobs)); then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  fuzz_one "$target" &
+  running=$((running + 1))
+done
+wait
+failed=()
+for target in "${targets[@]}"; do
+  [[ "$(cat "$build_dir/findings/$target.status" 2>/dev/null)" == ok ]] || failed+=("$target")
 done
 if ((${#failed[@]})); then
   echo "fuzz.sh: ${#failed[@]} of ${#targets[@]} targets failed: ${failed[*]}" >&2
