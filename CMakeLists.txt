@@ -52,6 +52,7 @@ add_library(tentacles
   src/planner.cpp
   src/simulator.cpp
   src/execution.cpp
+  src/follower.cpp
   src/experiment.cpp
   src/closed_loop.cpp
   src/safety.cpp

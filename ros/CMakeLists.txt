@@ -27,7 +27,7 @@ export CMAKE_PREFIX_PATH="@TENTACLES_ROS_DEVEL@${CMAKE_PREFIX_PATH:+:$CMAKE_PREF
 # and the library is C++20. So the boundary is include/tentacles_ros/core.hpp, plain C++17: tentacles_ros_core
 # implements it with the library (C++20, the library linked privately so that its cxx_std_20 stays inside), and
 # everything that includes a ROS header is C++17 and includes no library header.
-add_library(tentacles_ros_core STATIC src/core.cpp src/follower.cpp)
+add_library(tentacles_ros_core STATIC src/core.cpp)
 target_include_directories(tentacles_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(tentacles_ros_core PRIVATE tentacles::tentacles tentacles::io)
 target_compile_options(tentacles_ros_core PRIVATE -Wall -Wextra -Wpedantic)

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <string_view>
 
-#include "follower.hpp"
 #include "tentacles/collision.hpp"
 #include "tentacles/error.hpp"
+#include "tentacles/follower.hpp"
 #include "tentacles/io/map_server.hpp"
 #include "tentacles/limits.hpp"
 #include "tentacles/pattern.hpp"
@@ -423,7 +423,7 @@ double Map::clearance(const Robot& robot, const Pose& pose, double limit) const 
 struct PlanRun::Impl {
   t::PlanResult plan;
   t::MotionState start;
-  std::optional<PlanFollower> follower;
+  std::optional<t::PlanFollower> follower;
   std::string status;
 };
 
@@ -469,7 +469,7 @@ std::vector<Candidate> PlanRun::candidates(int segment, int points_per_candidate
 
 FollowOutput PlanRun::follow(const Pose& measured, double control_period) {
   if (!impl_->follower) throw Error("follow: the plan has no segments to follow");
-  const PlanFollower::Output o = impl_->follower->update(to_library(measured), control_period);
+  const t::PlanFollower::Output o = impl_->follower->update(to_library(measured), control_period);
   FollowOutput out;
   out.command = {o.command.speed, o.command.yaw_rate};
   out.segment = o.segment;
@@ -545,7 +545,7 @@ std::unique_ptr<PlanRun> Planner::plan(const State& start, const Point& goal,
   impl->status = std::string(t::to_string(impl->plan.status));
   if (impl->plan.status == t::PlanStatus::arrived && !impl->plan.segments.empty())
     impl->follower.emplace(impl->plan, impl->start,
-                           tentacles_ros::FollowerGains{gains.lateral, gains.heading, gains.max_path_error});
+                           tentacles::FollowerGains{gains.lateral, gains.heading, gains.max_path_error});
   return std::unique_ptr<PlanRun>(new PlanRun(std::move(impl)));
 }
 

@@ -11,8 +11,8 @@
 #include <random>
 
 #include "corridor_settings.hpp"
-#include "follower.hpp"
 #include "tentacles/collision.hpp"
+#include "tentacles/follower.hpp"
 #include "tentacles/io/map_server.hpp"
 #include "tentacles/io/scenario.hpp"
 #include "tentacles/pattern.hpp"
@@ -442,7 +442,8 @@ TEST(RosFollower, WithoutCorrectionTheRealisticRobotDriftsMore) {
 }
 
 TEST(RosFollower, AnEmptyPlanIsRefused) {
-  EXPECT_THROW(PlanFollower(tentacles::PlanResult{}, tentacles::MotionState{}), std::invalid_argument);
+  EXPECT_THROW(tentacles::PlanFollower(tentacles::PlanResult{}, tentacles::MotionState{}),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -169,7 +169,7 @@ struct Step {
   std::string message;            // when nothing was chosen: why, with the counts per reason
 };
 
-/// The thesis mode's executor (see ros/src/follower.hpp): follows a plan by progress along it.
+/// The thesis mode's executor (tentacles/follower.hpp): follows a plan by progress along it.
 struct FollowerGains {
   double lateral = 1.0;         // k_y [1/m^2]
   double heading = 1.0;         // k_theta [1/m]

@@ -1,15 +1,15 @@
 #pragma once
 
-// The thesis mode's executor: drives a chain of tentacles that Planner::plan produced once, as waypoints.
-// C++20, on the library's types; the nodes reach it through core.hpp's PlanRun. ros/test/test_core.cpp drives
-// it with the library's simulator.
+// The thesis mode's executor, beside execute_open_loop() (execution.hpp): drives a chain of tentacles that
+// Planner::plan produced once, correcting toward it from the measured pose. The ROS node's thesis mode
+// reaches it through core.hpp's PlanRun; ros/test/test_core.cpp drives it with the library's simulator.
 
 #include <vector>
 
 #include "tentacles/planner.hpp"
 #include "tentacles/simulator.hpp"
 
-namespace tentacles_ros {
+namespace tentacles {
 
 /// How hard the follower corrects the measured pose toward the planned path. The corrections are light: the
 /// command is each segment's own (v_k, omega_j), and a robot that drives the plan exactly is never corrected.
@@ -30,11 +30,11 @@ struct FollowerGains {
 class PlanFollower {
  public:
   /// `plan` must have at least one segment; `start` is the state it was planned from.
-  PlanFollower(const tentacles::PlanResult& plan, const tentacles::MotionState& start,
-               FollowerGains gains = {}, double sample_spacing = 0.01);
+  PlanFollower(const PlanResult& plan, const MotionState& start, FollowerGains gains = {},
+               double sample_spacing = 0.01);
 
   struct Output {
-    tentacles::VelocityCommand command;
+    VelocityCommand command;
     int segment = 0;             // the segment being driven, index into plan.segments
     double progress = 0.0;       // arc length along the chain [m]
     double lateral_error = 0.0;  // e_y: positive when the robot is left of the path [m]
@@ -45,7 +45,7 @@ class PlanFollower {
   };
 
   /// One control tick: the measured pose and the control period [s].
-  Output update(const tentacles::Pose& measured, double control_period);
+  Output update(const Pose& measured, double control_period);
 
   double length() const { return segment_end_.empty() ? 0.0 : segment_end_.back(); }
   double progress() const { return progress_; }
@@ -56,9 +56,9 @@ class PlanFollower {
     double x, y;
   };
   int segment_at(double s) const;
-  tentacles::MotionState planned_at(double s) const;
+  MotionState planned_at(double s) const;
 
-  std::vector<tentacles::Segment> segments_;
+  std::vector<Segment> segments_;
   std::vector<double> segment_start_, segment_end_;
   std::vector<Sample> samples_;
   FollowerGains gains_;
@@ -66,4 +66,4 @@ class PlanFollower {
   std::size_t cursor_ = 0;  // the sample nearest the last progress
 };
 
-}  // namespace tentacles_ros
+}  // namespace tentacles

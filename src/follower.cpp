@@ -1,36 +1,36 @@
-#include "follower.hpp"
+#include "tentacles/follower.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-namespace tentacles_ros {
+#include "angles.hpp"
+#include "check.hpp"
+#include "tentacles/limits.hpp"
+
+namespace tentacles {
 
 namespace {
-
-double wrap(double angle) {
-  double wrapped = std::remainder(angle, 2.0 * std::numbers::pi);
-  if (wrapped <= -std::numbers::pi) wrapped += 2.0 * std::numbers::pi;
-  return wrapped;
-}
 
 constexpr double kSearchBehind = 0.2;  // the projection looks this far back along the path ... [m]
 constexpr double kSearchAhead = 0.6;   // ... and this far ahead of the last progress [m]
 
 }  // namespace
 
-PlanFollower::PlanFollower(const tentacles::PlanResult& plan, const tentacles::MotionState& start,
-                           FollowerGains gains, double sample_spacing)
+PlanFollower::PlanFollower(const PlanResult& plan, const MotionState& start, FollowerGains gains,
+                           double sample_spacing)
     : segments_(plan.segments), gains_(gains) {
-  if (segments_.empty()) throw std::invalid_argument("plan: has no segments to follow");
-  if (!(sample_spacing > 0.0)) throw std::invalid_argument("sample_spacing: must be > 0");
+  if (segments_.empty()) throw InvalidArgument("plan: has no segments to follow");
+  detail::require_above("sample_spacing", sample_spacing, 0.0, 10.0, "m");
+  detail::require_at_most("follower samples", std::ceil(plan.length() / sample_spacing), kMaxPathPoints,
+                          "the plan's length / sample_spacing");
   samples_.push_back({0.0, start.pose.x, start.pose.y});
   double s0 = 0.0;
-  for (const tentacles::Segment& segment : segments_) {
+  for (const Segment& segment : segments_) {
     segment_start_.push_back(s0);
-    const tentacles::Tentacle& t = segment.tentacle;
-    tentacles::TentacleSample cursor{0.0, 0.0, t.start()};
+    const Tentacle& t = segment.tentacle;
+    TentacleSample cursor{0.0, 0.0, t.start()};
     const auto steps = std::max(1L, static_cast<long>(std::ceil(segment.length / sample_spacing - 1e-9)));
     for (long n = 1; n <= steps; ++n) {
       cursor = t.step(cursor, n == steps ? segment.length : segment.length * static_cast<double>(n) / steps);
@@ -46,15 +46,15 @@ int PlanFollower::segment_at(double s) const {
   return static_cast<int>(std::min<std::ptrdiff_t>(it - segment_end_.begin(), segment_end_.size() - 1));
 }
 
-tentacles::MotionState PlanFollower::planned_at(double s) const {
+MotionState PlanFollower::planned_at(double s) const {
   const int k = segment_at(s);
-  const tentacles::Segment& segment = segments_[k];
+  const Segment& segment = segments_[k];
   // Beyond the chain's end the last tentacle goes on, as the robot does on its last command.
   const double local = std::clamp(s - segment_start_[k], 0.0, segment.tentacle.length());
   return segment.tentacle.state_at(local);
 }
 
-PlanFollower::Output PlanFollower::update(const tentacles::Pose& measured, double control_period) {
+PlanFollower::Output PlanFollower::update(const Pose& measured, double control_period) {
   // Project the measured position onto the sampled path near the last progress, never backward.
   std::size_t lo = cursor_, hi = cursor_;
   while (lo > 0 && samples_[lo - 1].s >= progress_ - kSearchBehind) --lo;
@@ -78,7 +78,7 @@ PlanFollower::Output PlanFollower::update(const tentacles::Pose& measured, doubl
     }
   }
   // Past the end, progress goes on along the last tentacle: measure it along its heading there.
-  const tentacles::MotionState end = planned_at(length());
+  const MotionState end = planned_at(length());
   const double beyond = std::cos(end.pose.theta) * (measured.x - end.pose.x) +
                         std::sin(end.pose.theta) * (measured.y - end.pose.y);
   if (best_index + 2 >= samples_.size() && beyond > 0.0) best_s = std::max(best_s, length() + beyond);
@@ -87,18 +87,18 @@ PlanFollower::Output PlanFollower::update(const tentacles::Pose& measured, doubl
 
   Output out;
   out.progress = progress_;
-  const tentacles::MotionState planned = planned_at(progress_);
+  const MotionState planned = planned_at(progress_);
   const double dx = measured.x - planned.pose.x, dy = measured.y - planned.pose.y;
   out.lateral_error = -std::sin(planned.pose.theta) * dx + std::cos(planned.pose.theta) * dy;
-  out.heading_error = wrap(measured.theta - planned.pose.theta);
+  out.heading_error = detail::wrap_angle(measured.theta - planned.pose.theta);
   out.path_error = std::hypot(dx, dy);
   out.off_path = out.path_error > gains_.max_path_error;
   out.finished = progress_ >= length();
   // The command switches on the tick nearest to the robot reaching the next segment's start.
-  const tentacles::Tentacle& here = segments_[segment_at(progress_)].tentacle;
+  const Tentacle& here = segments_[segment_at(progress_)].tentacle;
   const double lead = 0.5 * here.speed() * std::max(control_period, 0.0);
   out.segment = out.finished ? static_cast<int>(segments_.size()) - 1 : segment_at(progress_ + lead);
-  const tentacles::Tentacle& tentacle = segments_[out.segment].tentacle;
+  const Tentacle& tentacle = segments_[out.segment].tentacle;
   const double v = tentacle.speed();
   out.command.speed = v;
   out.command.yaw_rate = tentacle.yaw_rate() - v * (gains_.lateral * out.lateral_error +
@@ -106,4 +106,4 @@ PlanFollower::Output PlanFollower::update(const tentacles::Pose& measured, doubl
   return out;
 }
 
-}  // namespace tentacles_ros
+}  // namespace tentacles
