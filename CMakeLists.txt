@@ -50,6 +50,7 @@ add_library(tentacles
   src/collision.cpp
   src/critics.cpp
   src/planner.cpp
+  src/session.cpp
   src/simulator.cpp
   src/execution.cpp
   src/follower.cpp

@@ -9,6 +9,7 @@
 #include "check.hpp"
 #include "grid_geometry.hpp"
 #include "tentacles/pattern.hpp"
+#include "tentacles/session.hpp"
 
 namespace tentacles {
 
@@ -40,6 +41,8 @@ std::string_view to_string(LoopOutcome outcome) {
       return "no_progress";
     case LoopOutcome::time_limit:
       return "time_limit";
+    case LoopOutcome::destination_invalid:
+      return "destination_invalid";
   }
   return "unknown";
 }
@@ -418,17 +421,6 @@ class Forecast {
   std::vector<Asked> asked_;
 };
 
-// Why a measured state cannot be planned from, if it cannot: outside the core's range of a state.
-std::optional<std::string> unusable_measurement(const RobotState& state) {
-  try {
-    validate(MotionState{state.pose, state.yaw_rate}, "measured");
-    detail::require_in("measured.speed", state.speed, -kMaxSpeed, kMaxSpeed, "m/s");
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
@@ -459,97 +451,72 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   Forecast forecast(model, start, speed, period, config.pattern.rotational_acceleration,
                     params.ramp_yaw_rate);
 
-  // The node's state (PlannerNode::Goal, command_, committed_).
-  const double total_distance = std::hypot(destination.x - start.pose.x, destination.y - start.pose.y);
-  double travelled = 0.0, best_distance = total_distance, best_time = 0.0;
-  Pose last_pose = start.pose;
-  std::optional<VelocityCommand> command;
+  // The decisions (arrival, progress, the commitment to the last chosen tentacle, the veto) are the
+  // session's. Instead of the node's off-tentacle tolerance, the rest of the commitment is swept again from
+  // the predicted state and vetted under the robot model; it must last until the next decision takes effect,
+  // ticks_per_replan periods later.
+  SessionParams session_params;
+  session_params.progress_timeout = params.progress_timeout;
+  session_params.commitment_tolerance = INFINITY;
+  session_params.min_commitment_length = speed * period * params.ticks_per_replan;
+  PlanningSession session(planner, destination, start, session_params);
+  std::optional<VelocityCommand> command;  // what the session decided, while it drives
   Claim command_claim = Claim::chosen;
-  struct Commitment {
-    TentacleSpec spec;   // of the last chosen tentacle, its length aside
-    double until = 0.0;  // `travelled` at the end of its checked length [m]
-  };
-  std::optional<Commitment> committed;
   bool finished = false;
-  auto finish = [&](LoopOutcome outcome) {
-    finished = true;
-    result.outcome = outcome;
-    command.reset();
-    committed.reset();
-  };
-  auto distance_to_goal = [&](const Pose& pose) {
-    return std::hypot(destination.x - pose.x, destination.y - pose.y);
-  };
-  // A decision holds until the next one takes effect, ticks_per_replan periods later.
-  const double claim_length = speed * period * params.ticks_per_replan;
   auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision) {
     return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free,
                                 planner.checker(), params.clearance_limit, reach);
   };
 
-  // PlannerNode::replan(), from the state predicted for when the command takes effect, each decision checked
-  // along what the robot model drives under it; true when every tentacle is blocked and there is nothing to
-  // drive on along.
-  auto replan = [&](const RobotState& state, long tick) {
-    if (const std::optional<std::string> reason = unusable_measurement(state)) {
-      if (result.unusable_measurements++ == 0) result.unusable_reason = *reason;
-      command.reset();
-      committed.reset();
-      return false;
+  // One session update a tick (PlannerNode::on_control(), and replan() every ticks_per_replan ticks), a
+  // planning one from the state predicted for when its command takes effect, each decision checked along
+  // what the robot model drives under it. The session's status.
+  auto replan = [&](const RobotState& state, long tick, bool planning) {
+    SessionInput input;
+    input.time = state.time;
+    input.measured = {state.pose, state.yaw_rate};
+    input.measured_speed = state.speed;
+    input.plan = planning;
+    if (planning) {
+      const Forecast::Ahead ahead = forecast.predict(state.pose, tick);
+      input.plan_from = ahead.state;
+      input.ahead_length = ahead.length;
     }
-    travelled += std::hypot(state.pose.x - last_pose.x, state.pose.y - last_pose.y);
-    last_pose = state.pose;
-    const double distance = distance_to_goal(state.pose);
-    if (distance <= config.arrival_tolerance) {
-      finish(LoopOutcome::arrived);
-      return false;
+    const SessionUpdate update = session.update(input, [&](const VelocityCommand& decision, const Tentacle&) {
+      return drives_free(state, tick, decision);
+    });
+    const bool drives = update.status == SessionStatus::driving || update.status == SessionStatus::committed;
+    command = drives ? std::optional<VelocityCommand>(update.command) : std::nullopt;
+    if (drives) command_claim = update.status == SessionStatus::driving ? Claim::chosen : Claim::committed;
+    switch (update.status) {
+      case SessionStatus::driving:
+      case SessionStatus::committed:
+        break;
+      case SessionStatus::blocked:
+        if (update.step) ++result.stops;
+        break;
+      case SessionStatus::unusable_measurement:
+        if (result.unusable_measurements++ == 0) result.unusable_reason = update.message;
+        break;
+      case SessionStatus::arrived:
+        finished = true;
+        result.outcome = LoopOutcome::arrived;
+        break;
+      case SessionStatus::no_progress:
+        finished = true;
+        result.outcome = LoopOutcome::no_progress;
+        break;
+      case SessionStatus::destination_invalid:
+        finished = true;
+        result.outcome = LoopOutcome::destination_invalid;
+        break;
+      case SessionStatus::iteration_limit:  // only offline, as progress_timeout is finite
+        throw std::logic_error("drive_closed_loop: the session stopped at its iteration limit");
     }
-    if (distance < best_distance - config.min_progress) {
-      best_distance = distance;
-      best_time = state.time;
-    } else if (state.time - best_time > params.progress_timeout) {
-      finish(LoopOutcome::no_progress);
-      return false;
-    }
-    const Forecast::Ahead ahead = forecast.predict(state.pose, tick);
-    const double travelled_ahead = travelled + ahead.length;
-    const double zoom = zoom_in_rate(distance_to_goal(ahead.state.pose), total_distance, config.sigma);
-    const StepResult step = planner.step(ahead.state, destination, zoom, travelled_ahead);
-    ++result.steps;
-    if (step.chosen) {
-      const Tentacle& t = step.tentacles[*step.chosen];
-      const double checked = step.verdicts[*step.chosen].checked_length;
-      const VelocityCommand decision{t.speed(), t.yaw_rate()};
-      if (drives_free(state, tick, decision)) {
-        command = decision;
-        command_claim = Claim::chosen;
-        committed = Commitment{{t.index(), t.speed(), t.curvature(), t.length(), t.rotational_acceleration()},
-                               travelled_ahead + checked};
-        return false;
-      }
-      ++result.vetoed;
-    }
-    // Drive on along the last chosen tentacle while what is left of it, from where the robot will be, is free
-    // and lasts until the next decision; else stop.
-    if (committed) {
-      const double left = committed->until - travelled_ahead;
-      TentacleSpec rest = committed->spec;
-      rest.length = left;
-      const VelocityCommand decision{rest.speed, rest.speed * rest.curvature};
-      if (left >= claim_length &&
-          planner.checker().sweep(Tentacle(config.method, ahead.state, rest), left).reason ==
-              Elimination::none &&
-          drives_free(state, tick, decision)) {
-        command = decision;
-        command_claim = Claim::committed;
-        ++result.committed_steps;
-        return false;
-      }
-    }
-    command.reset();
-    committed.reset();
-    ++result.stops;
-    return true;
+    result.steps = session.steps();
+    result.committed_steps = session.committed_steps();
+    result.vetoed = session.vetoed();
+    return update.status;
   };
 
   // The claim of each command sent, from when it takes effect at the robot.
@@ -570,12 +537,11 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     }
     if (finished && in_effect == Claim::stopping && at_rest(now)) break;
     const bool planning = !finished && tick % params.ticks_per_replan == 0;
-    if (planning && replan(now, tick) && in_effect == Claim::stopping && at_rest(now)) {
+    if (!finished && replan(now, tick, planning) == SessionStatus::blocked && planning &&
+        in_effect == Claim::stopping && at_rest(now)) {
       result.outcome = LoopOutcome::blocked;
       break;
     }
-    // PlannerNode::on_control() and drive().
-    if (!finished && distance_to_goal(now.pose) <= config.arrival_tolerance) finish(LoopOutcome::arrived);
     const Forecast::Asked asked = forecast.next(tick, command);
     forecast.record(asked);
     const Claim claim = command ? command_claim : Claim::stopping;

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "check.hpp"
 #include "tentacles/pattern.hpp"
+#include "tentacles/session.hpp"
 
 namespace tentacles {
 
@@ -323,83 +325,57 @@ DestinationCheck Planner::check_destination(Vec2 destination) const {
                       destination.x, destination.y)};
 }
 
-namespace {
-
-std::string counts_text(const EliminationCounts& counts) {
-  return fmt::format("{} by obstacles, {} by boundaries, {} off the map", counts[1], counts[2], counts[3]);
-}
-
-}  // namespace
-
 PlanResult Planner::plan(const MotionState& start, Vec2 destination) const {
-  validate(start, "start");
+  // The session offline: each update from the end of the last chosen tentacle, which it drove whole (up to
+  // where it enters the arrival circle), in the robot time that the chain takes.
+  PlanningSession session(*this, destination, start);
   PlanResult result;
-  const DestinationCheck destination_check = check_destination(destination);
-  if (!destination_check.valid) {
-    result.status = PlanStatus::destination_invalid;
-    result.message = destination_check.reason;
-    return result;
-  }
-  const double total_distance = std::hypot(destination.x - start.pose.x, destination.y - start.pose.y);
-  if (total_distance <= config_.arrival_tolerance) {
-    result.status = PlanStatus::arrived;
-    result.message =
-        fmt::format("the start is already within {} m of the destination", config_.arrival_tolerance);
-    return result;
-  }
   MotionState state = start;
-  double travelled = 0.0;
-  double best_distance = total_distance;
-  int since_progress = 0;
-  for (int iteration = 0; iteration < config_.max_iterations; ++iteration) {
-    const double distance = std::hypot(destination.x - state.pose.x, destination.y - state.pose.y);
-    const double zoom = zoom_in_rate(distance, total_distance, config_.sigma);
-    StepResult step = this->step(state, destination, zoom, travelled);
-    if (!step.chosen) {
-      result.status = PlanStatus::all_blocked;
-      result.message =
-          step.feasible() == 0
-              ? fmt::format("every one of the {} tentacles is blocked at step {} ({}): stopping",
-                            step.tentacles.size(), iteration, counts_text(step.counts))
-              : fmt::format(
-                    "all {} feasible tentacles at step {} lead into dead ends, the other {} are blocked "
-                    "({}): stopping",
-                    step.feasible(), iteration, step.tentacles.size() - step.feasible(),
-                    counts_text(step.counts));
-      result.steps.push_back(std::move(step));
-      return result;
+  double time = 0.0;  // [s]
+  std::optional<double> driven;
+  while (true) {
+    SessionInput input;
+    input.time = time;
+    input.measured = state;
+    input.driven = driven;
+    SessionUpdate update = session.update(input);
+    if (update.step) result.steps.push_back(std::move(*update.step));
+    if (update.status == SessionStatus::driving) {
+      const Tentacle& tentacle = *update.tentacle;
+      result.segments.push_back(
+          {tentacle, update.checked_length, update.zoom, static_cast<int>(result.steps.size()) - 1});
+      state = tentacle.state_at(update.checked_length);
+      time += update.checked_length / tentacle.speed();
+      driven = update.checked_length;
+      continue;
     }
-    const int chosen = *step.chosen;
-    const CandidateVerdict verdict = step.verdicts[chosen];
-    result.segments.push_back(
-        {step.tentacles[chosen], verdict.checked_length, zoom, static_cast<int>(result.steps.size())});
-    state = step.tentacles[chosen].state_at(verdict.checked_length);
-    travelled += verdict.checked_length;
-    result.steps.push_back(std::move(step));
-    if (verdict.arrives) {
-      result.status = PlanStatus::arrived;
-      result.message =
-          fmt::format("arrived within {} m of the destination after {} tentacles, {:.2f} m, {:.2f} s",
-                      config_.arrival_tolerance, result.segments.size(), result.length(), result.duration());
-      return result;
+    result.message = std::move(update.message);
+    switch (update.status) {
+      case SessionStatus::arrived:
+        result.status = PlanStatus::arrived;
+        return result;
+      case SessionStatus::blocked:
+        result.status = PlanStatus::all_blocked;
+        return result;
+      case SessionStatus::no_progress:
+        result.status = PlanStatus::no_progress;
+        return result;
+      case SessionStatus::iteration_limit:
+        result.status = PlanStatus::iteration_limit;
+        return result;
+      case SessionStatus::destination_invalid:
+        result.status = PlanStatus::destination_invalid;
+        return result;
+      case SessionStatus::unusable_measurement:
+        // A chosen tentacle's end that is out of the core's range: as Planner::step refuses it.
+        throw InvalidArgument(result.message);
+      case SessionStatus::driving:
+      case SessionStatus::committed:
+        break;
     }
-    if (verdict.goal_distance < best_distance - config_.min_progress) {
-      best_distance = verdict.goal_distance;
-      since_progress = 0;
-    } else if (++since_progress >= config_.progress_window) {
-      result.status = PlanStatus::no_progress;
-      result.message = fmt::format(
-          "no progress: {} tentacles in a row came no nearer than {:.2f} m to the destination "
-          "(the greedy heuristic is stuck, e.g. behind a wall)",
-          since_progress, best_distance);
-      return result;
-    }
+    // Offline each update starts at the last chosen tentacle's checked end: nothing is left to commit to.
+    throw std::logic_error("Planner::plan: the offline session drove on along a commitment");
   }
-  result.status = PlanStatus::iteration_limit;
-  result.message =
-      fmt::format("stopped after the iteration cap of {} tentacles, {:.2f} m from the destination",
-                  config_.max_iterations, best_distance);
-  return result;
 }
 
 }  // namespace tentacles

@@ -226,7 +226,8 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
 }
 
 // A robot model whose noise throws the measured yaw rate far beyond the core's 10 rad/s: the loop never
-// hands such a state to the planner (which would refuse it), it skips the step, sends a stop and says why.
+// hands such a state to the planner (which would refuse it), it sends a stop at every such tick, planning or
+// not, and says why.
 TEST(ClosedLoop, AMeasuredStateOutOfTheCoresRangeIsNotPlannedFrom) {
   const auto map = prepare(empty_world(30.0, 30.0, 0.05));
   const Planner planner(map, norma(), chair_planner_config());
@@ -239,8 +240,7 @@ TEST(ClosedLoop, AMeasuredStateOutOfTheCoresRangeIsNotPlannedFrom) {
                                                {25.0, 15.0}, wild, loop, &trace);
   int out_of_range = 0;
   for (const LoopTick& tick : trace) {
-    if (!tick.planned || (std::abs(tick.state.yaw_rate) <= 10.0 && std::abs(tick.state.speed) <= 50.0))
-      continue;
+    if (std::abs(tick.state.yaw_rate) <= 10.0 && std::abs(tick.state.speed) <= 50.0) continue;
     ++out_of_range;
     EXPECT_EQ(tick.sent, Claim::stopping) << "at " << tick.state.time;
     EXPECT_EQ(tick.command.speed, 0.0) << "at " << tick.state.time;

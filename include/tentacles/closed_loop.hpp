@@ -13,11 +13,11 @@
 
 namespace tentacles {
 
-// The receding-horizon loop that a chair runs: the ROS node's receding_horizon mode
-// (ros/src/planner_node.cpp, replan() and drive()) on the library's simulator, with the driven footprint
-// checked against the map all the way. The node's decisions (arrival, progress, the commitment to the last
-// feasible tentacle) are copied here in one place because the library has no planning session yet: issue 11's
-// session is to own them, and then drive_closed_loop() becomes a loop over it.
+// The receding-horizon loop that a chair runs, on the library's simulator, with the driven footprint checked
+// against the map all the way. Its decisions (arrival, progress, the commitment to the last feasible
+// tentacle, the veto) are a PlanningSession's (tentacles/session.hpp), as the ROS node's receding_horizon
+// mode's are: drive_closed_loop() is one session update a control tick, planning every ticks_per_replan
+// ticks from the Forecast's prediction, with the Forecast's drives_free as the session's `admissible`.
 
 /// The loop's settings, with the node's defaults.
 struct ClosedLoopParams {
@@ -49,10 +49,11 @@ std::string_view to_string(Claim claim);
 bool claims_safety(Claim claim);
 
 enum class LoopOutcome : std::uint8_t {
-  arrived,      // within the arrival tolerance, then braked to rest
-  blocked,      // at rest with every tentacle blocked and nothing to drive on along
-  no_progress,  // the goal came no nearer for progress_timeout, then braked to rest
-  time_limit,   // still going at the time limit
+  arrived,              // within the arrival tolerance, then braked to rest
+  blocked,              // at rest with every tentacle blocked and nothing to drive on along
+  no_progress,          // the goal came no nearer for progress_timeout, then braked to rest
+  time_limit,           // still going at the time limit
+  destination_invalid,  // Planner::check_destination refused it: braked to rest at once
 };
 std::string_view to_string(LoopOutcome outcome);
 
@@ -71,9 +72,10 @@ struct ClosedLoopResult {
   int committed_steps = 0;     // steps that found every tentacle blocked and drove on along the commitment
   int stops = 0;               // steps that found every tentacle blocked and nothing to drive on along
   int vetoed = 0;  // chosen tentacles refused because what the robot would drive under them is not free
-  // Planning steps skipped because the measured state was outside the core's range (|v| <= 50 m/s, |ω| <= 10
-  // rad/s, |x|, |y| <= 1e8 m), as a robot model with absurd noise can make it: the loop sends a stop instead,
-  // as the ROS node drops such odometry. The first one's reason, "measured yaw_rate = 26.1: must be in
+  // Control ticks whose measured state was outside the core's range (|v| <= 50 m/s, |ω| <= 10 rad/s, |x|,
+  // |y| <= 1e8 m), as a robot model with absurd noise can make it: the loop sends a stop instead and drops
+  // the commitment, as the ROS node drops such odometry, until a planning step decides anew. The first one's
+  // reason, "measured yaw_rate = 26.1: must be in
   // [-10, 10] rad/s".
   int unusable_measurements = 0;
   std::string unusable_reason;

@@ -65,6 +65,9 @@ inline constexpr int kMaxSafetyWalls = 100;
 inline constexpr int kMaxSafetyCases = kMaxSweepMaps;  // each case's seed is sweep_map_seed's
 inline constexpr double kMaxSafetyRuns = 1e6;          // cases x methods x models x robots
 
+// A planning session.
+inline constexpr double kMaxCommitmentTolerance = 10.0;  // off the committed tentacle [m]
+
 // Work bounds: what one call may cost at most; a request beyond them is an InvalidArgument.
 inline constexpr int kMaxQuadraturePanels = 65536;  // of one clothoid advance (8 nodes each)
 inline constexpr double kMaxSweepSamples = 1e6;     // lattice samples of one collision sweep

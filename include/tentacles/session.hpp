@@ -1,0 +1,170 @@
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "tentacles/planner.hpp"
+#include "tentacles/simulator.hpp"  // VelocityCommand
+
+namespace tentacles {
+
+/// What the session decided at one update.
+enum class SessionStatus : std::uint8_t {
+  driving,               // the chosen tentacle's command
+  committed,             // every tentacle blocked: driving on along the checked rest of the last chosen one
+  arrived,               // within the arrival tolerance (or the last chosen tentacle arrives, offline): stop
+  blocked,               // every tentacle blocked and nothing to drive on along: stop (a later update may
+                         // find a way)
+  no_progress,           // the goal came no nearer by min_progress for the progress window: stop, final
+  iteration_limit,       // max_iterations planning steps (offline): stop, final
+  destination_invalid,   // refused when the session was built (Planner::check_destination): stop, final
+  unusable_measurement,  // the measured state is outside the core's range: stop this cycle, not final
+};
+std::string_view to_string(SessionStatus status);
+/// True for arrived, no_progress, iteration_limit and destination_invalid: later updates change nothing.
+bool is_final(SessionStatus status);
+
+/// The session's own settings; the rest (arrival tolerance, min_progress, progress_window, max_iterations,
+/// sigma) is the planner's PlannerConfig.
+///
+/// Offline and online: a session is offline while progress_timeout is infinite (the default). It is then
+/// bounded in planning steps, as Planner::plan is: PlannerConfig::progress_window and max_iterations. Online
+/// (progress_timeout finite) it is bounded in robot time: progress_timeout, and its caller's own time limit;
+/// the step counts are not used, as a control loop plans every few tens of milliseconds.
+struct SessionParams {
+  // No progress when the goal comes no nearer by PlannerConfig::min_progress for this long, in robot time
+  // [s], in (0, 10000]; infinity (the offline default) counts PlannerConfig::progress_window planning steps
+  // instead.
+  double progress_timeout = INFINITY;
+  // How far the measured footprint may be from the committed tentacle for the robot to drive on along it
+  // [m], in [0, 10], or infinity for no such check (the node's commitment_tolerance): the distance to the
+  // tentacle's nearest point plus the heading error there times the footprint's circumscribed radius.
+  // Whatever it is, the rest is swept again from where the robot will be (SessionInput::plan_from).
+  double commitment_tolerance = 0.01;
+  // The committed rest must be at least this long to be driven on along [m], finite and >= 0: what the robot
+  // drives until the next update's command takes effect (drive_closed_loop: v x the replan period). It must
+  // also be longer than 0.
+  double min_commitment_length = 0.0;
+};
+/// Throws InvalidArgument naming the field and the value.
+void validate(const SessionParams& params);
+
+/// One control cycle's input.
+struct SessionInput {
+  double time = 0.0;     // robot time [s], finite, never decreasing
+  MotionState measured;  // the robot as measured: pose and yaw rate
+  // Where the command will take effect, when the caller predicts it (latency, motor lag): the session plans
+  // from here. Empty: from `measured`.
+  std::optional<MotionState> plan_from;
+  double ahead_length = 0.0;  // driven from `measured` to `plan_from` [m], finite, >= 0
+  // Beyond the lead's proposal:
+  double measured_speed = 0.0;  // [m/s]: beyond |v| <= 50 the measurement is unusable (0 when not measured)
+  // The arc length driven since the last planning update [m], finite and >= 0, when the caller knows it
+  // (offline: the checked length of the tentacle it drove). Then arrival is the chosen tentacle's: it
+  // arrives once that much of an arriving tentacle is driven, as first_arrival found it. Empty (a measured
+  // robot): the straight line between the two measured poses, and arrival is the measured distance.
+  std::optional<double> driven;
+  // False between planning cycles: the session judges arrival from `measured` and returns the last decision
+  // (its status, command and tentacle) without a planning step; plan_from, ahead_length and driven are not
+  // used, and the distance travelled, the progress window and the step count wait for the next planning
+  // update.
+  bool plan = true;
+};
+
+/// What one update returns.
+struct SessionUpdate {
+  SessionStatus status = SessionStatus::blocked;
+  VelocityCommand command;           // (v_k, ω_j) to send; zero when stopping
+  std::optional<Tentacle> tentacle;  // what is driven: the chosen tentacle, or the committed one's rest
+  double checked_length = 0.0;       // how much of `tentacle` counts [m]
+  std::optional<StepResult> step;    // the planning step, when one ran
+  double zoom = 1.0;                 // β of that step
+  std::string message;               // in words, for logs and status topics
+};
+
+/// The loop that a chair runs (thesis Fig. 5.6 driven from measurements), one call per control cycle, in the
+/// manner of ruckig's update(). It owns what a loop needs between cycles: d_total, the distance travelled,
+/// the progress window, arrival, and the commitment to the last feasible tentacle. Planner::plan is this
+/// loop offline (each update from the end of the last chosen tentacle, with `driven`); the ROS node's
+/// receding-horizon mode and drive_closed_loop() call it online.
+///
+/// A planning update, in order:
+///  1. a measured state (or plan_from, or measured_speed) outside the core's range: unusable_measurement,
+///     the commitment dropped, a stop;
+///  2. arrival: the measured distance within PlannerConfig::arrival_tolerance (with `driven`: the last
+///     chosen tentacle arrives and its checked length is driven; at the first update, the start's distance);
+///  3. the progress window: the goal, at the measured pose, came no nearer than the best distance so far
+///     less min_progress for progress_timeout of robot time (online) or progress_window planning steps
+///     (offline, after the first step); then, offline, max_iterations steps: iteration_limit;
+///  4. one Planner::step from plan_from, at the zoom of plan_from's distance, with what was travelled up to
+///     plan_from (travelled() + ahead_length);
+///  5. the chosen tentacle, unless `admissible` vetoes its command (counted in vetoed()); it becomes the
+///     commitment, up to travelled() + ahead_length + its checked length;
+///  6. else the commitment, when what is left of it from plan_from is longer than 0 and at least
+///     min_commitment_length, the measured pose is within commitment_tolerance of it, the rest swept from
+///     plan_from is free, and `admissible` passes its command (v_k, v_k κ_j);
+///  7. else blocked: a stop, and the commitment is dropped.
+/// Where the node and drive_closed_loop() disagreed, the session takes the safer: a commitment needs both the
+/// node's off-tentacle tolerance and the loop's sweep of the rest from where the robot will be; a vetoed
+/// tentacle never replaces the commitment; an unusable measurement stops the robot at any update (the loop
+/// looked only at planning ticks) and never counts as an arrival; a destination that check_destination
+/// refuses is never driven to (the loop used to plan toward it).
+class PlanningSession {
+ public:
+  using Admissible = std::function<bool(const VelocityCommand& command, const Tentacle& tentacle)>;
+
+  /// `planner` must outlive the session. Validates the params and the start (as validate(MotionState) takes
+  /// it), then checks the destination: status destination_invalid when refused.
+  PlanningSession(const Planner& planner, Vec2 destination, const MotionState& start,
+                  SessionParams params = {});
+
+  /// Throws InvalidArgument for a time that is not finite or goes back, and for a bad ahead_length or
+  /// driven; a measured state out of range is not an error but an unusable_measurement.
+  SessionUpdate update(const SessionInput& input, const Admissible& admissible = {});
+
+  const Planner& planner() const { return *planner_; }
+  Vec2 destination() const { return destination_; }
+  const SessionParams& params() const { return params_; }
+  double total_distance() const { return total_distance_; }  // d_total, from the start [m]
+  double travelled() const { return travelled_; }            // up to the last planning update [m]
+  double best_distance() const { return best_distance_; }    // the least distance to the goal so far [m]
+  int steps() const { return steps_; }                       // planning steps so far
+  int committed_steps() const { return committed_steps_; }   // updates that drove on along the commitment
+  int vetoed() const { return vetoed_; }                     // chosen tentacles that `admissible` refused
+  SessionStatus status() const { return status_; }           // of the last update
+
+ private:
+  struct Commitment {
+    Tentacle tentacle;      // the last chosen one, as chosen
+    double checked_length;  // [m]
+    double until;           // travelled() at the end of its checked length [m]
+  };
+
+  SessionUpdate advance(const SessionInput& input, const Admissible& admissible);
+  SessionUpdate stop(SessionStatus status, std::string message);
+  SessionUpdate decide(const SessionInput& input, const Admissible& admissible);
+  double off_commitment(const Pose& pose) const;
+
+  const Planner* planner_;
+  Vec2 destination_;
+  SessionParams params_;
+  double total_distance_ = 0.0;
+  double travelled_ = 0.0;
+  Pose last_pose_;
+  double best_distance_ = 0.0;
+  double best_time_ = 0.0;
+  int since_progress_ = 0;  // planning steps since the best distance last improved (offline)
+  bool started_ = false;
+  double start_time_ = 0.0, last_time_ = 0.0;  // [s]
+  int steps_ = 0, chosen_steps_ = 0, committed_steps_ = 0, vetoed_ = 0;
+  bool arriving_ = false;  // the commitment's tentacle enters the arrival circle at its checked end
+  std::optional<Commitment> committed_;
+  SessionUpdate last_;  // the decision in force, without its step
+  SessionStatus status_ = SessionStatus::blocked;
+};
+
+}  // namespace tentacles
