@@ -1,7 +1,10 @@
 #pragma once
 
+#include <memory>
 #include <random>
+#include <vector>
 
+#include "tentacles/collision.hpp"
 #include "tentacles/state.hpp"
 #include "tentacles/world.hpp"
 
@@ -9,6 +12,20 @@ namespace tentacles::test {
 
 inline double uniform(std::mt19937_64& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+/// The world prepared for collision checks.
+inline std::shared_ptr<const CollisionMap> prepare(World world) {
+  return std::make_shared<const CollisionMap>(std::make_shared<const World>(std::move(world)));
+}
+
+/// The world with these shapes added and rasterised.
+inline World with_shapes(World world, const std::vector<Shape>& shapes) {
+  for (const Shape& shape : shapes) {
+    world.obstacles.push_back(shape);
+    rasterize(world.grid, shape);
+  }
+  return world;
 }
 
 /// A square world with `shapes` random circles and rotated rectangles, rasterised.

@@ -12,17 +12,8 @@
 namespace tentacles {
 namespace {
 
-std::shared_ptr<const CollisionMap> prepare(World world) {
-  return std::make_shared<const CollisionMap>(std::make_shared<const World>(std::move(world)));
-}
-
-World with_shapes(World world, const std::vector<Shape>& shapes) {
-  for (const Shape& shape : shapes) {
-    world.obstacles.push_back(shape);
-    rasterize(world.grid, shape);
-  }
-  return world;
-}
+using test::prepare;
+using test::with_shapes;
 
 PlannerConfig thesis_config(int speed_set = 0) {
   PlannerConfig config;
