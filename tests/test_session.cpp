@@ -292,6 +292,17 @@ TEST(Session, ARefusedDestinationIsFinal) {
   EXPECT_TRUE(is_final(SessionStatus::destination_invalid));
 }
 
+TEST(Session, TheClosedLoopNeverDrivesToARefusedDestination) {
+  const World world = with_shapes(empty_world(20.0, 10.0, 0.05), {Circle{{15.0, 5.0}, 1.0}});
+  const Planner planner(prepare(world), norma(), chair_planner_config());
+  const ClosedLoopResult r = drive_closed_loop(planner, planner.checker(), {{2.0, 5.0, 0.0}, 0.0},
+                                               {15.0, 5.0}, RobotModelParams{}, ClosedLoopParams{});
+  EXPECT_EQ(r.outcome, LoopOutcome::destination_invalid);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_LT(r.driven_length, 0.5);  // the start's motion, braked at once
+  EXPECT_EQ(to_string(r.outcome), "destination_invalid");
+}
+
 TEST(Session, AnUnusableMeasurementStopsDropsTheCommitmentAndIsNotFinal) {
   OpenRoom room;
   const Planner planner(room.map, norma(), room.config);
@@ -320,6 +331,14 @@ TEST(Session, AnUnusableMeasurementStopsDropsTheCommitmentAndIsNotFinal) {
     EXPECT_EQ(u.command.speed, 0.0);
     EXPECT_FALSE(is_final(u.status));
     EXPECT_EQ(session.steps(), 1);  // no step from it
+    // Between planning cycles the stop holds, and a bad measurement there is unusable too.
+    SessionInput between = at(0.75, first.tentacle->state_at(0.1));
+    between.plan = false;
+    const SessionUpdate held = session.update(between);
+    EXPECT_EQ(held.status, SessionStatus::blocked) << held.message;
+    EXPECT_EQ(held.command.speed, 0.0);
+    between.measured.yaw_rate = -11.0;
+    EXPECT_EQ(session.update(between).status, SessionStatus::unusable_measurement);
     // The commitment is gone: with the chosen tentacle vetoed there is nothing to drive on along.
     int calls = 0;
     const SessionUpdate next =

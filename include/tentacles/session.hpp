@@ -68,10 +68,10 @@ struct SessionInput {
   // arrives once that much of an arriving tentacle is driven, as first_arrival found it. Empty (a measured
   // robot): the straight line between the two measured poses, and arrival is the measured distance.
   std::optional<double> driven;
-  // False between planning cycles: the session judges arrival from `measured` and returns the last decision
-  // (its status, command and tentacle) without a planning step; plan_from, ahead_length and driven are not
-  // used, and the distance travelled, the progress window and the step count wait for the next planning
-  // update.
+  // False between planning cycles: the session checks `measured` (unusable: a stop), judges arrival from it
+  // and returns the decision in force (the last planning update's status, command and tentacle; a blocked
+  // stop after an unusable measurement) without a planning step. plan_from, ahead_length and driven are not
+  // used; the distance travelled, the progress window and the step count wait for the next planning update.
   bool plan = true;
 };
 
