@@ -66,9 +66,11 @@ void run_demo(const DemoOptions& o, Context& context) {
   const auto world =
       std::make_shared<const World>(random_obstacle_world(map_params, {{20.0, 25.0}, destination}));
   const auto map = std::make_shared<const CollisionMap>(world);
-  const Robot robot = norma();
+  // The thesis's simulated chair: its sets 4 and 8 (2.2 and 4.9 m/s) are beyond a real C300's top speed.
+  const Robot robot = simulated_norma();
   context.out << fmt::format(
-      "demo: map seed {}, 100 x 100 m at 50 cells/m, {} obstacles, Norma, start (20, 25), "
+      "demo: map seed {}, 100 x 100 m at 50 cells/m, {} obstacles, simulated Norma (no top speed), start "
+      "(20, 25), "
       "destination (65, 55)\n",
       o.seed, world->obstacles.size());
 

@@ -22,6 +22,13 @@ void add_model_options(CLI::App& command, ModelOptions& o) {
       ->transform(number_in("--wheel-accel"))
       ->capture_default_str();
   command
+      .add_option("--accel", o.acceleration, "realistic: acceleration limit of the speed, 0 = none [m/s²]")
+      ->transform(number_in("--accel"))
+      ->capture_default_str();
+  command.add_option("--braking", o.braking, "realistic: braking limit of the speed, 0 = none [m/s²]")
+      ->transform(number_in("--braking"))
+      ->capture_default_str();
+  command
       .add_option("--wheel-noise", o.wheel_noise, "realistic: wheel speed noise, standard deviation [m/s]")
       ->transform(number_in("--wheel-noise"))
       ->capture_default_str();
@@ -38,6 +45,8 @@ void validate_model(const RobotModelParams& model, std::string_view latency_opti
   naming_options({{"command_latency", latency_option},
                   {"motor_time_constant", motor_lag_option},
                   {"wheel_acceleration_limit", "--wheel-accel"},
+                  {"max_acceleration", "--accel"},
+                  {"max_deceleration", "--braking"},
                   {"wheel_speed_noise", wheel_noise_option}},
                  [&] { validate(model); });
 }
@@ -48,12 +57,16 @@ RobotModelParams robot_model(const ModelOptions& o, double track_width, double r
   p.track_width = track_width;
   p.rotational_acceleration = rotational_acceleration;
   const bool realistic = p.kind == RobotModelKind::realistic;
-  if (!realistic &&
-      (o.latency != 0.0 || o.motor_lag != 0.0 || o.wheel_acceleration != 0.0 || o.wheel_noise != 0.0))
-    throw UsageError("--latency, --motor-lag, --wheel-accel and --wheel-noise need --robot-model realistic");
+  if (!realistic && (o.latency != 0.0 || o.motor_lag != 0.0 || o.wheel_acceleration != 0.0 ||
+                     o.wheel_noise != 0.0 || o.acceleration != 0.0 || o.braking != 0.0))
+    throw UsageError(
+        "--latency, --motor-lag, --wheel-accel, --accel, --braking and --wheel-noise need --robot-model "
+        "realistic");
   p.command_latency = o.latency;
   p.motor_time_constant = o.motor_lag;
   p.wheel_acceleration_limit = o.wheel_acceleration;
+  p.max_acceleration = o.acceleration;
+  p.max_deceleration = o.braking;
   p.wheel_speed_noise = o.wheel_noise;
   p.seed = o.noise_seed;
   validate_model(p);

@@ -16,6 +16,8 @@ struct ModelOptions {
   double latency = 0.0;
   double motor_lag = 0.0;
   double wheel_acceleration = 0.0;
+  double acceleration = 0.0;  // of the speed [m/s²], 0 = none
+  double braking = 0.0;       // of the speed [m/s²], 0 = none
   double wheel_noise = 0.0;
   std::uint64_t noise_seed = 1;
   double control_rate = 30.0;

@@ -122,8 +122,9 @@ void add_safety_command(CLI::App& app, Context& context) {
       ->check(CLI::IsMember({"modified", "classic"}));
   cmd->add_option(
          "--models", o->models,
-         "Robot models, comma-separated, each once: thesis (the yaw rate slews at α), realistic (0.05 s "
-         "latency, 0.1 s motor lag, 1 m/s² wheel acceleration limit, 0.005 m/s wheel noise)")
+         "Robot models, comma-separated, each once: thesis (the yaw rate slews at α), realistic (a chair's: "
+         "from rest, 0.5 m/s² acceleration, 1 m/s² braking, 1.02 m/s² wheel limit, 0.05 s latency, 0.1 s "
+         "motor lag, 0.005 m/s wheel noise)")
       ->delimiter(',')
       ->check(CLI::IsMember({"thesis", "realistic"}));
   cmd->add_option("--robots", o->robots, "Robots, comma-separated, each once: norma, point")

@@ -28,7 +28,8 @@ struct SweepOptions {
   std::uint64_t seed = 1;
   std::vector<int> speed_sets = {0, 4, 8};
   int jobs = 0;
-  std::string robot = "norma";
+  // The thesis's simulated chair by default: the default sets 4 and 8 are beyond Norma's top speed.
+  std::string robot = "simulated-norma";
   double resolution = 0.02;
   ModelOptions model;
   std::string out;
@@ -48,7 +49,7 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
                     o.maps, static_cast<long long>(kMaxSweepRuns / (2.0 * o.speed_sets.size())),
                     o.speed_sets.size(), o.maps, o.speed_sets.size(), runs, kMaxSweepRuns));
   params.jobs = worker_threads(o.jobs);
-  params.robot = o.robot == "point" ? point_robot() : norma();
+  params.robot = o.robot == "point" ? point_robot() : o.robot == "norma" ? norma() : simulated_norma();
   params.map.resolution = o.resolution;
   params.planner.control_period = 1.0 / o.model.control_rate;
   naming_options({{"control_period", "--control-rate"}}, [&] { validate(params.planner); });
@@ -116,8 +117,10 @@ void add_sweep_command(CLI::App& app, Context& context) {
   add_seed_option(*cmd, o->seed, "Seed of the sweep");
   add_speed_sets_option(*cmd, o->speed_sets);
   add_jobs_option(*cmd, o->jobs);
-  cmd->add_option("--robot", o->robot, "Robot footprint")
-      ->check(CLI::IsMember({"norma", "point"}))
+  cmd->add_option("--robot", o->robot,
+                  "Robot: simulated-norma (the thesis's simulated chair, no top speed), norma (the C300, "
+                  "sets 0-3), point")
+      ->check(CLI::IsMember({"simulated-norma", "norma", "point"}))
       ->capture_default_str();
   cmd->add_option("--resolution", o->resolution, "Map resolution [m/cell]")
       ->transform(number_in("--resolution", kResolution))

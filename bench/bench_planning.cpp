@@ -77,7 +77,7 @@ void planning_step(benchmark::State& state, const BenchScenario& (*make)(), Chec
   PlannerConfig config = scenario->config;
   config.check_mode = mode;
   config.candidate_checks = checks;
-  const Planner planner(scenario->map, norma(), config);
+  const Planner planner(scenario->map, simulated_norma(), config);
   int chosen = -1, feasible = 0, checked = 0;
   for (auto _ : state) {
     const StepResult step = planner.step(scenario->start, scenario->destination, 1.0, 0.0);

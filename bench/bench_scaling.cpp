@@ -50,7 +50,7 @@ void run_step(benchmark::State& state, const Planner& planner) {
 }
 
 void BM_StepByResolution(benchmark::State& state) {
-  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), norma(), config_for(state));
+  const Planner planner(fig6_2_at(static_cast<double>(state.range(0))), simulated_norma(), config_for(state));
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByResolution)
@@ -64,7 +64,7 @@ void BM_StepByTentacleCount(benchmark::State& state) {
   config.pattern.tentacles_per_set = count;
   // Keep the pattern's span: the widest tentacle stays ρ^40 R_k wide whatever the count.
   config.pattern.radius_growth = std::pow(1.15, 40.0 / ((count - 1) / 2));
-  const Planner planner(fig6_2_at(50.0), norma(), config);
+  const Planner planner(fig6_2_at(50.0), simulated_norma(), config);
   run_step(state, planner);
 }
 BENCHMARK(BM_StepByTentacleCount)
@@ -75,7 +75,7 @@ BENCHMARK(BM_StepByTentacleCount)
 void BM_StepBySpeedSet(benchmark::State& state) {
   PlannerConfig config = config_for(state);
   config.speed_set = static_cast<int>(state.range(0));
-  const Planner planner(fig6_2_at(50.0), norma(), config);
+  const Planner planner(fig6_2_at(50.0), simulated_norma(), config);
   run_step(state, planner);
 }
 BENCHMARK(BM_StepBySpeedSet)
@@ -85,7 +85,7 @@ BENCHMARK(BM_StepBySpeedSet)
 
 void BM_StepByFootprint(benchmark::State& state) {
   const double scale = static_cast<double>(state.range(0)) / 100.0;
-  Robot robot = scale == 0.0 ? point_robot() : norma();
+  Robot robot = scale == 0.0 ? point_robot() : simulated_norma();
   if (scale > 0.0) robot.footprint = rectangle_footprint(0.915 * scale, 0.635 * scale);
   const Planner planner(fig6_2_at(50.0), robot, config_for(state));
   run_step(state, planner);

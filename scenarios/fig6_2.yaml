@@ -11,7 +11,7 @@ map:
   seed: 62
 start: {x: 20, y: 25, theta: 0.6, yaw_rate: 0}
 destination: {x: 65, y: 55}
-robot: norma
+robot: simulated-norma
 planner:
   method: modified
   speed_set: 0

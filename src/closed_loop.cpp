@@ -283,59 +283,78 @@ Pose drive_ramp(const Pose& pose, double speed, double w0, double w1, double dur
 bool at_rest(const RobotState& s) {
   constexpr double kWheelAtRest = 1e-3;  // [m/s]
   return std::abs(s.left_wheel) < kWheelAtRest && std::abs(s.right_wheel) < kWheelAtRest &&
-         s.reference_yaw_rate == 0.0;
+         s.reference_speed == 0.0 && s.reference_yaw_rate == 0.0;
 }
 
 // What the loop knows of the robot: the commands it sent, and the robot model's documented figures (α, the
-// latency, the motor lag and the wheels' acceleration limit; not its noise). From these it foresees where the
+// linear and wheel limits, the latency and the motor lag; not its noise). From these it foresees where the
 // robot will be when a command takes effect, and what the robot will drive under a decision.
 class Forecast {
  public:
   struct Asked {
-    double
-        yaw_rate;  // what the robot's reference reaches by the tick's end: the command as α slews it [rad/s]
     VelocityCommand sent;
+    // What the robot's reference reaches by the tick's end if the command took effect at once: the speed
+    // within the model's limits (a start, a stop), the yaw rate slewed at α (along v κ while the speed
+    // changes) [m/s], [rad/s]. Filled in by record().
+    double speed = 0.0, yaw_rate = 0.0;
   };
   struct Ahead {
     MotionState state;
     double length = 0.0;  // driven meanwhile [m]
   };
 
-  Forecast(const RobotModelParams& model, const MotionState& start, double speed, double period, double alpha,
-           bool ramp)
-      : model_(model),
-        start_{start.yaw_rate, {speed, start.yaw_rate}},
-        period_(period),
-        alpha_(alpha),
-        ramp_(ramp) {
+  // `at_rest`: the robot stands at the start; else it moves at `speed` with the start's yaw rate.
+  Forecast(const RobotModelParams& model, const MotionState& start, double speed, bool at_rest, double period,
+           double alpha, bool ramp)
+      : model_(model), period_(period), alpha_(alpha), ramp_(ramp) {
+    const double v = at_rest ? 0.0 : speed, w = at_rest ? 0.0 : start.yaw_rate;
+    start_ = {{v, w}, v, w};
     latency_ = model.kind == RobotModelKind::realistic ? model.command_latency : 0.0;
     // The robot answers a command this late: the latency, then the motor lag, which turns a slew-limited yaw
     // rate into the same ramp about one time constant later.
     delay_ = latency_ + (model.kind == RobotModelKind::realistic ? model.motor_time_constant : 0.0);
+    // The robot's reference (speed and yaw rate) depends on nothing but the commands and the model's limits:
+    // `reference_` follows it exactly, late by the latency as the robot is; `asked_reference_` follows it as
+    // if every command took effect at once.
+    RobotModelParams noiseless = model;
+    noiseless.wheel_speed_noise = 0.0;
+    reference_.emplace(noiseless);
+    RobotModelParams at_once = noiseless;
+    at_once.command_latency = 0.0;
+    at_once.motor_time_constant = 0.0;
+    asked_reference_.emplace(at_once);
+    for (DifferentialDriveSimulator* s : {&*reference_, &*asked_reference_}) {
+      if (at_rest)
+        s->reset_at_rest(start.pose);
+      else
+        s->reset(start, speed);
+    }
   }
 
   double latency() const { return latency_; }
 
-  /// What to send at `tick` under a decision (none: stop). The yaw rate ramps at α from what the robot was
-  /// last asked for (the node ramps from the last yaw rate it sent, and from 0 after a stop and at the start,
-  /// which drove a robot that was still turning back toward 0 first, off the tentacle planned from its
-  /// measured yaw rate). A stop is never ramped: the robot's own α slews it.
+  /// What to send at `tick` under a decision (none: stop). The yaw rate ramps at α from the last one sent to
+  /// a moving robot, or after a stop from the yaw rate that the robot is asked for (the node ramps from the
+  /// last yaw rate it sent, and from 0 after a stop and at the start, which drove a robot that was still
+  /// turning back toward 0 first, off the tentacle planned from its measured yaw rate). A stop is never
+  /// ramped: the robot brakes along its curvature by itself.
   Asked next(long tick, const std::optional<VelocityCommand>& decision) const {
-    const double previous = at(tick - 1).yaw_rate, step = alpha_ * period_;
+    const Asked& last = at(tick - 1);
+    const double previous = last.sent.speed != 0.0 ? last.sent.yaw_rate : last.yaw_rate;
+    const double step = alpha_ * period_;
     const double target = decision ? decision->yaw_rate : 0.0;
     const double slewed = std::clamp(target, previous - step, previous + step);
-    if (!decision) return {slewed, {0.0, 0.0}};
-    return {slewed, {decision->speed, ramp_ ? slewed : target}};
+    if (!decision) return {{0.0, 0.0}};
+    return {{decision->speed, ramp_ ? slewed : target}};
   }
-  void record(const Asked& asked) { asked_.push_back(asked); }
-
-  /// The robot's reference yaw rate at the start of `tick`: what was asked, as it takes effect.
-  double reference_at(long tick) const {
-    const double time = static_cast<double>(tick) * period_ - latency_;
-    const long m = static_cast<long>(std::floor(time / period_ + 1e-9));
-    const double fraction = (time - static_cast<double>(m) * period_) / period_;
-    if (fraction <= 1e-9) return at(m - 1).yaw_rate;  // reached at the end of tick m - 1
-    return at(m - 1).yaw_rate + (at(m).yaw_rate - at(m - 1).yaw_rate) * fraction;
+  void record(Asked asked) {
+    for (DifferentialDriveSimulator* s : {&*reference_, &*asked_reference_}) {
+      s->command(asked.sent);
+      s->advance(period_);
+    }
+    asked.speed = asked_reference_->state().reference_speed;
+    asked.yaw_rate = asked_reference_->state().reference_yaw_rate;
+    asked_.push_back(asked);
   }
 
   /// The state from which a command sent at `tick` is driven: the measured pose carried on, over the delay,
@@ -345,14 +364,15 @@ class Forecast {
     const double end = static_cast<double>(tick) * period_;
     double time = end - delay_;
     while (time < end - 1e-12) {
-      // Within tick m the yaw rate moves linearly from what tick m - 1 asked to what tick m asked.
+      // Within tick m the speed and the yaw rate move linearly from what tick m - 1 asked to what tick m
+      // asked.
       const long m = static_cast<long>(std::floor(time / period_ + 1e-9));
       const double m_start = static_cast<double>(m) * period_, piece_end = std::min(end, m_start + period_);
-      const double w_start = at(m - 1).yaw_rate, w_end = at(m).yaw_rate;
-      auto yaw_rate = [&](double t) { return w_start + (w_end - w_start) * (t - m_start) / period_; };
-      const double v = at(m).sent.speed;
-      ahead.state.pose =
-          drive_ramp(ahead.state.pose, v, yaw_rate(time), yaw_rate(piece_end), piece_end - time);
+      const Asked &from = at(m - 1), &to = at(m);
+      auto between = [&](double a, double b, double t) { return a + (b - a) * (t - m_start) / period_; };
+      const double v = 0.5 * (between(from.speed, to.speed, time) + between(from.speed, to.speed, piece_end));
+      ahead.state.pose = drive_ramp(ahead.state.pose, v, between(from.yaw_rate, to.yaw_rate, time),
+                                    between(from.yaw_rate, to.yaw_rate, piece_end), piece_end - time);
       ahead.length += v * (piece_end - time);
       time = piece_end;
     }
@@ -372,10 +392,11 @@ class Forecast {
     auto effect = [&](long m) { return static_cast<double>(m) * period_ + latency_ - now; };
     long first = tick - 1;  // the command in effect now, then those in flight
     while (first >= 0 && effect(first) > 1e-12) --first;
-    // The wheels as measured, the reference as asked.
+    // The wheels as measured, the reference as the commands made it.
     RobotState known = measured;
     known.time = 0.0;
-    known.reference_yaw_rate = reference_at(tick);
+    known.reference_speed = reference_->state().reference_speed;
+    known.reference_yaw_rate = reference_->state().reference_yaw_rate;
     known.left_wheel = measured.speed - measured.yaw_rate * model.track_width / 2.0;
     known.right_wheel = measured.speed + measured.yaw_rate * model.track_width / 2.0;
     DifferentialDriveSimulator robot(model);
@@ -416,6 +437,9 @@ class Forecast {
   bool ramp_;
   double latency_ = 0.0, delay_ = 0.0;
   std::vector<Asked> asked_;
+  // The robot's reference, noiseless, up to the last tick recorded: as the robot gets it (late by the
+  // latency), and as asked (at once).
+  std::optional<DifferentialDriveSimulator> reference_, asked_reference_;
 };
 
 // Why a measured state cannot be planned from, if it cannot: outside the core's range of a state.
@@ -454,9 +478,15 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   FootprintMonitor monitor(truth, params.clearance_limit, reach, result);
 
   DifferentialDriveSimulator simulator(model);
-  simulator.reset(start, speed);
+  // The realistic model sets off from standing, as a chair does; the thesis model keeps the thesis's moving
+  // start (spec §8), on which its consistency check (the chosen modified tentacle driven exactly) rests.
+  const bool from_rest = starts_at_rest(model);
+  if (from_rest)
+    simulator.reset_at_rest(start.pose);
+  else
+    simulator.reset(start, speed);
   monitor.begin(simulator.state());
-  Forecast forecast(model, start, speed, period, config.pattern.rotational_acceleration,
+  Forecast forecast(model, start, speed, from_rest, period, config.pattern.rotational_acceleration,
                     params.ramp_yaw_rate);
 
   // The node's state (PlannerNode::Goal, command_, committed_).

@@ -39,7 +39,10 @@ Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
   execution.commands.reserve(static_cast<std::size_t>(total_ticks));
   execution.fine.reserve(static_cast<std::size_t>(total_ticks) * params.substeps + 1);
   const double initial_speed = plan.segments.empty() ? 0.0 : plan.segments.front().tentacle.speed();
-  simulator.reset(start, initial_speed);
+  if (params.start_at_rest)
+    simulator.reset_at_rest(start.pose);
+  else
+    simulator.reset(start, initial_speed);
   auto record = [&] {
     const RobotState& s = simulator.state();
     execution.ticks.push_back({s.time, s.pose, s.speed, s.yaw_rate});

@@ -15,7 +15,11 @@ Run plan_and_drive(const Planner& planner, const MotionState& start, Vec2 destin
   Run run;
   run.plan = planner.plan(start, destination);
   DifferentialDriveSimulator simulator(model);
-  run.execution = execute_open_loop(run.plan, start, simulator, execution);
+  // The realistic model sets off from standing, as a chair does; the thesis model keeps the chapter-6 moving
+  // start that its consistency check (the modified chain driven exactly) needs.
+  ExecutionParams from = execution;
+  from.start_at_rest = starts_at_rest(model);
+  run.execution = execute_open_loop(run.plan, start, simulator, from);
   run.deviation = measure_deviation(run.plan, start, run.execution);
   run.collision = find_collision(run.execution, planner.checker(), execution);
   return run;
@@ -45,6 +49,10 @@ std::uint64_t sweep_map_seed(std::uint64_t seed, int index) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
+}
+
+std::uint64_t sweep_noise_seed(std::uint64_t map_seed, std::uint64_t model_seed) {
+  return sweep_map_seed(map_seed ^ model_seed, 1);
 }
 
 void run_in_parallel(int count, int jobs, const std::function<void(int index)>& work,
@@ -118,14 +126,18 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
     auto world = std::make_shared<const World>(
         random_obstacle_world(map_params, {{params.start.pose.x, params.start.pose.y}, params.destination}));
     auto map = std::make_shared<const CollisionMap>(world);
+    // The wheels' noise of this map's runs: its own per map (drawn from the sweep's seed, the map and the
+    // model's seed), the same for every set and method on it, so that the methods meet the same wheels.
+    RobotModelParams model = params.model;
+    model.seed = sweep_noise_seed(map_params.seed, params.model.seed);
     for (int k : params.speed_sets)
       for (Method method : {Method::modified, Method::classic}) {
         const Planner planner(map, params.robot, run_config(params, k, method));
-        const Run run =
-            plan_and_drive(planner, params.start, params.destination, params.model, params.execution);
+        const Run run = plan_and_drive(planner, params.start, params.destination, model, params.execution);
         SweepRow row;
         row.map = index;
         row.map_seed = map_params.seed;
+        row.noise_seed = model.seed;
         row.speed_set = k;
         row.method = method;
         row.status = run.plan.status;

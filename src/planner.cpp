@@ -148,6 +148,13 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
     if (!critics_[i].critic) throw InvalidArgument("critics[" + std::to_string(i) + "]: must not be null");
     detail::require_in("critics[" + std::to_string(i) + "].weight", critics_[i].weight, 0.0, kMaxWeight);
   }
+  // Here, where every command, experiment and node builds its planner, so that no run drives a speed set that
+  // its chair cannot.
+  const Robot& chair = checker_.robot();
+  if (chair.top_speed > 0.0 && set_.speed() > chair.top_speed)
+    throw InvalidArgument(
+        fmt::format("speed_set = {}: v_k = {:.4g} m/s is above {}'s top speed of {:.4g} m/s",
+                    config_.speed_set, set_.speed(), chair.name, chair.top_speed));
   const double worst = worst_sweep_samples();
   detail::require_at_most(
       "sweep samples", worst, kMaxSweepSamples,

@@ -42,6 +42,7 @@ void validate_footprint(const Footprint& footprint, const std::string& name) {
 
 void validate(const Robot& robot) {
   detail::require_in("robot.track_width", robot.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
+  detail::require_in("robot.top_speed", robot.top_speed, 0.0, kMaxTopSpeed, "m/s");
   validate_footprint(robot.footprint, "robot.footprint");
 }
 
@@ -78,11 +79,19 @@ Footprint inflate(const Footprint& footprint, double margin) {
 }
 
 Robot norma() {
-  return {"norma", rectangle_footprint(0.915, 0.635), 0.54};
+  constexpr double kC300TopSpeed = 7.0 / 3.6;  // 7 km/h [m/s]
+  return {"norma", rectangle_footprint(0.915, 0.635), 0.54, kC300TopSpeed};
+}
+
+Robot simulated_norma() {
+  Robot robot = norma();
+  robot.name = "simulated-norma";
+  robot.top_speed = 0.0;
+  return robot;
 }
 
 Robot point_robot() {
-  return {"point", {}, 0.54};
+  return {"point", {}, 0.54, 0.0};
 }
 
 }  // namespace tentacles

@@ -271,6 +271,9 @@ std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
         row.robot = robot.name;
         row.start = c.start;
         row.destination = c.destination;
+        // The realistic model's runs start from rest, as a chair does, and the case's start speed and yaw
+        // rate then go unused; the thesis model's start already moving at them (drive_closed_loop,
+        // starts_at_rest()).
         row.result = drive_closed_loop(planner, truth, c.start, c.destination, run.model, p.loop);
         rows.push_back(std::move(row));
       }

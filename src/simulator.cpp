@@ -24,6 +24,8 @@ void validate(const RobotModelParams& p) {
   detail::require_in("track_width", p.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
   detail::require_in("rotational_acceleration", p.rotational_acceleration, kMinRotationalAcceleration,
                      kMaxRotationalAcceleration, "rad/s^2");
+  detail::require_in("max_acceleration", p.max_acceleration, 0.0, kMaxLinearAcceleration, "m/s^2");
+  detail::require_in("max_deceleration", p.max_deceleration, 0.0, kMaxLinearAcceleration, "m/s^2");
   detail::require_in("command_latency", p.command_latency, 0.0, kMaxDelay, "s");
   detail::require_in("motor_time_constant", p.motor_time_constant, 0.0, kMaxDelay, "s");
   detail::require_in("wheel_acceleration_limit", p.wheel_acceleration_limit, 0.0, kMaxWheelAcceleration,
@@ -35,11 +37,27 @@ RobotModelParams documented_realistic_model(double track_width) {
   RobotModelParams p;
   p.kind = RobotModelKind::realistic;
   p.track_width = track_width;
+  // docs/robot-models.md: where each figure comes from, and which are assumptions.
+  p.max_acceleration = 0.5;
+  p.max_deceleration = 1.0;
+  p.wheel_acceleration_limit = 1.02;
   p.command_latency = 0.05;
   p.motor_time_constant = 0.1;
-  p.wheel_acceleration_limit = 1.0;
   p.wheel_speed_noise = 0.005;
   return p;
+}
+
+bool starts_at_rest(const RobotModelParams& model) {
+  return model.kind == RobotModelKind::realistic;
+}
+
+double speed_change_limit(const RobotModelParams& p, double curvature, double linear_limit) {
+  double limit = linear_limit > 0.0 ? linear_limit : INFINITY;
+  const double k = std::abs(curvature);
+  if (p.kind == RobotModelKind::realistic && p.wheel_acceleration_limit > 0.0)
+    limit = std::min(limit, p.wheel_acceleration_limit / (1.0 + k * p.track_width / 2.0));
+  if (k > 0.0) limit = std::min(limit, p.rotational_acceleration / k);
+  return limit;
 }
 
 DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
@@ -50,21 +68,27 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   detail::require_in("speed", speed, -kMaxSpeed, kMaxSpeed, "m/s");
   state_ = RobotState{};
   state_.pose = state.pose;
-  state_.speed = speed;
+  state_.speed = state_.reference_speed = speed;
   state_.yaw_rate = state.yaw_rate;
   state_.reference_yaw_rate = state.yaw_rate;
   state_.left_wheel = speed - state.yaw_rate * params_.track_width / 2.0;
   state_.right_wheel = speed + state.yaw_rate * params_.track_width / 2.0;
   active_ = {speed, state.yaw_rate};
+  cruising_ = speed != 0.0;
   pending_.clear();
   left_noise_ = right_noise_ = 0.0;
   integration_steps_ = 0;
+}
+
+void DifferentialDriveSimulator::reset_at_rest(const Pose& pose) {
+  reset(MotionState{pose, 0.0}, 0.0);
 }
 
 void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCommand& active) {
   detail::require_non_negative("state.time", state.time);
   validate(MotionState{state.pose, state.yaw_rate}, "state");
   detail::require_in("state.speed", state.speed, -kMaxSpeed, kMaxSpeed, "m/s");
+  detail::require_in("state.reference_speed", state.reference_speed, -kMaxSpeed, kMaxSpeed, "m/s");
   detail::require_in("state.reference_yaw_rate", state.reference_yaw_rate, -kMaxYawRate, kMaxYawRate,
                      "rad/s");
   // A wheel of the widest robot at the highest speed and yaw rate.
@@ -75,6 +99,7 @@ void DifferentialDriveSimulator::reset(const RobotState& state, const VelocityCo
   detail::require_in("active.yaw_rate", active.yaw_rate, -kMaxYawRate, kMaxYawRate, "rad/s");
   state_ = state;
   active_ = active;
+  cruising_ = active.speed != 0.0 && state.reference_speed == active.speed;
   pending_.clear();
   left_noise_ = right_noise_ = 0.0;
   integration_steps_ = 0;
@@ -96,6 +121,7 @@ void DifferentialDriveSimulator::command(const VelocityCommand& command) {
 void DifferentialDriveSimulator::apply_due_commands() {
   while (!pending_.empty() && pending_.front().first <= state_.time + 1e-12) {
     active_ = pending_.front().second;
+    if (active_.speed == 0.0) cruising_ = false;
     pending_.pop_front();
   }
 }
@@ -119,8 +145,63 @@ void DifferentialDriveSimulator::advance(double duration) {
   apply_due_commands();
 }
 
+bool DifferentialDriveSimulator::holds_speed() const {
+  return params_.kind == RobotModelKind::thesis && (cruising_ || state_.reference_speed == active_.speed);
+}
+
+void DifferentialDriveSimulator::step_reference(double h) {
+  const double v = state_.reference_speed, w = state_.reference_yaw_rate;
+  const double command_speed = active_.speed, alpha = params_.rotational_acceleration;
+  double speed = command_speed, target_yaw_rate = active_.yaw_rate;
+  auto toward = [](double from, double to, double most) { return from + std::clamp(to - from, -most, most); };
+  if (params_.kind == RobotModelKind::thesis && cruising_) {
+    // Between moving commands the thesis model's speed follows at once (spec §8).
+  } else if (command_speed == 0.0) {
+    if (v != 0.0) {
+      // A stop: both wheels brake along the current curvature.
+      const double curvature = w / v;
+      speed = toward(v, 0.0, speed_change_limit(params_, curvature, params_.max_deceleration) * h);
+      target_yaw_rate = curvature * speed;
+    }  // at rest, the yaw rate slews toward the command's: a turn in place
+  } else {
+    // Toward a moving command along its curvature.
+    const double curvature = active_.yaw_rate / command_speed;
+    const bool faster = std::abs(command_speed) > std::abs(v) && v * command_speed >= 0.0;
+    const double limit = faster ? params_.max_acceleration : params_.max_deceleration;
+    speed = toward(v, command_speed, speed_change_limit(params_, curvature, limit) * h);
+    target_yaw_rate = curvature * speed;
+    if (params_.kind == RobotModelKind::thesis && speed == command_speed) cruising_ = true;
+  }
+  state_.reference_speed = speed;
+  state_.reference_yaw_rate = toward(w, target_yaw_rate, alpha * h);
+}
+
 void DifferentialDriveSimulator::advance_thesis(double duration) {
   if (duration <= 0.0) return;
+  if (!holds_speed()) {
+    // A start or a stop: in steps until the speed holds, then in closed form.
+    constexpr double kStep = 1e-3;  // [s]
+    while (duration > 0.0 && !holds_speed()) {
+      const double h = std::min(kStep, duration);
+      const double v0 = state_.reference_speed, w0 = state_.reference_yaw_rate;
+      step_reference(h);
+      const double v1 = state_.reference_speed, w1 = state_.reference_yaw_rate;
+      ++integration_steps_;
+      const double theta_mid = state_.pose.theta + h * (3.0 * w0 + w1) / 8.0;
+      const double v_mid = 0.5 * (v0 + v1);
+      state_.pose.x += h * v_mid * std::cos(theta_mid);
+      state_.pose.y += h * v_mid * std::sin(theta_mid);
+      state_.pose.theta = detail::wrap_angle(state_.pose.theta + 0.5 * h * (w0 + w1));
+      state_.time += h;
+      state_.speed = v1;
+      state_.yaw_rate = w1;
+      state_.left_wheel = v1 - w1 * params_.track_width / 2.0;
+      state_.right_wheel = v1 + w1 * params_.track_width / 2.0;
+      duration -= h;
+    }
+    if (duration <= 0.0) return;
+  }
+  cruising_ = cruising_ || active_.speed != 0.0;
   const double v = active_.speed;
   const double alpha = params_.rotational_acceleration;
   const double w0 = state_.yaw_rate, target = active_.yaw_rate;
@@ -157,7 +238,7 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
     state_.pose.theta = detail::wrap_angle(state_.pose.theta + turned);
   }
   state_.time += duration;
-  state_.speed = v;
+  state_.speed = state_.reference_speed = v;
   state_.yaw_rate = state_.reference_yaw_rate = w_ramp_end;
   state_.left_wheel = v - w_ramp_end * params_.track_width / 2.0;
   state_.right_wheel = v + w_ramp_end * params_.track_width / 2.0;
@@ -167,15 +248,14 @@ void DifferentialDriveSimulator::advance_realistic(double duration) {
   if (duration <= 0.0) return;
   constexpr double kStep = 1e-3;  // [s]
   const double half_track = params_.track_width / 2.0;
-  const double alpha = params_.rotational_acceleration;
   const auto steps = std::max<long>(1, static_cast<long>(std::ceil(duration / kStep - 1e-9)));
   const double h = duration / static_cast<double>(steps);
   integration_steps_ += steps;
   for (long n = 0; n < steps; ++n) {
-    // The slew-limited reference yaw rate, exact over the step.
-    const double w_ref0 = state_.reference_yaw_rate;
-    const double change = std::clamp(active_.yaw_rate - w_ref0, -alpha * h, alpha * h);
-    const double w_ref1 = w_ref0 + change;
+    // The rate-limited reference speed and slew-limited yaw rate, exact over the step.
+    const double v_ref0 = state_.reference_speed, w_ref0 = state_.reference_yaw_rate;
+    step_reference(h);
+    const double v_ref1 = state_.reference_speed, w_ref1 = state_.reference_yaw_rate;
     // Wheel targets, then the motor lag and the acceleration limit.
     auto wheel_step = [&](double current, double target0, double target1) {
       const double target = 0.5 * (target0 + target1);
@@ -188,10 +268,8 @@ void DifferentialDriveSimulator::advance_realistic(double duration) {
       return next;
     };
     const double left0 = state_.left_wheel, right0 = state_.right_wheel;
-    const double left1 =
-        wheel_step(left0, active_.speed - w_ref0 * half_track, active_.speed - w_ref1 * half_track);
-    const double right1 =
-        wheel_step(right0, active_.speed + w_ref0 * half_track, active_.speed + w_ref1 * half_track);
+    const double left1 = wheel_step(left0, v_ref0 - w_ref0 * half_track, v_ref1 - w_ref1 * half_track);
+    const double right1 = wheel_step(right0, v_ref0 + w_ref0 * half_track, v_ref1 + w_ref1 * half_track);
     // The ground speeds carry the noise; the pose integrates them (trapezoidal heading, midpoint position).
     const double vl0 = left0 + left_noise_, vr0 = right0 + right_noise_;
     const double vl1 = left1 + left_noise_, vr1 = right1 + right_noise_;
@@ -204,7 +282,6 @@ void DifferentialDriveSimulator::advance_realistic(double duration) {
     state_.pose.theta = detail::wrap_angle(state_.pose.theta + 0.5 * h * (w0 + w1));
     state_.left_wheel = left1;
     state_.right_wheel = right1;
-    state_.reference_yaw_rate = w_ref1;
     state_.speed = v1;
     state_.yaw_rate = w1;
     state_.time += h;

@@ -8,6 +8,7 @@ add_executable(tentacles_tests
   test_collision.cpp
   test_planner.cpp
   test_simulator.cpp
+  test_chair.cpp
   test_limits.cpp
   test_safety.cpp
 )

@@ -166,8 +166,9 @@ TEST(CliLimits, TheEdgesOfEachRangeAreAccepted) {
            sweep({"--jobs", "0", "--seed", "18446744073709551615"}),
            corridor({"--runs", "100", "--seed", "18446744073709551516"}),
            safety({"--cases", "100000", "--jobs", "64", "--seed", "18446744073709551615"}),
+           // Set 15 (10 m/s) is beyond Norma's top speed: the point robot has none.
            safety({"--cases", "1", "--jobs", "0", "--speed-sets", "15,0", "--methods", "classic", "--models",
-                   "thesis", "--robots", "point,norma"}),
+                   "thesis", "--robots", "point"}),
            {"demo", "--seed", "0", "--speed-sets", "15,0"}}) {
     const auto r = check_only(args);
     EXPECT_EQ(r.exit_code, 0) << args[0] << " " << args.back() << ": " << r.err;

@@ -89,7 +89,7 @@ TEST(Planner, ChainsTentaclesFromTheLastEndStateAndZoomsIn) {
   // which AlwaysEndsEvenWhenTheGreedyHeuristicIsTrapped covers.
   for (int k : {0, 2, 4, 6}) {
     const World world = with_shapes(empty_world(200.0, 200.0, 0.1), {Circle{{70.0, 80.0}, 8.0}});
-    const Planner planner(prepare(world), norma(), thesis_config(k));
+    const Planner planner(prepare(world), simulated_norma(), thesis_config(k));
     const MotionState start{{20.0, 25.0, 0.0}, 0.0};
     const Vec2 destination{150.0, 160.0};
     const PlanResult plan = planner.plan(start, destination);
@@ -236,7 +236,7 @@ TEST(Planner, NoChosenTentacleCollidesOnAThousandRandomMaps) {
     PlannerConfig config = thesis_config(static_cast<int>(map_index % 3) * 4);
     config.method = map_index % 4 < 2 ? Method::modified : Method::classic;
     config.max_iterations = 12;
-    const Robot robot = map_index % 5 == 0 ? point_robot() : norma();
+    const Robot robot = map_index % 5 == 0 ? point_robot() : simulated_norma();
     const Planner planner(prepare(world), robot, config);
     const PlanResult plan = planner.plan({{start.x, start.y, std::atan2(30.0, 45.0)}, 0.0}, destination);
     arrived += plan.status == PlanStatus::arrived;
@@ -262,8 +262,8 @@ TEST(Planner, FastAndReferenceChecksPlanTheSamePath) {
     fast.candidate_checks = reference.candidate_checks = CandidateChecks::all;
     reference.check_mode = CheckMode::reference;
     const MotionState start{{20.0, 25.0, 0.6}, 0.0};
-    const PlanResult a = Planner(map, norma(), fast).plan(start, {65.0, 55.0});
-    const PlanResult b = Planner(map, norma(), reference).plan(start, {65.0, 55.0});
+    const PlanResult a = Planner(map, simulated_norma(), fast).plan(start, {65.0, 55.0});
+    const PlanResult b = Planner(map, simulated_norma(), reference).plan(start, {65.0, 55.0});
     ASSERT_EQ(a.status, b.status);
     ASSERT_EQ(a.segments.size(), b.segments.size());
     for (std::size_t i = 0; i < a.segments.size(); ++i) {
@@ -284,7 +284,7 @@ TEST(Planner, CheckingUntilChosenChoosesWhatTheReferenceChooses) {
       world->boundaries.push_back(
           {{{0.0, test::uniform(rng, 2, 10)}, {40.0, test::uniform(rng, 2, 10)}}, DrivableSide::left});
     auto map = std::make_shared<const CollisionMap>(world);
-    const Robot robot = trial % 3 ? norma() : point_robot();
+    const Robot robot = trial % 3 ? simulated_norma() : point_robot();
     for (int state_trial = 0; state_trial < 6; ++state_trial) {
       PlannerConfig fast = thesis_config(std::uniform_int_distribution<int>(0, 8)(rng)), reference = fast;
       fast.pattern.length_scale = reference.pattern.length_scale = test::uniform(rng, 0.2, 1.0);

@@ -196,8 +196,9 @@ TEST(ClosedLoop, ArrivesInTheOpenAndBrakesToRest) {
     const ClosedLoopResult r =
         drive_closed_loop(planner, planner.checker(), {{2.0, 5.0, 0.0}, 0.0}, {14.0, 5.0}, model.params, {});
     EXPECT_EQ(r.outcome, LoopOutcome::arrived) << model.name;
-    // 11.5 m at 0.25 m/s, then the stop.
-    EXPECT_NEAR(r.time, 11.5 / 0.25, 1.0) << model.name;
+    // 11.5 m at 0.25 m/s, then the stop; the realistic chair also sets off from rest (its latency, lag and
+    // 0.5 m/s² acceleration cost about half a second more).
+    EXPECT_NEAR(r.time, 11.5 / 0.25, 1.5) << model.name;
     EXPECT_NEAR(r.driven_length, 11.5, 0.1) << model.name;
     for (const auto& collision : r.collision) EXPECT_FALSE(collision) << model.name;
     EXPECT_EQ(r.stops, 0) << model.name;
@@ -219,9 +220,17 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
   for (const SafetyModel& model : safety_models(norma().track_width)) {
     const ClosedLoopResult r =
         drive_closed_loop(planner, planner.checker(), {{5.0, 5.0, 0.3}, 0.1}, {9.0, 9.0}, model.params, {});
-    EXPECT_EQ(r.outcome, LoopOutcome::blocked) << model.name;
-    EXPECT_GE(r.stops, 1) << model.name;
     for (const auto& collision : r.collision) EXPECT_FALSE(collision) << model.name;
+    if (!starts_at_rest(model.params)) {
+      EXPECT_EQ(r.outcome, LoopOutcome::blocked) << model.name;
+      EXPECT_GE(r.stops, 1) << model.name;
+    } else {
+      // Set off from rest with no yaw rate (the realistic model's start), the chair finds the tightest
+      // tentacles' circle inside the room free and drives it, never colliding, until no progress ends the
+      // run: a safe end too.
+      EXPECT_TRUE(r.outcome == LoopOutcome::blocked || r.outcome == LoopOutcome::no_progress)
+          << model.name << ": " << to_string(r.outcome);
+    }
   }
 }
 

@@ -93,7 +93,8 @@ struct LoopTick {
   double clearance = 0.0;         // of the footprint, up to clearance_limit [m]
 };
 
-/// Drives the robot from `start` (moving at the speed set's speed, with the start's yaw rate) toward
+/// Drives the robot from `start` (the thesis model: moving at the speed set's speed, with the start's yaw
+/// rate; the realistic model: from rest, starts_at_rest()) toward
 /// `destination` in closed loop, as the node does: a planning step every ticks_per_replan commands, the
 /// chosen tentacle's command (v_k, ω_j) at the control rate with its yaw rate ramped at α, the commitment to
 /// the last chosen tentacle when every tentacle is blocked, else a stop; arrival and no progress end it with
@@ -133,8 +134,12 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
 ///  - the motor lag τ taken as a pure delay of the slew-limited yaw rate: a first-order lag follows a signal
 ///    whose slope is at most α within 2ατ of that signal delayed by τ;
 /// so a yaw-rate error e_ω = 12σ/ℓ + 2ατ, and any footprint point at most e_v H + (v + e_v) e_ω H²/2 +
-/// r e_ω H off, r being its distance from the axle midpoint. It assumes a constant speed: the wheels' lag and
-/// acceleration limit while the speed changes (starting from rest) are not covered.
+/// r e_ω H off, r being its distance from the axle midpoint. While the speed changes (a start from rest, a
+/// stop) the robot does not drive the planner's tentacle at all (it is slower, and brakes along a curvature);
+/// there the loop does not lean on the margin for the model's own motion: each decision is sent only if what
+/// the model drives under it, its linear and wheel limits and lag included, from the measured state and the
+/// reference that the commands made, is proven free for the padded footprint (keep_stop_free), so the margin
+/// has only the noise to cover, and its noise terms hold for any speed up to `speed`.
 /// `speed` in [0, 50] m/s, `footprint_radius` in [0, 100] m.
 double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
                        double footprint_radius);

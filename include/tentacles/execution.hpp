@@ -13,6 +13,8 @@ namespace tentacles {
 struct ExecutionParams {
   double control_rate = 30.0;  // commands per second [Hz], in [1, 1000]
   int substeps = 8;            // poses recorded per tick for the collision check of the true path, 1..100000
+  bool start_at_rest = false;  // the robot stands at the start; else it already drives the first tentacle's
+                               // speed and the start's yaw rate
 };
 
 void validate(const ExecutionParams& params);

@@ -41,15 +41,16 @@ struct SweepParams {
   RandomMapParams map;                      // per map, its seed is derived from `seed` and the map's number
   MotionState start{{20.0, 25.0, 0.6}, 0.0};
   Vec2 destination{65.0, 55.0};
-  Robot robot;            // default: Norma
-  PlannerConfig planner;  // method and speed set are overwritten per run
-  RobotModelParams model;
+  Robot robot = simulated_norma();  // the thesis's simulated chair: the default sets 4 and 8 are beyond Norma
+  PlannerConfig planner;            // method and speed set are overwritten per run
+  RobotModelParams model;           // its seed and each map's give that map's noise seed (sweep_noise_seed)
   ExecutionParams execution;
 };
 
 struct SweepRow {
   int map = 0;
   std::uint64_t map_seed = 0;
+  std::uint64_t noise_seed = 0;  // of the robot model's wheel noise on this map (sweep_noise_seed)
   int speed_set = 0;
   Method method = Method::modified;
   PlanStatus status = PlanStatus::iteration_limit;
@@ -70,6 +71,10 @@ void run_in_parallel(int count, int jobs, const std::function<void(int index)>& 
 /// The seed of map number `index` (in 0..99999) in a sweep seeded with `seed` (splitmix64, so neighbouring
 /// maps are unrelated).
 std::uint64_t sweep_map_seed(std::uint64_t seed, int index);
+
+/// The seed of the wheels' noise on a sweep's map of seed `map_seed` (sweep_map_seed's), for a model seeded
+/// with `model_seed`: every map draws its own noise, and the same for both methods and every speed set on it.
+std::uint64_t sweep_noise_seed(std::uint64_t map_seed, std::uint64_t model_seed);
 
 /// Runs the sweep; rows come back sorted by map, speed set and method. `progress` (may be empty) is called
 /// from the workers, serialised, with the number of maps done. `cancel`, when set, stops the workers early.

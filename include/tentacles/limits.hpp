@@ -34,6 +34,7 @@ inline constexpr int kMaxFootprintVertices = 64;
 inline constexpr double kMaxFootprintExtent = 50.0;  // |x|, |y| of a footprint vertex in the body frame [m]
 inline constexpr double kMinTrackWidth = 0.01;       // [m]
 inline constexpr double kMaxTrackWidth = 10.0;       // [m]
+inline constexpr double kMaxTopSpeed = kMaxSpeed;    // a robot's top speed, 0 = none [m/s]
 
 // The map.
 inline constexpr double kMinResolution = 0.001;  // [m/cell]
@@ -43,13 +44,14 @@ inline constexpr double kMaxShapeSize = 1e9;     // a circle's radius, a rectang
 inline constexpr int kMaxRandomObstacles = 1000;
 
 // The simulator and the experiments.
-inline constexpr double kMinControlRate = 1.0;           // [Hz]
-inline constexpr double kMaxControlRate = 1000.0;        // [Hz]
-inline constexpr int kMaxSubsteps = 100000;              // recorded poses per control tick
-inline constexpr double kMaxAdvance = 10.0;              // one DifferentialDriveSimulator::advance [s]
-inline constexpr double kMaxDelay = 10.0;                // command latency and motor time constant [s]
-inline constexpr double kMaxWheelAcceleration = 1000.0;  // [m/s^2]
-inline constexpr double kMaxWheelSpeedNoise = 10.0;      // standard deviation [m/s]
+inline constexpr double kMinControlRate = 1.0;            // [Hz]
+inline constexpr double kMaxControlRate = 1000.0;         // [Hz]
+inline constexpr int kMaxSubsteps = 100000;               // recorded poses per control tick
+inline constexpr double kMaxAdvance = 10.0;               // one DifferentialDriveSimulator::advance [s]
+inline constexpr double kMaxDelay = 10.0;                 // command latency and motor time constant [s]
+inline constexpr double kMaxWheelAcceleration = 1000.0;   // [m/s^2]
+inline constexpr double kMaxLinearAcceleration = 1000.0;  // a robot model's acceleration and braking [m/s^2]
+inline constexpr double kMaxWheelSpeedNoise = 10.0;       // standard deviation [m/s]
 inline constexpr int kMaxSweepMaps = 100000;
 inline constexpr int kMaxSweepJobs = 256;
 inline constexpr double kMaxSweepRuns = 1e6;  // maps x speed sets x 2 methods

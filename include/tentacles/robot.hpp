@@ -23,10 +23,13 @@ struct Robot {
   std::string name = "norma";
   Footprint footprint;
   double track_width = 0.54;  // ℓ, distance between the drive wheels [m], in [0.01, 10]
+  // The fastest the robot can drive, 0 = no limit [m/s], in [0, 50]. A Planner for a speed set faster than
+  // it is refused when it is built (every command, experiment and node builds one before it drives).
+  double top_speed = 0.0;
 };
 
 /// Throws InvalidArgument naming the field: a footprint that is not convex and counter-clockwise, with a
-/// vertex count or a vertex out of range, a track width out of range.
+/// vertex count or a vertex out of range, a track width or top speed out of range.
 void validate(const Robot& robot);
 
 /// A rectangle of `length` x `width` metres, each in (0, 100]; the axle midpoint sits `axle_from_centre`
@@ -38,9 +41,15 @@ Footprint rectangle_footprint(double length, double width, double axle_from_cent
 /// `margin`.
 Footprint inflate(const Footprint& footprint, double margin);
 
-/// Norma, the thesis's Permobil C300 (spec §8): 0.915 x 0.635 m, centred on the axle midpoint. The track
+/// Norma, the thesis's Permobil C300 (spec §8): 0.915 x 0.635 m, centred on the axle midpoint, and the
+/// C300's top speed of 7 km/h, 1.94 m/s (docs/robot-models.md): speed sets 0-3 (up to 1.65 m/s). The track
 /// width is the chair's 0.54 m wheel spacing as we assume it; set yours for your chair.
 Robot norma();
+
+/// The chair that the thesis simulates: Norma's outline and track width with no top speed, for the thesis's
+/// simulations at speed sets up to 10 m/s (its v_e, the "wheelchair maximum speed in simulation"). Named
+/// "simulated-norma": no real chair drives its faster sets.
+Robot simulated_norma();
 
 /// A point robot, as the thesis's simulations use.
 Robot point_robot();

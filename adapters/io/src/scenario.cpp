@@ -257,14 +257,18 @@ Robot read_robot(Section& top) {
   if (node.IsScalar()) {
     const std::string name = node.Scalar();
     if (name == "norma") return norma();
+    if (name == "simulated-norma") return simulated_norma();
     if (name == "point") return point_robot();
     top.fail("robot",
-             "= " + quoted(name) + ": must be norma, point, or {footprint: [[x, y], ...], track_width: ...}");
+             "= " + quoted(name) +
+                 ": must be norma, simulated-norma, point, or {footprint: [[x, y], ...], track_width: "
+                 "...}");
   }
   Section section = top.section("robot");
   Robot robot;
   robot.name = section.text("name", "custom");
   robot.track_width = section.finite("track_width", robot.track_width);
+  robot.top_speed = section.finite("top_speed", 0.0);
   // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
   // whose outline went missing is never planned as a point.
   constexpr const char* kOutline =
