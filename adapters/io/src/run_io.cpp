@@ -11,6 +11,8 @@ nlohmann::json robot_model_to_json(const RobotModelParams& m) {
   return {{"kind", std::string(to_string(m.kind))},
           {"track_width", m.track_width},
           {"rotational_acceleration", m.rotational_acceleration},
+          {"max_acceleration", m.max_acceleration},
+          {"max_deceleration", m.max_deceleration},
           {"command_latency", m.command_latency},
           {"motor_time_constant", m.motor_time_constant},
           {"wheel_acceleration_limit", m.wheel_acceleration_limit},
