@@ -5,6 +5,8 @@
 #include <set>
 #include <string>
 
+#include "random_worlds.hpp"
+#include "tentacles/closed_loop.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/experiment.hpp"
 #include "tentacles/safety.hpp"
@@ -185,6 +187,55 @@ TEST(ChairLimits, EveryDocumentedLimitBindsAndNoneIsExceeded) {
   EXPECT_LE(reference_slew.most, alpha + 1e-9);
   EXPECT_LE(yaw_slew.most, alpha + 1e-9);
   EXPECT_LE(wheel.most, w + 1e-9);
+}
+
+// While the speed changes (a start from rest, a stop from a curve) the closed loop checks each decision along
+// what the model, without its noise, drives from the measured state (drives_free), so tracking_margin() has
+// only the noise to cover there: every footprint corner of the noisy robot stays within it of the noiseless
+// one under the same commands over the loop's horizon (latency, lag and a decision's ticks).
+TEST(ChairStart, TheNoiseDuringStartsAndStopsStaysWithinTheTrackingMargin) {
+  std::mt19937_64 rng(21);
+  const ClosedLoopParams loop;
+  const Robot robot = norma();
+  const double period = 1.0 / loop.control_rate;
+  double worst_share = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    RobotModelParams model = documented_realistic_model(robot.track_width);
+    model.rotational_acceleration = test::uniform(rng, 0.1, 0.3);
+    model.seed = rng();
+    RobotModelParams noiseless = model;
+    noiseless.wheel_speed_noise = 0.0;
+    const double v = SpeedSet(chair_planner_config().pattern, trial % 3).speed();
+    const double curvature = test::uniform(rng, -2.0, 2.0);
+    const bool start = trial % 2 == 0;
+    const MotionState state{{0.0, 0.0, test::uniform(rng, -3.0, 3.0)}, start ? 0.0 : v * curvature};
+    DifferentialDriveSimulator real(model), ideal(noiseless);
+    for (DifferentialDriveSimulator* s : {&real, &ideal}) {
+      if (start)
+        s->reset_at_rest(state.pose);
+      else
+        s->reset(state, v);
+    }
+    const VelocityCommand command = start ? VelocityCommand{v, v * curvature} : VelocityCommand{};
+    const double horizon = model.command_latency + model.motor_time_constant + loop.ticks_per_replan * period;
+    double worst = 0.0;
+    for (int m = 0; m * period < horizon - 1e-9; ++m) {
+      real.command(command);
+      ideal.command(command);
+      for (int k = 1; k <= 8; ++k) {
+        const double t = (m + k / 8.0) * period;
+        real.advance(t - real.state().time);
+        ideal.advance(t - ideal.state().time);
+        for (const Vec2& corner : robot.footprint.vertices)
+          worst = std::max(worst,
+                           norm(to_world(real.state().pose, corner) - to_world(ideal.state().pose, corner)));
+      }
+    }
+    const double margin = tracking_margin(model, loop, v, robot.footprint.circumscribed_radius());
+    EXPECT_LE(worst, margin) << "trial " << trial;
+    worst_share = std::max(worst_share, worst / margin);
+  }
+  EXPECT_GT(worst_share, 0.01);  // the noise moves the robot: not vacuous
 }
 
 TEST(ChairTopSpeed, NormaRefusesASpeedSetAboveTheC300sTopSpeed) {
