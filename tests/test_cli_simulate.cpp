@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -131,6 +133,29 @@ TEST(CliSweep, WritesCsvJsonAndPlot) {
   EXPECT_EQ(ta.str(), tb.str());
   EXPECT_EQ(run_tentacles({"sweep", "--maps", "0", "--out", (dir / "x").string()}).exit_code, 2);
   EXPECT_EQ(run_tentacles({"sweep", "--speed-sets", "0,99", "--out", (dir / "x").string()}).exit_code, 2);
+  std::filesystem::remove_all(dir);
+}
+
+// Norma is the C300: a set beyond its 1.944 m/s top speed is refused with one line and nothing written; the
+// thesis's faster sets are the simulated chair's.
+TEST(CliSweep, NormaRefusesASetAboveItsTopSpeed) {
+  const auto dir = test::fresh_directory("top-speed");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"sweep", "--robot", "norma", "--speed-sets", "0,4", "--maps", "1", "--out",
+                                 (dir / "sweep").string()},
+        std::vector<std::string>{"simulate", "--scenario", kScenarios + "corridor.yaml", "--speed-set", "5",
+                                 "--out", (dir / "simulate").string()}}) {
+    const auto r = run_tentacles(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find("is above norma's top speed of 1.944 m/s"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "sweep"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "simulate"));
+  }
+  EXPECT_NE(run_tentacles({"sweep", "--robot", "norma", "--speed-sets", "0,4", "--maps", "1", "--out",
+                           (dir / "sweep").string()})
+                .err.find("speed_set = 4: v_k = 2.246 m/s"),
+            std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
