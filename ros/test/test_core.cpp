@@ -268,7 +268,7 @@ TEST(RosCore, AfterAStopTheRampStartsFromTheMeasuredYawRate) {
   tentacles::PatternParams params;
   params.length_scale = settings.length_scale;
   params.rotational_acceleration = settings.rotational_acceleration;
-  const tentacles::MotionState start{{2.0, 2.0, 0.3}, 0.4};  // turning left at 0.4 rad/s, at rest
+  const tentacles::MotionState start{{2.0, 2.0, 0.3}, 0.4};  // turning left at 0.4 rad/s
   const auto pattern =
       tentacles::make_pattern(params, tentacles::Method::modified, start, settings.speed_set, 1.0);
   const tentacles::Tentacle& tightest = pattern.front();
@@ -278,7 +278,9 @@ TEST(RosCore, AfterAStopTheRampStartsFromTheMeasuredYawRate) {
     tentacles::RobotModelParams model;
     model.rotational_acceleration = settings.rotational_acceleration;
     tentacles::DifferentialDriveSimulator robot(model);
-    robot.reset(start, 0.0);
+    // Already at the tentacle's speed, as the modified tentacle assumes: from rest the thesis model now sets
+    // off through its limits (issue 11), which no tentacle plans for.
+    robot.reset(start, tightest.speed());
     std::optional<double> last;
     if (!from_measured) last = 0.0;  // what the node's ramp held after a stop
     double worst = 0.0;
