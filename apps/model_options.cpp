@@ -29,7 +29,7 @@ void add_model_options(CLI::App& command, ModelOptions& o) {
       ->transform(seed_number("--noise-seed"))
       ->capture_default_str();
   command.add_option("--control-rate", o.control_rate, "commands per second [Hz]")
-      ->transform(number_in("--control-rate", Range{kMinControlRate, kMaxControlRate, false, false, "Hz"}))
+      ->transform(number_in("--control-rate", kControlRates))
       ->capture_default_str();
 }
 

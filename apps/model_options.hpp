@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "cli_common.hpp"
 #include "tentacles/execution.hpp"
 #include "tentacles/simulator.hpp"
 
@@ -24,6 +25,7 @@ struct ModelOptions {
 /// Commands per second [Hz]: a slower controller would stretch each tentacle to whole periods of seconds, a
 /// faster one records more than a run can hold.
 inline constexpr double kMinControlRate = 1.0, kMaxControlRate = 1000.0;
+inline constexpr Range kControlRates{kMinControlRate, kMaxControlRate, false, false, "Hz"};
 
 void add_model_options(CLI::App& command, ModelOptions& options);
 

@@ -7,6 +7,8 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "model_options.hpp"
+#include "planning_options.hpp"
 #include "tentacles/io/plan_io.hpp"
 #include "tentacles/io/scenario.hpp"
 #include "tentacles/plot/plan_plot.hpp"
@@ -25,7 +27,27 @@ struct PlanOptions {
   std::string check = "fast";
   double spacing = 0.02;
   std::string out;
+  // Shared with simulate (planning_options.hpp), so that both plan the same chain.
+  std::optional<double> control_rate;
+  bool no_quantize = false;
+  bool no_figures = false;
 };
+
+void add_plan_figures(const io::Scenario& scenario, const World& world, const Planner& planner,
+                      const PlanResult& plan, io::OutputSet& out) {
+  plot::PlanPicture picture;
+  picture.title = fmt::format("{}: {} tentacles, speed set {} (v = {:.3f} m/s)", scenario.name,
+                              to_string(scenario.planner.method), scenario.planner.speed_set,
+                              planner.speed_set().speed());
+  picture.subtitle = fmt::format("{} · {}", to_string(plan.status), plan.message);
+  picture.world = &world;
+  picture.plan = &plan;
+  picture.start = scenario.start;
+  picture.destination = scenario.destination;
+  picture.arrival_tolerance = scenario.planner.arrival_tolerance;
+  out.add("plan.png", plot::draw_plan(picture, plot::ImageFormat::png));
+  out.add("plan.svg", plot::draw_plan(picture, plot::ImageFormat::svg));
+}
 
 void run_plan(const PlanOptions& o, Context& context) {
   io::Scenario scenario = io::read_scenario(o.scenario);
@@ -35,41 +57,33 @@ void run_plan(const PlanOptions& o, Context& context) {
     naming_options({{"max_iterations", "--max-iterations"}}, [&] { validate(scenario.planner); });
   }
   scenario.planner.check_mode = o.check == "reference" ? CheckMode::reference : CheckMode::fast;
+  const Quantisation quantisation = choose_quantisation(scenario, o.no_quantize, o.control_rate);
+  apply_quantisation(quantisation, scenario.planner);
   check_plan_points(scenario.planner, o.spacing, "--spacing");
-  io::OutputSet out = output_directory(o.out, {"plan.json", "plan.png", "plan.svg"});
+  const std::vector<std::string> names = output_names({"plan.json"}, {"plan.png", "plan.svg"}, o.no_figures);
+  io::OutputSet out = output_directory(o.out, names);
   const auto world = io::build_world(scenario);
   if (context.check_only()) return;
 
   const auto map = std::make_shared<const CollisionMap>(world);
   scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
   const Planner planner(map, scenario.robot, scenario.planner);
+  check_scenario_start(planner, scenario);
   const PlanResult plan = planner.plan(scenario.start, scenario.destination);
 
-  out.add(
-      "plan.json",
-      json_text(io::plan_to_json(plan, planner, scenario.start, scenario.destination, o.spacing), 1) + "\n");
-  plot::PlanPicture picture;
-  picture.title = fmt::format("{}: {} tentacles, speed set {} (v = {:.3f} m/s)", scenario.name,
-                              to_string(scenario.planner.method), scenario.planner.speed_set,
-                              planner.speed_set().speed());
-  picture.subtitle = fmt::format("{} · {}", to_string(plan.status), plan.message);
-  picture.world = world.get();
-  picture.plan = &plan;
-  picture.start = scenario.start;
-  picture.destination = scenario.destination;
-  picture.arrival_tolerance = scenario.planner.arrival_tolerance;
-  out.add("plan.png", plot::draw_plan(picture, plot::ImageFormat::png));
-  out.add("plan.svg", plot::draw_plan(picture, plot::ImageFormat::svg));
+  nlohmann::json json = io::plan_to_json(plan, planner, scenario.start, scenario.destination, o.spacing);
+  json["quantisation"] = quantisation_json(quantisation);
+  out.add("plan.json", json_text(json, 1) + "\n");
+  if (!o.no_figures) add_plan_figures(scenario, *world, planner, plan, out);
   out.commit();
 
+  const std::string summary = plan.message + "; " + quantisation_text(quantisation);
   if (plan.status == PlanStatus::arrived) {
-    print_line(context.err, "tentacles plan: " + plan.message);
+    print_line(context.err, "tentacles plan: " + summary);
   } else {
-    print_line(context.err,
-               fmt::format("tentacles plan: warning: {}: {}", to_string(plan.status), plan.message));
+    print_line(context.err, fmt::format("tentacles plan: warning: {}: {}", to_string(plan.status), summary));
   }
-  print_line(context.err,
-             "tentacles plan: wrote " + out.path_of("plan.json").string() + ", plan.png and plan.svg");
+  print_line(context.err, "tentacles plan: wrote " + out.directory().string() + "/" + names_text(names));
   context.exit_code = exit_code_for(plan.status);
 }
 
@@ -97,6 +111,14 @@ void add_plan_command(CLI::App& app, Context& context) {
                   "Output directory (created if missing); plan.json, plan.png and plan.svg are "
                   "written all together or not at all")
       ->required();
+  // The options that simulate shares (planning_options.hpp).
+  cmd->add_option("--control-rate", o->control_rate,
+                  fmt::format("Round tentacle lengths to whole periods of this controller's rate [Hz] "
+                              "(default: the scenario's planner.control_period, else {:g} Hz)",
+                              kDefaultControlRate))
+      ->transform(number_in("--control-rate", kControlRates));
+  add_no_quantize_option(*cmd, o->no_quantize);
+  add_no_figures_option(*cmd, o->no_figures);
   cmd->callback([o, &context] { run_plan(*o, context); });
 }
 

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "model_options.hpp"
+#include "planning_options.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/io/scenario.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
@@ -24,53 +25,65 @@ struct SimulateOptions {
   std::optional<std::string> method;
   std::optional<int> speed_set;
   std::optional<std::uint64_t> seed;
-  bool no_quantize = false;
   ModelOptions model;
   std::string out;
+  // Shared with plan (planning_options.hpp), so that both plan the same chain.
+  bool no_quantize = false;
+  bool control_rate_given = false;  // --control-rate on the command line, not its default
+  bool no_figures = false;
 };
 
-void run_simulate(const SimulateOptions& o, Context& context) {
-  io::Scenario scenario = io::read_scenario(o.scenario);
-  apply_overrides(scenario, o.method, o.speed_set, o.seed);
-  const RobotModelParams model =
-      robot_model(o.model, scenario.robot.track_width, scenario.planner.pattern.rotational_acceleration);
-  // Whole control periods per tentacle, so that the controller's ticks can drive each one exactly (spec §8).
-  if (!o.no_quantize) {
-    scenario.planner.control_period = 1.0 / o.model.control_rate;
-    naming_options({{"control_period", "--control-rate"}}, [&] { validate(scenario.planner); });
-  }
-  check_plan_points(scenario.planner, std::min(kRunPlanSpacing, kDrawnPathSpacing), "");
-  io::OutputSet out = output_directory(o.out, {"run.json", "simulation.png", "simulation.svg"});
-  const auto world = io::build_world(scenario);
-  const ExecutionParams execution =
-      execution_params(o.model, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
-                       world->grid.resolution(), scenario.path.string() + ": map resolution");
-  check_run_size(scenario.planner, execution);
-  if (context.check_only()) return;
-
-  scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
-  const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
-  const Run run = plan_and_drive(planner, scenario.start, scenario.destination, model, execution);
-
-  out.add(
-      "run.json",
-      json_text(io::run_to_json(run, planner, scenario.start, scenario.destination, model, execution), 1) +
-          "\n");
+void add_simulation_figures(const io::Scenario& scenario, const World& world, const Planner& planner,
+                            const Run& run, const RobotModelParams& model, io::OutputSet& out) {
   plot::SimulationPicture picture;
   picture.title = fmt::format("{}: {} tentacles, speed set {} (v = {:.3f} m/s), {} robot model",
                               scenario.name, to_string(scenario.planner.method), scenario.planner.speed_set,
                               planner.speed_set().speed(), to_string(model.kind));
-  picture.world = world.get();
+  picture.world = &world;
   picture.run = &run;
   picture.start = scenario.start;
   picture.destination = scenario.destination;
   picture.arrival_tolerance = scenario.planner.arrival_tolerance;
   out.add("simulation.png", plot::draw_simulation(picture, plot::ImageFormat::png));
   out.add("simulation.svg", plot::draw_simulation(picture, plot::ImageFormat::svg));
+}
+
+void run_simulate(const SimulateOptions& o, Context& context) {
+  io::Scenario scenario = io::read_scenario(o.scenario);
+  apply_overrides(scenario, o.method, o.speed_set, o.seed);
+  const RobotModelParams model =
+      robot_model(o.model, scenario.robot.track_width, scenario.planner.pattern.rotational_acceleration);
+  // Whole control periods per tentacle, so that the controller's ticks can drive each one exactly (spec §8);
+  // the ticks at the rate that the lengths were rounded to.
+  const Quantisation quantisation = choose_quantisation(
+      scenario, o.no_quantize, o.control_rate_given ? std::optional(o.model.control_rate) : std::nullopt);
+  apply_quantisation(quantisation, scenario.planner);
+  ModelOptions controller = o.model;
+  controller.control_rate = quantisation.control_rate;
+  check_plan_points(scenario.planner, std::min(kRunPlanSpacing, kDrawnPathSpacing), "");
+  const std::vector<std::string> names =
+      output_names({"run.json"}, {"simulation.png", "simulation.svg"}, o.no_figures);
+  io::OutputSet out = output_directory(o.out, names);
+  const auto world = io::build_world(scenario);
+  const ExecutionParams execution =
+      execution_params(controller, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
+                       world->grid.resolution(), scenario.path.string() + ": map resolution");
+  check_run_size(scenario.planner, execution);
+  if (context.check_only()) return;
+
+  scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
+  const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
+  check_scenario_start(planner, scenario);
+  const Run run = plan_and_drive(planner, scenario.start, scenario.destination, model, execution);
+
+  nlohmann::json json = io::run_to_json(run, planner, scenario.start, scenario.destination, model, execution);
+  json["quantisation"] = quantisation_json(quantisation);
+  out.add("run.json", json_text(json, 1) + "\n");
+  if (!o.no_figures) add_simulation_figures(scenario, *world, planner, run, model, out);
   out.commit();
 
-  print_line(context.err,
-             fmt::format("tentacles simulate: {}: {}", to_string(run.plan.status), run.plan.message));
+  print_line(context.err, fmt::format("tentacles simulate: {}: {}; {}", to_string(run.plan.status),
+                                      run.plan.message, quantisation_text(quantisation)));
   print_line(
       context.err,
       fmt::format("tentacles simulate: biggest deviation {:.4g} m (rms {:.4g} m), cross-track {:.4g} m{}",
@@ -79,8 +92,7 @@ void run_simulate(const SimulateOptions& o, Context& context) {
                   run.collision ? fmt::format(", warning: the true path collides at t = {:.2f} s ({})",
                                               run.collision->time, to_string(run.collision->reason))
                                 : std::string(", the true path is collision-free")));
-  print_line(context.err, "tentacles simulate: wrote " + out.path_of("run.json").string() +
-                              ", simulation.png and simulation.svg");
+  print_line(context.err, "tentacles simulate: wrote " + out.directory().string() + "/" + names_text(names));
   context.exit_code = run.plan.status == PlanStatus::arrived && run.collision
                           ? kExitTruePathCollided
                           : exit_code_for(run.plan.status);
@@ -98,14 +110,18 @@ void add_simulate_command(CLI::App& app, Context& context) {
   cmd->add_option("--speed-set,-k", o->speed_set, "Override the scenario's speed set (0..15)")
       ->transform(whole_number("--speed-set"));
   cmd->add_option("--seed", o->seed, "Override the random map's seed")->transform(seed_number("--seed"));
-  cmd->add_flag("--no-quantize", o->no_quantize,
-                "Keep the pattern's lengths instead of rounding them to whole control periods");
   add_model_options(*cmd, o->model);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); run.json, simulation.png and "
                   "simulation.svg are written all together or not at all")
       ->required();
-  cmd->callback([o, &context] { run_simulate(*o, context); });
+  // The options that plan shares (planning_options.hpp); --control-rate is a model option.
+  add_no_quantize_option(*cmd, o->no_quantize);
+  add_no_figures_option(*cmd, o->no_figures);
+  cmd->callback([o, cmd, &context] {
+    o->control_rate_given = cmd->count("--control-rate") > 0;
+    run_simulate(*o, context);
+  });
 }
 
 }  // namespace tentacles::cli

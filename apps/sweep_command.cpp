@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "model_options.hpp"
+#include "planning_options.hpp"
 #include "progress.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
@@ -32,7 +33,17 @@ struct SweepOptions {
   double resolution = 0.02;
   ModelOptions model;
   std::string out;
+  bool no_figures = false;
 };
+
+void add_sweep_figures(int maps, const std::vector<io::SweepSummary>& summary, io::OutputSet& out) {
+  std::vector<plot::DeviationBox> boxes;
+  for (const auto& s : summary) boxes.push_back({s.speed_set, s.method, s.deviation});
+  const std::string title =
+      fmt::format("Modified against classic: {} random maps, planned once, driven open loop", maps);
+  out.add("sweep.png", plot::draw_sweep(title, boxes, plot::ImageFormat::png));
+  out.add("sweep.svg", plot::draw_sweep(title, boxes, plot::ImageFormat::svg));
+}
 
 void run_sweep_command(const SweepOptions& o, Context& context) {
   SweepParams params;
@@ -63,8 +74,9 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
     config.speed_set = k;
     check_run_size(config, params.execution);
   }
-  io::OutputSet out =
-      output_directory(o.out, {"sweep.csv", "summary.json", "summary.md", "sweep.png", "sweep.svg"});
+  const std::vector<std::string> names =
+      output_names({"sweep.csv", "summary.json", "summary.md"}, {"sweep.png", "sweep.svg"}, o.no_figures);
+  io::OutputSet out = output_directory(o.out, names);
   if (context.check_only()) return;
 
   ProgressLine progress(context.err, "sweep", "maps", o.maps);
@@ -89,18 +101,12 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
           fmt::format(
               "# Sweep: {} random maps, seed {}, {} robot, {} model\n\n{}\nTook {:.1f} s on {} threads.\n",
               o.maps, o.seed, params.robot.name, to_string(params.model.kind), table, seconds, params.jobs));
-  std::vector<plot::DeviationBox> boxes;
-  for (const auto& s : summary) boxes.push_back({s.speed_set, s.method, s.deviation});
-  const std::string title =
-      fmt::format("Modified against classic: {} random maps, planned once, driven open loop", o.maps);
-  out.add("sweep.png", plot::draw_sweep(title, boxes, plot::ImageFormat::png));
-  out.add("sweep.svg", plot::draw_sweep(title, boxes, plot::ImageFormat::svg));
+  if (!o.no_figures) add_sweep_figures(o.maps, summary, out);
   out.commit();
   context.out << table;
   print_line(context.out,
-             fmt::format("sweep: {} runs in {:.1f} s on {} threads; wrote sweep.csv, summary.json, "
-                         "summary.md, sweep.png and sweep.svg in {}/",
-                         rows.size(), seconds, params.jobs, out.directory().string()));
+             fmt::format("sweep: {} runs in {:.1f} s on {} threads; wrote {} in {}/", rows.size(), seconds,
+                         params.jobs, names_text(names), out.directory().string()));
   context.exit_code = kExitOk;
 }
 
@@ -126,6 +132,7 @@ void add_sweep_command(CLI::App& app, Context& context) {
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); its files are written all together or not at all")
       ->required();
+  add_no_figures_option(*cmd, o->no_figures);
   cmd->callback([o, &context] { run_sweep_command(*o, context); });
 }
 

@@ -33,9 +33,9 @@ const std::map<std::string, std::string> kFiles = {
      "{arrival_tolerance: 1, max_iterations: 50}\n"},
     {"r.yaml",
      "name: random\nmap: {source: random, width: 20, height: 20, resolution: 0.2, obstacles: 3, min_size: 1, "
-     "max_size: 2, seed: 4}\nstart: {x: 2, y: 2}\ndestination: {x: 18, y: 18}\nrobot: point\n"},
+     "max_size: 2, seed: 4}\nstart: {x: 2, y: 2, theta: 0}\ndestination: {x: 18, y: 18}\nrobot: point\n"},
     {"f.yaml",
-     "name: from_file\nmap: {source: file, file: m.yaml}\nstart: {x: 0.3, y: 0.3}\ndestination: {x: 1.5, y: "
+     "name: from_file\nmap: {source: file, file: m.yaml}\nstart: {x: 0.3, y: 0.3, theta: 0}\ndestination: {x: 1.5, y: "
      "1.5}\nrobot: point\nplanner: {length_scale: 0.1, arrival_tolerance: 0.3}\n"},
     {"m.yaml",
      "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: "

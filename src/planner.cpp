@@ -291,20 +291,26 @@ bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom
   return false;
 }
 
+namespace {
+
+// "which spans (x0, y0) to (x1, y1)": the map's extent, for a message about a point off it.
+std::string map_extent_text(const OccupancyGrid& grid) {
+  double x0, y0, x1, y1;
+  grid.to_world({0.0, 0.0}, x0, y0);
+  grid.to_world({double(grid.width()), double(grid.height())}, x1, y1);
+  return fmt::format("which spans ({:.3f}, {:.3f}) to ({:.3f}, {:.3f})", x0, y0, x1, y1);
+}
+
+}  // namespace
+
 DestinationCheck Planner::check_destination(Vec2 destination) const {
   const World& world = checker_.map().world();
   const OccupancyGrid& grid = world.grid;
   if (!std::isfinite(destination.x) || !std::isfinite(destination.y))
     return {false, fmt::format("destination ({}, {}) is not a finite point", destination.x, destination.y)};
-  if (!grid.contains(destination.x, destination.y)) {
-    double x0, y0, x1, y1;
-    grid.to_world({0.0, 0.0}, x0, y0);
-    grid.to_world({double(grid.width()), double(grid.height())}, x1, y1);
-    return {
-        false,
-        fmt::format("destination ({}, {}) is off the map, which spans ({:.3f}, {:.3f}) to ({:.3f}, {:.3f})",
-                    destination.x, destination.y, x0, y0, x1, y1)};
-  }
+  if (!grid.contains(destination.x, destination.y))
+    return {false, fmt::format("destination ({}, {}) is off the map, {}", destination.x, destination.y,
+                               map_extent_text(grid))};
   const GridPoint g = grid.to_grid(destination.x, destination.y);
   if (checker_.map().obstacle(static_cast<int>(g.x), static_cast<int>(g.y)))
     return {false, fmt::format("destination ({}, {}) is inside an obstacle", destination.x, destination.y)};
@@ -321,6 +327,30 @@ DestinationCheck Planner::check_destination(Vec2 destination) const {
           fmt::format("destination ({}, {}) is too tight: the robot's footprint collides there at every "
                       "heading",
                       destination.x, destination.y)};
+}
+
+StartCheck Planner::check_start(const MotionState& start) const {
+  validate(start, "start");
+  const Pose& pose = start.pose;
+  const OccupancyGrid& grid = checker_.map().grid();
+  if (!grid.contains(pose.x, pose.y))
+    return {false, fmt::format("start ({}, {}) is off the map, {}", pose.x, pose.y, map_extent_text(grid))};
+  const std::string_view why = [&]() -> std::string_view {
+    switch (checker_.check_pose(pose)) {
+      case Elimination::none:
+        return "";
+      case Elimination::off_map:
+        return "reaches off the map";
+      case Elimination::boundary:
+        return "touches or crosses a boundary";
+      case Elimination::obstacle:
+        return "overlaps an obstacle";
+    }
+    return "collides";
+  }();
+  if (why.empty()) return {};
+  return {false, fmt::format("start ({}, {}) at heading {} rad: the robot's footprint there {}", pose.x,
+                             pose.y, pose.theta, why)};
 }
 
 namespace {

@@ -19,6 +19,7 @@ if(TENTACLES_BUILD_APPS)
     test_cli_pattern.cpp
     test_cli_plan.cpp
     test_cli_simulate.cpp
+    test_cli_plan_simulate.cpp
     test_cli_outputs.cpp
     test_cli_limits.cpp
     test_cli_errors.cpp

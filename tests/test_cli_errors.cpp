@@ -110,7 +110,7 @@ TEST(CliErrors, AYamlValueWithControlBytesIsEscapedAndTheFileNamed) {
   const auto scenario = dir / "hostile.yaml";
   // The hostile text as a YAML double-quoted scalar.
   std::ofstream(scenario) << "map: {source: geometry, width: 40, height: 40, resolution: 0.05}\n"
-                             "start: {x: 5, y: 5}\ndestination: {x: 30, y: 30}\n"
+                             "start: {x: 5, y: 5, theta: 0}\ndestination: {x: 30, y: 30}\n"
                              "planner: {method: \"evil\\n\\e[2Jname\\r\\x7f\"}\n";
   const auto r =
       test::run_tentacles({"plan", "--scenario", scenario.string(), "--out", (dir / "out").string()});

@@ -83,14 +83,14 @@ std::string scenario_with(const std::string& name, const std::string& start, con
 TEST(CliPlan, InvalidDestinationExitsWith3AndSaysWhy) {
   const auto dir = test::fresh_directory("plan-bad-destination");
   const auto r =
-      run_tentacles({"plan", "--scenario", scenario_with("offmap", "{x: 5, y: 5}", "{x: 50, y: 5}"), "--out",
+      run_tentacles({"plan", "--scenario", scenario_with("offmap", "{x: 5, y: 5, theta: 0}", "{x: 50, y: 5}"), "--out",
                      dir.string()});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("off the map"), std::string::npos) << r.err;
   EXPECT_EQ(read_json(dir / "plan.json")["status"], "destination_invalid");
   const auto inside = run_tentacles(
       {"plan", "--scenario",
-       scenario_with("inside", "{x: 5, y: 5}", "{x: 30, y: 30}", "[{circle: {x: 30, y: 30, radius: 3}}]"),
+       scenario_with("inside", "{x: 5, y: 5, theta: 0}", "{x: 30, y: 30}", "[{circle: {x: 30, y: 30, radius: 3}}]"),
        "--out", dir.string()});
   EXPECT_EQ(inside.exit_code, 3) << inside.err;
   EXPECT_NE(inside.err.find("inside an obstacle"), std::string::npos) << inside.err;
@@ -121,7 +121,7 @@ TEST(CliPlan, BadInputExitsWith2AndWritesNothing) {
                                                      "origin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
                                                      "free_thresh: 0.196\n";
   std::ofstream(tmp / "tentacles-truncated-scenario.yaml")
-      << "map: {source: file, file: tentacles-truncated.yaml}\nstart: {x: 0.1, y: 0.1}\n"
+      << "map: {source: file, file: tentacles-truncated.yaml}\nstart: {x: 0.1, y: 0.1, theta: 0}\n"
          "destination: {x: 0.15, y: 0.15}\n";
   const auto truncated = run_tentacles(
       {"plan", "--scenario", (tmp / "tentacles-truncated-scenario.yaml").string(), "--out", dir.string()});

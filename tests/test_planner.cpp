@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <random>
+#include <sstream>
 
 #include "exact_geometry.hpp"
 #include "random_worlds.hpp"
+#include "tentacles/error.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
 
@@ -52,6 +55,67 @@ TEST(Planner, RejectsDestinationsOffTheMapInsideObstaclesAndTooTight) {
     EXPECT_TRUE(plan.segments.empty());
   }
   EXPECT_TRUE(planner.check_destination({50.0, 30.0}).valid);
+}
+
+TEST(Planner, ChecksTheStartAtItsOwnHeading) {
+  // A wall whose face is x = 10, a boundary y = 2 (drive above it), on a 20 x 10 m map at 2 cm.
+  World world = with_shapes(empty_world(20.0, 10.0, 0.02), {Rectangle{{10.5, 6.0}, 1.0, 8.0, 0.0}});
+  world.boundaries.push_back({{{0.0, 2.0}, {20.0, 2.0}}, DrivableSide::left});
+  PlannerConfig config = thesis_config();
+  config.arrival_tolerance = 1.0;
+  const Planner planner(prepare(world), norma(), config);
+  struct Case {
+    Pose pose;
+    std::string words;  // empty: a valid start
+  };
+  // Norma is 0.915 m long and 0.635 m wide about its axle: facing the wall 0.4 m from it its nose is 0.0575 m
+  // inside; turned a quarter it stands 0.0825 m clear (four cells).
+  const double quarter = std::numbers::pi / 2;
+  for (const Case& c :
+       {Case{{9.6, 6.0, 0.0}, "overlaps an obstacle"}, Case{{9.6, 6.0, quarter}, ""},
+        Case{{5.0, 2.2, 0.0}, "touches or crosses a boundary"}, Case{{5.0, 2.4, 0.0}, ""},
+        Case{{5.0, 1.0, 0.0}, "touches or crosses a boundary"}, Case{{19.6, 8.0, 0.0}, "reaches off the map"},
+        Case{{19.6, 8.0, quarter}, ""},
+        Case{{20.5, 8.0, 0.0}, "is off the map, which spans (0.000, 0.000) to (20.000, 10.000)"},
+        Case{{-0.01, 8.0, 0.0}, "is off the map"}}) {
+    const StartCheck check = planner.check_start({c.pose, 0.0});
+    EXPECT_EQ(check.valid, c.words.empty()) << c.pose.x << ", " << c.pose.y << ": " << check.reason;
+    if (c.words.empty()) continue;
+    std::ostringstream named;
+    named << "start (" << c.pose.x << ", " << c.pose.y << ")";
+    EXPECT_EQ(check.reason.rfind(named.str(), 0), 0u) << check.reason;
+    EXPECT_NE(check.reason.find(c.words), std::string::npos) << check.reason;
+    // What the check refuses, the planner could not have driven: every tentacle is blocked at its start.
+    const PlanResult plan = planner.plan({c.pose, 0.0}, {3.0, 8.0});
+    ASSERT_EQ(plan.status, PlanStatus::all_blocked) << c.words;
+    for (const CandidateVerdict& v : plan.steps[0].verdicts) EXPECT_EQ(v.blocked_at, 0.0) << c.words;
+  }
+  EXPECT_THROW(planner.check_start({{5.0, 5.0, NAN}, 0.0}), InvalidArgument);
+}
+
+TEST(Planner, StartCheckAgreesWithExactGeometry) {
+  // Seeded random worlds and starts, against the brute-force distance from the footprint to the true shapes:
+  // a true overlap is always refused, a start clear by more than a cell's diagonal never is.
+  std::mt19937_64 rng(23);
+  int refused = 0, accepted = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const double resolution = trial % 2 ? 0.05 : 0.02;
+    const World world = test::random_small_world(rng, 8.0, resolution, 6);
+    const Planner planner(prepare(world), norma(), thesis_config());
+    for (int pose_trial = 0; pose_trial < 40; ++pose_trial) {
+      const Pose pose{test::uniform(rng, 1.0, 7.0), test::uniform(rng, 1.0, 7.0),
+                      test::uniform(rng, -3.2, 3.2)};
+      const StartCheck check = planner.check_start({pose, 0.0});
+      const double exact = test::footprint_distance(norma().footprint.at(pose), world.obstacles);
+      if (exact == 0.0) EXPECT_FALSE(check.valid) << "missed an overlap";
+      if (exact > std::sqrt(2.0) * resolution) EXPECT_TRUE(check.valid) << check.reason;
+      if (!check.valid)
+        EXPECT_NE(check.reason.find("overlaps an obstacle"), std::string::npos) << check.reason;
+      (check.valid ? accepted : refused)++;
+    }
+  }
+  EXPECT_GT(refused, 100);
+  EXPECT_GT(accepted, 100);
 }
 
 TEST(Planner, StopsAndCountsReasonsWhenEveryTentacleIsBlocked) {

@@ -114,6 +114,9 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"negative_resolution", "resolution: 0.05", "resolution: -1", "resolution = -1"},
         Malformed{"text_number", "x: 18", "x: eighteen", "destination.x = \"eighteen\""},
         Malformed{"missing_start", "start: {x: 1, y: 5, theta: 0.1, yaw_rate: 0.02}", "", "start.x: missing"},
+        // No silent heading of 0: a chair facing any other way would be planned as if it faced +x.
+        Malformed{"missing_theta", "theta: 0.1, ", "", "start.theta: missing: the start's heading must be given"},
+        Malformed{"null_theta", "theta: 0.1", "theta: ~", "start.theta: missing"},
         Malformed{"typo", "goal_weight: 2", "goal_wieght: 2", "unknown key 'goal_wieght'"},
         Malformed{"side", "drivable: left", "drivable: up", "drivable = \"up\""},
         Malformed{"radius", "radius: 1", "radius: 0", "radius"},
@@ -144,7 +147,7 @@ TEST(Scenario, MissingFileIsOneClearLine) {
 TEST(Scenario, MissingMapFileNamesIt) {
   const auto path = write_scenario("missing_map.yaml", R"(
 map: {source: file, file: nowhere.yaml}
-start: {x: 1, y: 1}
+start: {x: 1, y: 1, theta: 0}
 destination: {x: 2, y: 2}
 )");
   const io::Scenario s = io::read_scenario(path);
@@ -161,7 +164,7 @@ destination: {x: 2, y: 2}
 // A random map, so that its whole numbers (obstacles, seed) are read too.
 const char* kRandomMap = R"(
 map: {source: random, width: 20, height: 20, resolution: 0.1, obstacles: 3, seed: 7, min_size: 1, max_size: 2}
-start: {x: 1, y: 1}
+start: {x: 1, y: 1, theta: 0}
 destination: {x: 18, y: 18}
 planner: {speed_set: 2, max_iterations: 40, progress_window: 30}
 )";
@@ -350,24 +353,24 @@ TEST(ScenarioDuplicateKeys, AreErrorsNamingTheKeyAndBothLines) {
     std::string expected;
   };
   const std::vector<Case> cases = {
-      {"top level", "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\nstart: {x: 3, y: 3}\n",
+      {"top level", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\nstart: {x: 3, y: 3}\n",
        "start: duplicate key at line 3, column 1 (first at line 1, column 1)"},
-      {"nested", "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\nplanner:\n  speed_set: 1\n  speed_set: 2\n",
+      {"nested", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\nplanner:\n  speed_set: 1\n  speed_set: 2\n",
        "planner.speed_set: duplicate key at line 5, column 3 (first at line 4, column 3)"},
       {"in a list",
-       "map: {source: geometry, shapes: [{circle: {x: 1, y: 1, radius: 1, x: 2}}]}\nstart: {x: 1, y: 1}\n"
+       "map: {source: geometry, shapes: [{circle: {x: 1, y: 1, radius: 1, x: 2}}]}\nstart: {x: 1, y: 1, theta: 0}\n"
        "destination: {x: 2, y: 2}\n",
        "map.shapes[0].circle.x: duplicate key at line 1, column 67 (first at line 1, column 44)"},
       {"quoted and plain", "start: {x: 1, \"x\": 2, y: 1}\ndestination: {x: 2, y: 2}\n",
        "start.x: duplicate key at line 1, column 15 (first at line 1, column 9)"},
       {"through an alias",
-       "name: &n destination\ndestination: {x: 2, y: 2}\n*n : {x: 3, y: 3}\nstart: {x: 1, y: 1}\n",
+       "name: &n destination\ndestination: {x: 2, y: 2}\n*n : {x: 3, y: 3}\nstart: {x: 1, y: 1, theta: 0}\n",
        "destination: duplicate key at line 3, column 1 (first at line 2, column 1)"},
-      {"null keys", "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n~: 1\nnull: 2\n",
+      {"null keys", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n~: 1\nnull: 2\n",
        "null: duplicate key at line 4, column 1 (first at line 3, column 1)"},
-      {"a list as a key", "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n? [a, b]\n: 1\n",
+      {"a list as a key", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n? [a, b]\n: 1\n",
        "top level: the key at line 3, column 3 must be plain text, not a list or a mapping"},
-      {"two documents", "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n---\nstart: {x: 3, y: 3}\n",
+      {"two documents", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n---\nstart: {x: 3, y: 3}\n",
        "top level: holds more than one YAML document (---)"},
   };
   for (const Case& c : cases) {
@@ -384,14 +387,14 @@ TEST(ScenarioDuplicateKeys, AreErrorsNamingTheKeyAndBothLines) {
 
 TEST(ScenarioDuplicateKeys, EqualKeysInDifferentMappingsAreFine) {
   const io::Scenario s = io::parse_scenario(
-      "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\nmap: {source: geometry, shapes: "
+      "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\nmap: {source: geometry, shapes: "
       "[{circle: {x: 5, y: 5, radius: 1}}, {circle: {x: 8, y: 5, radius: 1}}]}\n",
       kInMemory);
   EXPECT_EQ(s.map.shapes.size(), 2u);
 }
 
 TEST(ScenarioAliases, AListThatHoldsItselfIsAnErrorNotALoop) {
-  const std::string base = "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n";
+  const std::string base = "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n";
   EXPECT_EQ(parse_error(base + "map: {source: geometry, shapes: &s [*s]}\n"),
             kInMemory.string() + ": map.shapes[0]: must be a mapping");
   EXPECT_EQ(parse_error(base + "robot: {footprint: &f [*f, *f, *f]}\n"),
@@ -403,7 +406,7 @@ TEST(ScenarioAliases, AListThatHoldsItselfIsAnErrorNotALoop) {
 // --- robots: a point robot only by name ---
 
 TEST(ScenarioRobots, AnEmptyRobotIsAnErrorNotAPointRobot) {
-  const std::string base = "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n";
+  const std::string base = "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"robot: {}",
        "robot: must give its outline: footprint: [[x, y], ...] or length and width (a point robot "
@@ -435,7 +438,7 @@ TEST(ScenarioRobots, AnEmptyRobotIsAnErrorNotAPointRobot) {
 // Fuzzing found that the core's refusal of the rectangle escaped the reader without the file's name, as an
 // exception the reader does not promise (fuzz/regressions/scenario/robot_length_zero.yaml).
 TEST(ScenarioRobots, ARectangleRobotWithoutAreaIsAClearError) {
-  const std::string base = "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n";
+  const std::string base = "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n";
   EXPECT_EQ(parse_error(base + "robot: {name: chair, length: 0.0, width: 0.6, axle_from_centre: 0.1}\n"),
             kInMemory.string() + ": robot.length = 0.0: must be > 0");
   EXPECT_EQ(parse_error(base + "robot: {length: 1, width: -0.5}\n"),
@@ -479,7 +482,7 @@ TEST(ScenarioFiles, SpecialFilesAreRefusedWithoutWaitingForData) {
   // A scenario's map file goes through the same reader.
   const auto scenario = write_scenario("fifo_map.yaml", R"(
 map: {source: file, file: fifo.yaml}
-start: {x: 1, y: 1}
+start: {x: 1, y: 1, theta: 0}
 destination: {x: 2, y: 2}
 )");
   EXPECT_EQ(world_error(io::read_scenario(scenario)),
@@ -488,7 +491,7 @@ destination: {x: 2, y: 2}
 }
 
 TEST(ScenarioFiles, AFileAboveTheLimitIsRefusedAndOneAtItIsRead) {
-  const std::string scenario = "start: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n";
+  const std::string scenario = "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n";
   // Padded with a comment to exactly the limit.
   std::string at_limit =
       scenario + "#" + std::string(io::kMaxYamlFileBytes - scenario.size() - 2, ' ') + "\n";
@@ -508,7 +511,7 @@ TEST(ScenarioFiles, AFileAboveTheLimitIsRefusedAndOneAtItIsRead) {
 TEST(ScenarioFiles, AMapFileNameWithANulByteIsRefused) {
   // "map.yaml\0x" would open map.yaml.
   const io::Scenario s = io::parse_scenario(
-      "map: {source: file, file: \"map.yaml\\0x\"}\nstart: {x: 1, y: 1}\ndestination: {x: 2, y: 2}\n",
+      "map: {source: file, file: \"map.yaml\\0x\"}\nstart: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n",
       kInMemory);
   EXPECT_EQ(world_error(s), "scenarios/map.yaml\\0...: cannot read: the file name holds a NUL byte");
 }

@@ -104,11 +104,13 @@ struct PathPoint {
 };
 std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& start, double spacing = 0.1);
 
-/// Whether the destination can be reached at all (spec §7 step 1).
-struct DestinationCheck {
+/// Whether the destination can be reached at all (spec §7 step 1), or the robot can start from its start.
+struct EndpointCheck {
   bool valid = true;
-  std::string reason;  // why not, in words
+  std::string reason;  // why not, in words, naming the destination or the start
 };
+using DestinationCheck = EndpointCheck;
+using StartCheck = EndpointCheck;
 
 /// The planner of thesis Fig. 5.6. Immutable once built; step() and plan() may run in several threads at
 /// once.
@@ -136,6 +138,11 @@ class Planner {
   /// it, the destination in range (|x|, |y| <= 1e8 m), zoom in [sigma, 1], travelled_length finite and >= 0.
   StepResult step(const MotionState& state, Vec2 destination, double zoom, double travelled_length) const;
   DestinationCheck check_destination(Vec2 destination) const;
+  /// Whether the robot can start from `start` (as validate(MotionState) takes it): on the map, and its
+  /// footprint at the start's heading clear of the map's edge, the boundaries and the obstacles, as the first
+  /// sample of every tentacle's sweep would find it. plan() does not ask: from a start that fails, every
+  /// tentacle is blocked at its first sample.
+  StartCheck check_start(const MotionState& start) const;
   /// The whole loop from a start state (as validate(MotionState) takes it).
   PlanResult plan(const MotionState& start, Vec2 destination) const;
   /// The most lattice samples that one sweep of any step can have, over every tentacle of the set at every

@@ -373,7 +373,12 @@ Scenario parse_scenario(std::string_view text, const std::filesystem::path& path
   }
 
   Section start = top.section("start");
-  scenario.start.pose = {start.finite("x"), start.finite("y"), start.finite("theta", 0.0)};
+  scenario.start.pose.x = start.finite("x");
+  scenario.start.pose.y = start.finite("y");
+  // No default heading: a silent 0 would plan a chair facing +x whatever way it faces.
+  if (!start.has("theta"))
+    start.fail("theta", "missing: the start's heading must be given [rad, counter-clockwise from +x]");
+  scenario.start.pose.theta = start.finite("theta");
   scenario.start.yaw_rate = start.finite("yaw_rate", 0.0);
   start.no_other_keys();
   Section destination = top.section("destination");

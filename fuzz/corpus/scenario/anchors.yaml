@@ -1,4 +1,4 @@
-start: &here {x: 1, y: 1}
+start: &here {x: 1, y: 1, theta: 0}
 destination: {x: 2, y: 2}
 map:
   source: geometry

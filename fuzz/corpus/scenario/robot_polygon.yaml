@@ -10,7 +10,7 @@ boundaries:
   - points: [[0, 0.5], [6, 0.6], [12, 0.5]]
     drivable: left
   - {points: [[0, 5.5], [12, 5.5]], drivable: right}
-start: {x: 1, y: 3}
+start: {x: 1, y: 3, theta: 0}
 destination: {x: 11, y: 3}
 robot:
   footprint: [[-0.4, -0.3], [0.5, -0.3], [0.6, 0], [0.5, 0.3], [-0.4, 0.3]]
