@@ -40,11 +40,8 @@ void add_plan_figures(const io::Scenario& scenario, const World& world, const Pl
                               to_string(scenario.planner.method), scenario.planner.speed_set,
                               planner.speed_set().speed());
   picture.subtitle = fmt::format("{} · {}", to_string(plan.status), plan.message);
-  picture.world = &world;
+  show_scenario(picture, scenario, world);
   picture.plan = &plan;
-  picture.start = scenario.start;
-  picture.destination = scenario.destination;
-  picture.arrival_tolerance = scenario.planner.arrival_tolerance;
   out.add("plan.png", plot::draw_plan(picture, plot::ImageFormat::png));
   out.add("plan.svg", plot::draw_plan(picture, plot::ImageFormat::svg));
 }

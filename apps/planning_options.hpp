@@ -56,6 +56,16 @@ nlohmann::json quantisation_json(const Quantisation& q);
 /// from the scenario's start (Planner::check_start: off the map, or the footprint collides there).
 void check_scenario_start(const Planner& planner, const io::Scenario& scenario);
 
+/// Fills the fields that a plan's and a run's picture share: the world, the start, the destination and its
+/// arrival circle.
+template <class Picture>
+void show_scenario(Picture& picture, const io::Scenario& scenario, const World& world) {
+  picture.world = &world;
+  picture.start = scenario.start;
+  picture.destination = scenario.destination;
+  picture.arrival_tolerance = scenario.planner.arrival_tolerance;
+}
+
 /// Registers --no-figures: no PNG or SVG is drawn or written, everything else is written as before.
 CLI::Option* add_no_figures_option(CLI::App& command, bool& no_figures);
 

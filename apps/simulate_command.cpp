@@ -39,11 +39,8 @@ void add_simulation_figures(const io::Scenario& scenario, const World& world, co
   picture.title = fmt::format("{}: {} tentacles, speed set {} (v = {:.3f} m/s), {} robot model",
                               scenario.name, to_string(scenario.planner.method), scenario.planner.speed_set,
                               planner.speed_set().speed(), to_string(model.kind));
-  picture.world = &world;
+  show_scenario(picture, scenario, world);
   picture.run = &run;
-  picture.start = scenario.start;
-  picture.destination = scenario.destination;
-  picture.arrival_tolerance = scenario.planner.arrival_tolerance;
   out.add("simulation.png", plot::draw_simulation(picture, plot::ImageFormat::png));
   out.add("simulation.svg", plot::draw_simulation(picture, plot::ImageFormat::svg));
 }

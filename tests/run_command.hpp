@@ -62,6 +62,11 @@ inline CommandResult run_tentacles(const std::vector<std::string>& args) {
   return run_tentacles_in_shell("", args);
 }
 
+/// The scenarios in scenarios/ that plan and simulate are tested on (each arrives).
+inline const std::vector<std::string> kShippedScenarios = {
+    "fig5_1_road", "fig5_2_sidewalk", "fig5_3_obstacles", "fig5_4_obstacles", "fig5_5_final_selection",
+    "fig6_2",      "corridor"};
+
 /// A fresh, empty directory under the system's temporary directory.
 inline std::filesystem::path fresh_directory(const std::string& name) {
   const auto dir =

@@ -55,10 +55,7 @@ TEST_P(CliPlanScenario, ArrivesAndWritesJsonAndPictures) {
   std::filesystem::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, CliPlanScenario,
-                         ::testing::Values("fig5_1_road", "fig5_2_sidewalk", "fig5_3_obstacles",
-                                           "fig5_4_obstacles", "fig5_5_final_selection", "fig6_2",
-                                           "corridor"));
+INSTANTIATE_TEST_SUITE_P(Shipped, CliPlanScenario, ::testing::ValuesIn(test::kShippedScenarios));
 
 TEST(CliPlan, OverridesMethodSpeedSetAndSeed) {
   const auto dir = test::fresh_directory("plan-overrides");
@@ -83,15 +80,15 @@ std::string scenario_with(const std::string& name, const std::string& start, con
 TEST(CliPlan, InvalidDestinationExitsWith3AndSaysWhy) {
   const auto dir = test::fresh_directory("plan-bad-destination");
   const auto r =
-      run_tentacles({"plan", "--scenario", scenario_with("offmap", "{x: 5, y: 5, theta: 0}", "{x: 50, y: 5}"), "--out",
-                     dir.string()});
+      run_tentacles({"plan", "--scenario", scenario_with("offmap", "{x: 5, y: 5, theta: 0}", "{x: 50, y: 5}"),
+                     "--out", dir.string()});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("off the map"), std::string::npos) << r.err;
   EXPECT_EQ(read_json(dir / "plan.json")["status"], "destination_invalid");
-  const auto inside = run_tentacles(
-      {"plan", "--scenario",
-       scenario_with("inside", "{x: 5, y: 5, theta: 0}", "{x: 30, y: 30}", "[{circle: {x: 30, y: 30, radius: 3}}]"),
-       "--out", dir.string()});
+  const auto inside = run_tentacles({"plan", "--scenario",
+                                     scenario_with("inside", "{x: 5, y: 5, theta: 0}", "{x: 30, y: 30}",
+                                                   "[{circle: {x: 30, y: 30, radius: 3}}]"),
+                                     "--out", dir.string()});
   EXPECT_EQ(inside.exit_code, 3) << inside.err;
   EXPECT_NE(inside.err.find("inside an obstacle"), std::string::npos) << inside.err;
   std::filesystem::remove_all(dir);

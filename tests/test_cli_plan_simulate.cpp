@@ -88,10 +88,7 @@ TEST_P(PlanAndSimulate, PlanTheSameChainByDefaultAndSayWhich) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shipped, PlanAndSimulate,
-                         ::testing::Values("fig5_1_road", "fig5_2_sidewalk", "fig5_3_obstacles",
-                                           "fig5_4_obstacles", "fig5_5_final_selection", "fig6_2",
-                                           "corridor"));
+INSTANTIATE_TEST_SUITE_P(Shipped, PlanAndSimulate, ::testing::ValuesIn(test::kShippedScenarios));
 
 TEST(PlanAndSimulateAgree, WithoutQuantisationWithAnotherRateAndWithTheScenariosPeriod) {
   const auto dir = test::fresh_directory("agree-options");
