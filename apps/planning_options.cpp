@@ -4,6 +4,7 @@
 
 #include "cli_common.hpp"
 #include "exit_codes.hpp"
+#include "tentacles/error.hpp"
 
 namespace tentacles::cli {
 
@@ -77,7 +78,13 @@ nlohmann::json quantisation_json(const Quantisation& q) {
 }
 
 void check_scenario_start(const Planner& planner, const io::Scenario& scenario) {
-  const StartCheck check = planner.check_start(scenario.start);
+  StartCheck check;
+  try {
+    check = planner.check_start(scenario.start);
+  } catch (
+      const InvalidArgument& e) {  // a state outside the core's range: "start.yaw_rate = 50: must be ..."
+    throw UsageError(scenario.path.string() + ": " + e.what());
+  }
   if (!check.valid) throw UsageError(scenario.path.string() + ": " + check.reason, kExitStartInvalid);
 }
 

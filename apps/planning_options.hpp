@@ -53,7 +53,8 @@ std::string quantisation_text(const Quantisation& q);
 nlohmann::json quantisation_json(const Quantisation& q);
 
 /// Throws UsageError with exit code kExitStartInvalid (3), "<scenario>: <why>", when the planner cannot start
-/// from the scenario's start (Planner::check_start: off the map, or the footprint collides there).
+/// from the scenario's start (Planner::check_start: off the map, or the footprint collides there); with
+/// kExitBadInput when the start is outside the core's range (a yaw rate above kMaxYawRate).
 void check_scenario_start(const Planner& planner, const io::Scenario& scenario);
 
 /// Fills the fields that a plan's and a run's picture share: the world, the start, the destination and its

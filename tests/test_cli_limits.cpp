@@ -83,6 +83,8 @@ INSTANTIATE_TEST_SUITE_P(
         Refused{plan({"--spacing", "1e-7"}), "--spacing = 1e-7: must be in [0.0001, 100] m"},
         Refused{simulate({"--control-rate", "1e-9"}), "--control-rate = 1e-9: must be in [1, 1000] Hz"},
         Refused{sweep({"--control-rate", "1e-9"}), "--control-rate = 1e-9: must be in [1, 1000] Hz"},
+        Refused{plan({"--control-rate", "1e-9"}), "--control-rate = 1e-9: must be in [1, 1000] Hz"},
+        Refused{plan({"--control-rate", "1000.5"}), "--control-rate = 1000.5: must be in [1, 1000] Hz"},
         Refused{sweep({"--maps", "2147483647"}), "--maps = 2147483647: must be a whole number in 1..100000"},
         // Ranges of the tool's own options.
         Refused{{"pattern", "--yaw-rate", "-10.000001"}, "--yaw-rate = -10.000001"},

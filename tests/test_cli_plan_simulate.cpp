@@ -181,6 +181,14 @@ TEST(PlanAndSimulateStart, ABadStartExitsWith3NamingItAndWhyAndWritesNothing) {
       EXPECT_FALSE(fs::exists(dir)) << command << " " << c.name;
     }
   }
+  // A yaw rate outside the core's range is bad input, named with the file.
+  const std::string spinning = start_scenario("spinning", "{x: 5, y: 5, theta: 0, yaw_rate: 50}");
+  for (const std::string command : {"plan", "simulate"}) {
+    const auto r = run_tentacles({command, "--scenario", spinning, "--out",
+                                  (fs::temp_directory_path() / "tentacles-spinning-never").string()});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err, "tentacles: error: " + spinning + ": start.yaw_rate = 50: must be in [-10, 10] rad/s\n");
+  }
   // The footprint at the start's own heading: turned a quarter, the chair at (16.6, 20) stands 0.0825 m
   // clear, more than a cell's diagonal; at (0.6, 20) facing +x its back is 0.1425 m inside the map.
   for (const std::string start :
