@@ -112,7 +112,14 @@ void add_simulate_command(CLI::App& app, Context& context) {
                   "Output directory (created if missing); run.json, simulation.png and "
                   "simulation.svg are written all together or not at all")
       ->required();
-  // The options that plan shares (planning_options.hpp); --control-rate is a model option.
+  // The options that plan shares (planning_options.hpp); --control-rate is a model option, whose default the
+  // scenario may set.
+  cmd->get_option("--control-rate")
+      ->description(
+          fmt::format("Commands per second, and the rate whose periods tentacle lengths are rounded "
+                      "to [Hz] (default: the scenario's planner.control_period, else {:g} Hz)",
+                      kDefaultControlRate))
+      ->default_str("");
   add_no_quantize_option(*cmd, o->no_quantize);
   add_no_figures_option(*cmd, o->no_figures);
   cmd->callback([o, cmd, &context] {
