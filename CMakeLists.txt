@@ -55,6 +55,7 @@ add_library(tentacles
   src/follower.cpp
   src/experiment.cpp
   src/closed_loop.cpp
+  src/replanning.cpp
   src/safety.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)

@@ -7,6 +7,7 @@ add_library(tentacles_io
   io/src/scenario.cpp
   io/src/plan_io.cpp
   io/src/run_io.cpp
+  io/src/loop_io.cpp
   io/src/safety_io.cpp
   io/src/map_server.cpp
   io/src/yaml_input.cpp
@@ -22,6 +23,7 @@ add_library(tentacles_plot
   plot/src/pattern_plot.cpp
   plot/src/plan_plot.cpp
   plot/src/simulation_plot.cpp
+  plot/src/loop_plot.cpp
 )
 add_library(tentacles::plot ALIAS tentacles_plot)
 target_include_directories(tentacles_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/plot/include)

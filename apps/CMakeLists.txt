@@ -6,6 +6,7 @@ add_library(tentacles_cli_commands STATIC
   pattern_command.cpp
   plan_command.cpp
   model_options.cpp
+  loop_options.cpp
   work_bounds.cpp
   simulate_command.cpp
   demo_command.cpp

@@ -9,9 +9,12 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "loop_options.hpp"
 #include "model_options.hpp"
+#include "tentacles/io/loop_io.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/io/scenario.hpp"
+#include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
 #include "work_bounds.hpp"
 
@@ -31,6 +34,7 @@ struct CorridorOptions {
   double wheel_noise = 0.01;
   std::uint64_t seed = 1;
   std::string out;
+  LoopOptions loop;
 };
 
 constexpr int kMaxRuns = 100;
@@ -44,6 +48,71 @@ std::vector<std::string> corridor_files(int runs) {
   names.push_back("corridor.md");
   names.push_back("corridor.json");
   return names;
+}
+
+// --loop receding or replan-on-deviation: each run driven in that loop; a run that does not arrive is
+// reported, not an error, since arriving is what a loop is measured on.
+void run_corridor_in_loop(const CorridorOptions& o, const LoopParams& loop, const io::Scenario& scenario,
+                          const std::shared_ptr<const World>& world, RobotModelParams model,
+                          io::OutputSet& out, Context& context) {
+  const auto map = std::make_shared<const CollisionMap>(world);
+  nlohmann::json runs = nlohmann::json::array();
+  std::string table =
+      "| method | test | seed | outcome | re-plans | for deviation | biggest path error [m] | footprint "
+      "collided |\n|---|---|---|---|---|---|---|---|\n";
+  int collided = 0, short_of_goal = 0;
+  for (Method method : {Method::modified, Method::classic}) {
+    PlannerConfig config = scenario.planner;
+    config.method = method;
+    const Planner planner(map, scenario.robot, config);
+    for (int test = 1; test <= o.runs; ++test) {
+      model.seed = o.seed + static_cast<std::uint64_t>(test) - 1;
+      const LoopRun run =
+          run_loop(planner, planner.checker(), scenario.start, scenario.destination, model, loop);
+      collided += run.collision.has_value();
+      short_of_goal += run.outcome != DriveOutcome::arrived;
+      plot::LoopPicture picture;
+      picture.title =
+          fmt::format("{}: {} tentacles, test {} (realistic model, seed {}), --loop {}", scenario.name,
+                      to_string(method), test, model.seed, loop_option_name(loop.mode));
+      picture.world = world.get();
+      picture.run = &run;
+      picture.start = scenario.start;
+      picture.destination = scenario.destination;
+      picture.arrival_tolerance = config.arrival_tolerance;
+      out.add(fmt::format("{}-test{}.png", to_string(method), test),
+              plot::draw_loop_run(picture, plot::ImageFormat::png));
+      runs.push_back({{"method", std::string(to_string(method))},
+                      {"test", test},
+                      {"seed", model.seed},
+                      {"metrics", io::loop_metrics_to_json(run)},
+                      {"replans", io::loop_run_to_json(run, planner, scenario.start, scenario.destination,
+                                                       model, loop)["replans"]}});
+      const std::string error =
+          run.max_deviation ? fmt::format("{:.3f}", *run.max_deviation) : std::string("-");
+      table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", to_string(method), test, model.seed,
+                           to_string(run.outcome), run.replans.size(),
+                           run.replans_for(ReplanReason::deviation), error, run.collision ? "yes" : "no");
+      context.err << fmt::format("corridor: {} test {}: {}, {} re-plans{}\n", to_string(method), test,
+                                 to_string(run.outcome), run.replans.size(),
+                                 run.collision ? " (the footprint collides)" : "");
+    }
+  }
+  out.add("corridor.md",
+          fmt::format("# The corridor experiment, --loop {}\n\n{}: {} runs per method at {:.2f} m/s, driven "
+                      "by the realistic model (latency {} s, motor lag {} s, wheel speed noise {} m/s, seeds "
+                      "{}..{}).\n\n{}",
+                      loop_option_name(loop.mode), scenario.name, o.runs,
+                      SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(), o.latency,
+                      o.motor_lag, o.wheel_noise, o.seed, o.seed + o.runs - 1, table));
+  out.add("corridor.json",
+          json_text(nlohmann::json{{"loop", io::loop_params_to_json(loop)}, {"runs", runs}}, 1) + "\n");
+  out.commit();
+  context.out << table;
+  print_line(context.out,
+             fmt::format("corridor: figures (<method>-test<N>.png), corridor.md and corridor.json are in {}/",
+                         out.directory().string()));
+  context.exit_code = collided > 0 ? kExitTruePathCollided : short_of_goal > 0 ? kExitNotArrived : kExitOk;
 }
 
 void run_corridor(const CorridorOptions& o, Context& context) {
@@ -70,7 +139,9 @@ void run_corridor(const CorridorOptions& o, Context& context) {
       recorded_substeps(SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(), kControlRate,
                         world->grid.resolution(), scenario.path.string() + ": map resolution");
   check_run_size(scenario.planner, execution);
+  const LoopParams loop = loop_params(o.loop, kControlRate);
   if (context.check_only()) return;
+  if (loop.mode != LoopMode::open) return run_corridor_in_loop(o, loop, scenario, world, model, out, context);
 
   const auto map = std::make_shared<const CollisionMap>(world);
 
@@ -164,6 +235,7 @@ void add_corridor_command(CLI::App& app, Context& context) {
       ->transform(number_in("--wheel-noise"))
       ->capture_default_str();
   add_seed_option(*cmd, o->seed, "Seed of the first run; run N uses seed + N - 1");
+  add_loop_options(*cmd, o->loop);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); its files are written all together or not at all")
       ->required();

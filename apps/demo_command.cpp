@@ -10,7 +10,10 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "loop_options.hpp"
+#include "tentacles/io/loop_io.hpp"
 #include "tentacles/io/run_io.hpp"
+#include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/plan_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
 #include "work_bounds.hpp"
@@ -28,7 +31,87 @@ struct DemoOptions {
   std::string out = "demo-out";
   std::uint64_t seed = 22;
   std::vector<int> speed_sets = {0, 4, 8};
+  LoopOptions loop;
 };
+
+// --loop receding or replan-on-deviation: each set and method driven in that loop by both robot models, on
+// the same map as the open-loop demo; the same files, with the loop's metrics.
+void run_demo_in_loop(const DemoOptions& o, const LoopParams& loop, const std::shared_ptr<const World>& world,
+                      const MotionState& start, Vec2 destination, io::OutputSet& out, Context& context) {
+  const auto map = std::make_shared<const CollisionMap>(world);
+  const Robot robot = norma();
+  RobotModelParams thesis_model;
+  thesis_model.track_width = robot.track_width;
+  RobotModelParams realistic = documented_realistic_model(robot.track_width);
+  realistic.seed = o.seed;
+  nlohmann::json json_rows = nlohmann::json::array();
+  std::string table =
+      "| set | method | thesis model: outcome | re-plans | for deviation | biggest path error [m] | "
+      "collided | realistic model: outcome | re-plans | for deviation | biggest path error [m] | collided "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto error_text = [](const LoopRun& run) {
+    return run.max_deviation ? fmt::format("{:.3g}", *run.max_deviation) : std::string("-");
+  };
+  for (int k : o.speed_sets)
+    for (Method method : {Method::modified, Method::classic}) {
+      PlannerConfig config;
+      config.speed_set = k;
+      config.method = method;
+      config.control_period = 1.0 / loop.closed_loop.control_rate;
+      const Planner planner(map, robot, config);
+      const LoopRun ideal = run_loop(planner, planner.checker(), start, destination, thesis_model, loop);
+      const LoopRun real = run_loop(planner, planner.checker(), start, destination, realistic, loop);
+      const std::string stem = fmt::format("set{}-{}", k, to_string(method));
+      plot::LoopPicture picture;
+      picture.world = world.get();
+      picture.start = start;
+      picture.destination = destination;
+      picture.arrival_tolerance = config.arrival_tolerance;
+      picture.title =
+          fmt::format("{} tentacles, speed set {} (v = {:.3f} m/s), --loop {}, thesis robot model",
+                      to_string(method), k, planner.speed_set().speed(), loop_option_name(loop.mode));
+      picture.run = &ideal;
+      out.add(stem + ".png", plot::draw_loop_run(picture, plot::ImageFormat::png));
+      out.add(stem + ".svg", plot::draw_loop_run(picture, plot::ImageFormat::svg));
+      picture.title = fmt::format("{} tentacles, speed set {}, --loop {}, realistic robot model",
+                                  to_string(method), k, loop_option_name(loop.mode));
+      picture.run = &real;
+      out.add(stem + "-realistic.png", plot::draw_loop_run(picture, plot::ImageFormat::png));
+      out.add(stem + ".json",
+              json_text(io::loop_run_to_json(ideal, planner, start, destination, thesis_model, loop)) + "\n");
+      json_rows.push_back({{"speed_set", k},
+                           {"speed", planner.speed_set().speed()},
+                           {"method", std::string(to_string(method))},
+                           {"thesis_model", io::loop_metrics_to_json(ideal)},
+                           {"realistic_model", io::loop_metrics_to_json(real)}});
+      table += fmt::format(
+          "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", k, to_string(method),
+          to_string(ideal.outcome), ideal.replans.size(), ideal.replans_for(ReplanReason::deviation),
+          error_text(ideal), ideal.collision ? "yes" : "no", to_string(real.outcome), real.replans.size(),
+          real.replans_for(ReplanReason::deviation), error_text(real), real.collision ? "yes" : "no");
+      context.out << fmt::format(
+          "demo: set {} {:8}: thesis model {}, {} re-plans; realistic model {}, {} re-plans\n", k,
+          to_string(method), to_string(ideal.outcome), ideal.replans.size(), to_string(real.outcome),
+          real.replans.size());
+    }
+  out.add(
+      "summary.md",
+      fmt::format("# Modified against classic tentacles, --loop {}\n\nOne random map (seed {}), start (20, "
+                  "25), destination (65, 55), Norma, α = 0.2 rad/s², {} Hz; the thesis's robot model and the "
+                  "realistic one (seeded). The path error is the distance from the robot to the chain in "
+                  "force at its progress along it.\n\n{}",
+                  loop_option_name(loop.mode), o.seed, loop.closed_loop.control_rate, table));
+  out.add("summary.json", json_text(nlohmann::json{{"map_seed", o.seed},
+                                                   {"loop", io::loop_params_to_json(loop)},
+                                                   {"rows", json_rows}},
+                                    1) +
+                              "\n");
+  out.commit();
+  context.out << "\n" << table;
+  print_line(context.out,
+             fmt::format("demo: figures, runs and the summary are in {}/", out.directory().string()));
+  context.exit_code = kExitOk;
+}
 
 struct DemoRow {
   int speed_set;
@@ -54,6 +137,7 @@ void run_demo(const DemoOptions& o, Context& context) {
   PlannerConfig base;
   base.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
   check_speed_sets(base.pattern, o.speed_sets);
+  const LoopParams loop = loop_params(o.loop, 30.0);
   io::OutputSet out = output_directory(o.out, demo_files(o.speed_sets));
   if (context.check_only()) return;
 
@@ -65,6 +149,7 @@ void run_demo(const DemoOptions& o, Context& context) {
   const Vec2 destination{65.0, 55.0};
   const auto world =
       std::make_shared<const World>(random_obstacle_world(map_params, {{20.0, 25.0}, destination}));
+  if (loop.mode != LoopMode::open) return run_demo_in_loop(o, loop, world, start, destination, out, context);
   const auto map = std::make_shared<const CollisionMap>(world);
   const Robot robot = norma();
   context.out << fmt::format(
@@ -179,6 +264,7 @@ void add_demo_command(CLI::App& app, Context& context) {
       ->capture_default_str();
   add_seed_option(*cmd, o->seed, "Seed of the random map");
   add_speed_sets_option(*cmd, o->speed_sets);
+  add_loop_options(*cmd, o->loop);
   cmd->callback([o, &context] { run_demo(*o, context); });
 }
 

@@ -6,9 +6,12 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "loop_options.hpp"
 #include "model_options.hpp"
+#include "tentacles/io/loop_io.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/io/scenario.hpp"
+#include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
 #include "work_bounds.hpp"
 
@@ -27,7 +30,47 @@ struct SimulateOptions {
   bool no_quantize = false;
   ModelOptions model;
   std::string out;
+  LoopOptions loop;
 };
+
+// --loop receding or replan-on-deviation: the session's loop instead of the open-loop drive.
+void simulate_in_loop(const io::Scenario& scenario, const std::shared_ptr<const World>& world,
+                      const RobotModelParams& model, const LoopParams& loop, io::OutputSet& out,
+                      Context& context) {
+  const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
+  const LoopRun run = run_loop(planner, planner.checker(), scenario.start, scenario.destination, model, loop);
+  out.add(
+      "run.json",
+      json_text(io::loop_run_to_json(run, planner, scenario.start, scenario.destination, model, loop), 1) +
+          "\n");
+  plot::LoopPicture picture;
+  picture.title =
+      fmt::format("{}: {} tentacles, speed set {} (v = {:.3f} m/s), {} robot model, --loop {}", scenario.name,
+                  to_string(scenario.planner.method), scenario.planner.speed_set, planner.speed_set().speed(),
+                  to_string(model.kind), loop_option_name(loop.mode));
+  picture.world = world.get();
+  picture.run = &run;
+  picture.start = scenario.start;
+  picture.destination = scenario.destination;
+  picture.arrival_tolerance = scenario.planner.arrival_tolerance;
+  out.add("simulation.png", plot::draw_loop_run(picture, plot::ImageFormat::png));
+  out.add("simulation.svg", plot::draw_loop_run(picture, plot::ImageFormat::svg));
+  out.commit();
+  print_line(context.err, fmt::format("tentacles simulate: --loop {}: {}{}", loop_option_name(loop.mode),
+                                      to_string(run.outcome), run.message.empty() ? "" : ": " + run.message));
+  print_line(
+      context.err,
+      fmt::format("tentacles simulate: {} re-plans ({} for deviation) over {:.2f} m in {:.1f} s{}{}",
+                  run.replans.size(), run.replans_for(ReplanReason::deviation), run.driven_length, run.time,
+                  run.max_deviation ? fmt::format(", biggest path error {:.4g} m", *run.max_deviation)
+                                    : std::string(),
+                  run.collision ? fmt::format(", warning: the footprint collides at t = {:.2f} s ({})",
+                                              run.collision->time, to_string(run.collision->reason))
+                                : std::string(", the footprint is collision-free")));
+  print_line(context.err, "tentacles simulate: wrote " + out.path_of("run.json").string() +
+                              ", simulation.png and simulation.svg");
+  context.exit_code = exit_code_for(run);
+}
 
 void run_simulate(const SimulateOptions& o, Context& context) {
   io::Scenario scenario = io::read_scenario(o.scenario);
@@ -46,7 +89,9 @@ void run_simulate(const SimulateOptions& o, Context& context) {
       execution_params(o.model, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
                        world->grid.resolution(), scenario.path.string() + ": map resolution");
   check_run_size(scenario.planner, execution);
+  const LoopParams loop = loop_params(o.loop, o.model.control_rate);
   if (context.check_only()) return;
+  if (loop.mode != LoopMode::open) return simulate_in_loop(scenario, world, model, loop, out, context);
 
   scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
   const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
@@ -101,6 +146,7 @@ void add_simulate_command(CLI::App& app, Context& context) {
   cmd->add_flag("--no-quantize", o->no_quantize,
                 "Keep the pattern's lengths instead of rounding them to whole control periods");
   add_model_options(*cmd, o->model);
+  add_loop_options(*cmd, o->loop);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); run.json, simulation.png and "
                   "simulation.svg are written all together or not at all")

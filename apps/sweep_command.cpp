@@ -9,9 +9,12 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "loop_options.hpp"
 #include "model_options.hpp"
 #include "progress.hpp"
+#include "tentacles/io/loop_io.hpp"
 #include "tentacles/io/run_io.hpp"
+#include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
 #include "work_bounds.hpp"
 
@@ -32,7 +35,62 @@ struct SweepOptions {
   double resolution = 0.02;
   ModelOptions model;
   std::string out;
+  LoopOptions loop;
 };
+
+// The files of a sweep in a loop mode (receding, replan-on-deviation): the loop's columns, summary and
+// figure.
+void write_loop_sweep(const SweepOptions& o, const SweepParams& params, const std::vector<SweepRow>& rows,
+                      double seconds, io::OutputSet& out, Context& context) {
+  const auto summary = io::summarize_loop(rows, o.speed_sets);
+  out.add("sweep.csv", io::loop_sweep_to_csv(rows));
+  nlohmann::json json = {{"maps", o.maps},
+                         {"seed", o.seed},
+                         {"speed_sets", o.speed_sets},
+                         {"robot", params.robot.name},
+                         {"resolution", o.resolution},
+                         {"robot_model", io::robot_model_to_json(params.model)},
+                         {"loop", io::loop_params_to_json(params.loop)},
+                         {"jobs", params.jobs},
+                         {"seconds", seconds},
+                         {"summary", io::loop_summary_to_json(summary)}};
+  out.add("summary.json", json_text(json, 1) + "\n");
+  const std::string table = io::loop_summary_to_markdown(summary, params.loop.mode);
+  const bool deviation = params.loop.mode == LoopMode::replan_on_deviation;
+  const std::string loop_text =
+      deviation
+          ? fmt::format(
+                "re-planned from the measured state when it strays more than D = {} m from the "
+                "chain or the chain ends short",
+                params.loop.replan_deviation)
+          : fmt::format("receding horizon, a planning step at {} Hz",
+                        params.loop.closed_loop.control_rate / params.loop.closed_loop.ticks_per_replan);
+  out.add("summary.md",
+          fmt::format("# Sweep: {} random maps, seed {}, {} robot, {} model, --loop {}\n\nEach "
+                      "run {}; the footprint is checked along the true path without gaps.\n\n{}\n"
+                      "Took {:.1f} s on {} threads.\n",
+                      o.maps, o.seed, params.robot.name, to_string(params.model.kind),
+                      loop_option_name(params.loop.mode), loop_text, table, seconds, params.jobs));
+  std::vector<plot::ReplanBar> bars;
+  for (const auto& s : summary)
+    bars.push_back({s.speed_set, s.method, deviation ? s.deviation_replans_per_100m : s.replans_per_100m,
+                    s.arrived, s.collided});
+  const std::string title =
+      fmt::format("Modified against classic: {} random maps, {} robot model, --loop {}", o.maps,
+                  to_string(params.model.kind), loop_option_name(params.loop.mode));
+  const std::string label = deviation ? fmt::format("re-plans for deviation (D = {} m) per 100 m driven",
+                                                    params.loop.replan_deviation)
+                                      : "planning steps per 100 m driven";
+  out.add("sweep.png", plot::draw_replanning_sweep(title, label, bars, plot::ImageFormat::png));
+  out.add("sweep.svg", plot::draw_replanning_sweep(title, label, bars, plot::ImageFormat::svg));
+  out.commit();
+  context.out << table;
+  print_line(context.out,
+             fmt::format("sweep: {} runs in {:.1f} s on {} threads; wrote sweep.csv, summary.json, "
+                         "summary.md, sweep.png and sweep.svg in {}/",
+                         rows.size(), seconds, params.jobs, out.directory().string()));
+  context.exit_code = kExitOk;
+}
 
 void run_sweep_command(const SweepOptions& o, Context& context) {
   SweepParams params;
@@ -63,6 +121,7 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
     config.speed_set = k;
     check_run_size(config, params.execution);
   }
+  params.loop = loop_params(o.loop, o.model.control_rate);
   io::OutputSet out =
       output_directory(o.out, {"sweep.csv", "summary.json", "summary.md", "sweep.png", "sweep.svg"});
   if (context.check_only()) return;
@@ -71,6 +130,7 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
   // Ctrl-C ends the tool at once, with nothing written (main.cpp).
   const std::vector<SweepRow> rows = run_sweep(params, std::ref(progress));
   const double seconds = progress.finish();
+  if (params.loop.mode != LoopMode::open) return write_loop_sweep(o, params, rows, seconds, out, context);
 
   const auto summary = io::summarize(rows, o.speed_sets);
   out.add("sweep.csv", io::sweep_to_csv(rows));
@@ -123,6 +183,7 @@ void add_sweep_command(CLI::App& app, Context& context) {
       ->transform(number_in("--resolution", kResolution))
       ->capture_default_str();
   add_model_options(*cmd, o->model);
+  add_loop_options(*cmd, o->loop);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); its files are written all together or not at all")
       ->required();

@@ -88,6 +88,34 @@ PlannerConfig run_config(const SweepParams& params, int speed_set, Method method
   return config;
 }
 
+// One run of a sweep in a loop mode other than open.
+SweepRow loop_row(const Planner& planner, const SweepParams& params, const RobotModelParams& model, int index,
+                  std::uint64_t map_seed, int speed_set, Method method) {
+  const LoopRun run =
+      run_loop(planner, planner.checker(), params.start, params.destination, model, params.loop);
+  SweepRow row;
+  row.map = index;
+  row.map_seed = map_seed;
+  row.speed_set = speed_set;
+  row.method = method;
+  row.loop = params.loop.mode;
+  row.outcome = run.outcome;
+  if (!run.plans.empty()) {
+    row.status = run.plans.front().plan.status;
+    row.segments = static_cast<int>(run.plans.front().plan.segments.size());
+    row.length = run.plans.front().plan.length();
+  } else if (run.outcome == DriveOutcome::arrived) {
+    row.status = PlanStatus::arrived;
+  }
+  row.replans = static_cast<int>(run.replans.size());
+  row.deviation_replans = run.replans_for(ReplanReason::deviation);
+  row.driven_length = run.driven_length;
+  row.time = run.time;
+  row.max_path_error = run.max_deviation.value_or(0.0);
+  row.footprint_collided = run.collision.has_value();
+  return row;
+}
+
 }  // namespace
 
 std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<void(int done)>& progress,
@@ -110,6 +138,11 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
   detail::require_coordinate("destination.y", params.destination.y);
   validate(params.model);
   validate(params.execution);
+  validate(params.loop);
+  if (params.loop.mode != LoopMode::open &&
+      params.loop.closed_loop.control_rate != params.execution.control_rate)
+    detail::fail("loop.closed_loop.control_rate", params.loop.closed_loop.control_rate,
+                 "execution.control_rate = " + detail::format_number(params.execution.control_rate));
 
   std::vector<std::vector<SweepRow>> per_map(params.maps);
   auto run_map = [&](int index) {
@@ -121,6 +154,11 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
     for (int k : params.speed_sets)
       for (Method method : {Method::modified, Method::classic}) {
         const Planner planner(map, params.robot, run_config(params, k, method));
+        if (params.loop.mode != LoopMode::open) {
+          per_map[static_cast<std::size_t>(index)].push_back(
+              loop_row(planner, params, params.model, index, map_params.seed, k, method));
+          continue;
+        }
         const Run run =
             plan_and_drive(planner, params.start, params.destination, params.model, params.execution);
         SweepRow row;

@@ -10,6 +10,7 @@ add_executable(tentacles_tests
   test_simulator.cpp
   test_limits.cpp
   test_safety.cpp
+  test_replanning.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

@@ -8,6 +8,7 @@
 
 #include "tentacles/execution.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/replanning.hpp"
 #include "tentacles/world.hpp"
 
 namespace tentacles {
@@ -45,6 +46,9 @@ struct SweepParams {
   PlannerConfig planner;  // method and speed set are overwritten per run
   RobotModelParams model;
   ExecutionParams execution;
+  // How each run is driven. open (the default): plan_and_drive, as the thesis's chapter 6; else run_loop()
+  // in that mode, at execution.control_rate, the driven footprint checked against the map without gaps.
+  LoopParams loop;
 };
 
 struct SweepRow {
@@ -59,6 +63,17 @@ struct SweepRow {
   double rms_deviation = 0.0;    // [m]
   double max_cross_track = 0.0;  // [m]
   bool collided = false;
+  // A loop mode's run (SweepParams::loop.mode other than open); the fields above then stay at their
+  // defaults, but for status: the first chain's (replan_on_deviation) or arrived when the robot did
+  // (receding).
+  LoopMode loop = LoopMode::open;
+  DriveOutcome outcome = DriveOutcome::time_limit;
+  int replans = 0;                  // every re-plan after the first plan (receding: every planning step)
+  int deviation_replans = 0;        // those for a path error beyond D
+  double driven_length = 0.0;       // [m]
+  double time = 0.0;                // robot time at the end [s]
+  double max_path_error = 0.0;      // from the plan in force (replan_on_deviation) [m]
+  bool footprint_collided = false;  // of the true path, gapless
 };
 
 /// Runs work(i) once for each i in [0, count) on `jobs` threads (in 1..256, at most count used). `progress`

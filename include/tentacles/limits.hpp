@@ -65,6 +65,11 @@ inline constexpr int kMaxSafetyWalls = 100;
 inline constexpr int kMaxSafetyCases = kMaxSweepMaps;  // each case's seed is sweep_map_seed's
 inline constexpr double kMaxSafetyRuns = 1e6;          // cases x methods x models x robots
 
+// The loop modes (replanning.hpp).
+inline constexpr double kMaxReplanDeviation = 10.0;  // D, the path error that triggers a re-plan [m]
+inline constexpr int kMaxReplans = 100000;           // re-plans of one run
+inline constexpr double kMaxFollowerGain = 100.0;    // PlanFollower's lateral [1/m^2] and heading [1/m] gains
+
 // Work bounds: what one call may cost at most; a request beyond them is an InvalidArgument.
 inline constexpr int kMaxQuadraturePanels = 65536;  // of one clothoid advance (8 nodes each)
 inline constexpr double kMaxSweepSamples = 1e6;     // lattice samples of one collision sweep
