@@ -48,6 +48,7 @@ if(TENTACLES_BUILD_APPS)
   add_executable(tentacles_io_tests
     test_map_server.cpp
     test_scenario.cpp
+    test_closed_loop_corridor.cpp
   )
   target_link_libraries(tentacles_io_tests PRIVATE tentacles::tentacles tentacles::io PkgConfig::PNG ZLIB::ZLIB
                         fmt::fmt
