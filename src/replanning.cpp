@@ -169,7 +169,11 @@ LoopRun run_open(const Planner& planner, const CollisionChecker& truth, const Mo
   run.outcome =
       arrived ? DriveOutcome::arrived
               : (plan.status == PlanStatus::arrived ? DriveOutcome::plan_ended : outcome_of(plan.status));
-  if (arrived) run.message.clear();
+  if (arrived)
+    run.message.clear();
+  else if (plan.status == PlanStatus::arrived)
+    run.message =
+        "the chain arrives, the driven robot did not: its true path stays outside the arrival circle";
   return run;
 }
 

@@ -24,6 +24,7 @@ if(TENTACLES_BUILD_APPS)
     test_cli_limits.cpp
     test_cli_errors.cpp
     test_cli_safety.cpp
+    test_cli_loop.cpp
   )
   # The real binary for most tests; the commands library for the in-process checks (check-only mode).
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io tentacles_cli_commands
