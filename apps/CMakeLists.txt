@@ -7,6 +7,7 @@ add_library(tentacles_cli_commands STATIC
   plan_command.cpp
   model_options.cpp
   planning_options.cpp
+  loop_options.cpp
   work_bounds.cpp
   simulate_command.cpp
   demo_command.cpp

@@ -6,10 +6,13 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "loop_options.hpp"
 #include "model_options.hpp"
 #include "planning_options.hpp"
+#include "tentacles/io/loop_io.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/io/scenario.hpp"
+#include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
 #include "work_bounds.hpp"
 
@@ -31,6 +34,7 @@ struct SimulateOptions {
   bool no_quantize = false;
   bool control_rate_given = false;  // --control-rate on the command line, not its default
   bool no_figures = false;
+  LoopOptions loop;
 };
 
 void add_simulation_figures(const io::Scenario& scenario, const World& world, const Planner& planner,
@@ -43,6 +47,47 @@ void add_simulation_figures(const io::Scenario& scenario, const World& world, co
   picture.run = &run;
   out.add("simulation.png", plot::draw_simulation(picture, plot::ImageFormat::png));
   out.add("simulation.svg", plot::draw_simulation(picture, plot::ImageFormat::svg));
+}
+
+// --loop receding or replan-on-deviation: the session's loop instead of the open-loop drive.
+void simulate_in_loop(const io::Scenario& scenario, const std::shared_ptr<const World>& world,
+                      const RobotModelParams& model, const LoopParams& loop, const Quantisation& quantisation,
+                      bool figures, io::OutputSet& out, Context& context) {
+  const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
+  check_scenario_start(planner, scenario);
+  const LoopRun run = run_loop(planner, planner.checker(), scenario.start, scenario.destination, model, loop);
+  nlohmann::json json = io::loop_run_to_json(run, planner, scenario.start, scenario.destination, model, loop);
+  json["quantisation"] = quantisation_json(quantisation);
+  out.add("run.json", json_text(json, 1) + "\n");
+  if (figures) {
+    plot::LoopPicture picture;
+    picture.title =
+        fmt::format("{}: {} tentacles, speed set {} (v = {:.3f} m/s), {} robot model, --loop {}",
+                    scenario.name, to_string(scenario.planner.method), scenario.planner.speed_set,
+                    planner.speed_set().speed(), to_string(model.kind), loop_option_name(loop.mode));
+    picture.world = world.get();
+    picture.run = &run;
+    picture.start = scenario.start;
+    picture.destination = scenario.destination;
+    picture.arrival_tolerance = scenario.planner.arrival_tolerance;
+    out.add("simulation.png", plot::draw_loop_run(picture, plot::ImageFormat::png));
+    out.add("simulation.svg", plot::draw_loop_run(picture, plot::ImageFormat::svg));
+  }
+  out.commit();
+  print_line(context.err, fmt::format("tentacles simulate: --loop {}: {}{}", loop_option_name(loop.mode),
+                                      to_string(run.outcome), run.message.empty() ? "" : ": " + run.message));
+  print_line(
+      context.err,
+      fmt::format("tentacles simulate: {} re-plans ({} for deviation) over {:.2f} m in {:.1f} s{}{}",
+                  run.replans.size(), run.replans_for(ReplanReason::deviation), run.driven_length, run.time,
+                  run.max_deviation ? fmt::format(", biggest path error {:.4g} m", *run.max_deviation)
+                                    : std::string(),
+                  run.collision ? fmt::format(", warning: the footprint collides at t = {:.2f} s ({})",
+                                              run.collision->time, to_string(run.collision->reason))
+                                : std::string(", the footprint is collision-free")));
+  print_line(context.err, "tentacles simulate: wrote " + out.path_of("run.json").string() +
+                              (figures ? ", simulation.png and simulation.svg" : ""));
+  context.exit_code = exit_code_for(run);
 }
 
 void run_simulate(const SimulateOptions& o, Context& context) {
@@ -66,7 +111,10 @@ void run_simulate(const SimulateOptions& o, Context& context) {
       execution_params(controller, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
                        world->grid.resolution(), scenario.path.string() + ": map resolution");
   check_run_size(scenario.planner, execution);
+  const LoopParams loop = loop_params(o.loop, controller.control_rate);
   if (context.check_only()) return;
+  if (loop.mode != LoopMode::open)
+    return simulate_in_loop(scenario, world, model, loop, quantisation, !o.no_figures, out, context);
 
   scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
   const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
@@ -108,6 +156,7 @@ void add_simulate_command(CLI::App& app, Context& context) {
       ->transform(whole_number("--speed-set"));
   cmd->add_option("--seed", o->seed, "Override the random map's seed")->transform(seed_number("--seed"));
   add_model_options(*cmd, o->model);
+  add_loop_options(*cmd, o->loop);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); run.json, simulation.png and "
                   "simulation.svg are written all together or not at all")

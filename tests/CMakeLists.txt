@@ -12,6 +12,7 @@ add_executable(tentacles_tests
   test_limits.cpp
   test_safety.cpp
   test_session.cpp
+  test_replanning.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
@@ -26,6 +27,7 @@ if(TENTACLES_BUILD_APPS)
     test_cli_limits.cpp
     test_cli_errors.cpp
     test_cli_safety.cpp
+    test_cli_loop.cpp
   )
   # The real binary for most tests; the commands library for the in-process checks (check-only mode).
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io tentacles_cli_commands
@@ -50,6 +52,7 @@ if(TENTACLES_BUILD_APPS)
   add_executable(tentacles_io_tests
     test_map_server.cpp
     test_scenario.cpp
+    test_closed_loop_corridor.cpp
   )
   target_link_libraries(tentacles_io_tests PRIVATE tentacles::tentacles tentacles::io PkgConfig::PNG ZLIB::ZLIB
                         fmt::fmt
