@@ -143,13 +143,19 @@ LoopRun run_open(const Planner& planner, const CollisionChecker& truth, const Mo
   // The commands as execute_open_loop sends them, driven again through the gapless footprint check: the
   // same model and seed draw the same noise, command by command.
   DifferentialDriveSimulator recorder(model);
-  const Execution recorded = execute_open_loop(plan, start, recorder, execution);
+  ExecutionParams from = execution;
+  from.start_at_rest =
+      starts_at_rest(model);  // as plan_and_drive: the realistic chair sets off from standing
+  const Execution recorded = execute_open_loop(plan, start, recorder, from);
   const double speed = plan.segments.empty() ? 0.0 : plan.segments.front().tentacle.speed();
   ClosedLoopResult monitored;
   FootprintMonitor monitor(truth, params.closed_loop.clearance_limit, footprint_reach(truth, model, speed),
                            monitored);
   DifferentialDriveSimulator simulator(model);
-  simulator.reset(start, speed);
+  if (starts_at_rest(model))
+    simulator.reset_at_rest(start.pose);
+  else
+    simulator.reset(start, speed);
   monitor.begin(simulator.state());
   const double period = 1.0 / execution.control_rate;
   bool arrived = false;
@@ -236,7 +242,10 @@ LoopRun run_replanning(const Planner& planner, const CollisionChecker& truth, co
   ClosedLoopResult monitored;
   FootprintMonitor monitor(truth, loop.clearance_limit, footprint_reach(truth, model, speed), monitored);
   DifferentialDriveSimulator simulator(model);
-  simulator.reset(start, speed);
+  if (starts_at_rest(model))
+    simulator.reset_at_rest(start.pose);
+  else
+    simulator.reset(start, speed);
   monitor.begin(simulator.state());
 
   std::optional<PlanFollower> follower;

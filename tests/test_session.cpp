@@ -489,7 +489,7 @@ TEST(Session, PlannerPlanIsALoopOverTheSession) {
     if (trial % 5 == 1) config.max_iterations = 2;
     config.min_progress = test::uniform(rng, 0.0, 2.0);
     config.candidate_checks = trial % 4 == 0 ? CandidateChecks::all : CandidateChecks::until_chosen;
-    const Planner planner(prepare(world), norma(), config);
+    const Planner planner(prepare(world), simulated_norma(), config);
     const MotionState start = test::random_state_in_40m_world(rng);
     Vec2 goal{test::uniform(rng, 2.0, 38.0), test::uniform(rng, 2.0, 38.0)};
     if (trial % 10 == 3) goal.x = 41.0;  // off the map
