@@ -21,9 +21,15 @@ packages=(
   libcairo2-dev libpng-dev fonts-dejavu-core
 )
 if ((ros)); then
+  # The nodes' headers and libraries. ros-core-dev only recommends the Python message modules, which
+  # --no-install-recommends leaves out: they are listed below.
   packages+=(ros-core-dev libnav-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libtf2-ros-dev
-             libdiagnostic-msgs-dev libros-rosgraph-msgs-dev python3 python3-rospy python3-rostopic
-             python3-rosgraph-msgs python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-diagnostic-msgs)
+             libdiagnostic-msgs-dev libros-rosgraph-msgs-dev)
+  # What the integration tests (ros/test/*.py, through rosharness.py) import and run: rospy, rosgraph,
+  # roscore and roslaunch, and the messages geometry_msgs, nav_msgs, std_msgs, rosgraph_msgs, diagnostic_msgs.
+  # rosharness.py fails a test, naming the module, when one is missing.
+  packages+=(python3 python3-rospy python3-rosgraph python3-roslaunch python3-rostopic python3-rosgraph-msgs
+             python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-diagnostic-msgs)
 fi
 
 if ((fuzz)); then

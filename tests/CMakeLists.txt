@@ -41,6 +41,9 @@ if(NOT TENTACLES_SANITIZE)
   set_tests_properties(InstallAndFindPackage PROPERTIES PASS_REGULAR_EXPRESSION "tentacle 68 ends at")
 endif()
 
+# scripts/ctest.sh, the runner of scripts/test.sh and .ci/run: a skipped test fails it and is named.
+add_test(NAME ScriptsCtest.skips COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ctest_skip_test.sh ${CMAKE_SOURCE_DIR})
+
 # The ROS map_server loader, against hand-made maps and the shared benchmark maps (read-only; a missing one fails).
 # libpng writes the test's own PNGs.
 if(TENTACLES_BUILD_APPS)

@@ -8,7 +8,7 @@ module or roscore is a failure too: scripts/install-deps.sh installs them); a ha
 """
 
 import argparse
-import importlib.util
+import importlib
 import math
 import os
 import shutil
@@ -438,6 +438,18 @@ class Context:
         return pid if code == 1 else None
 
 
+# The Python modules the tests use, with the Debian 12 package of each (scripts/install-deps.sh installs them).
+REQUIRED_MODULES = (
+    ("rospy", "python3-rospy"),
+    ("rosgraph", "python3-rosgraph"),
+    ("geometry_msgs.msg", "python3-geometry-msgs"),
+    ("nav_msgs.msg", "python3-nav-msgs"),
+    ("std_msgs.msg", "python3-std-msgs"),
+    ("rosgraph_msgs.msg", "python3-rosgraph-msgs"),
+    ("diagnostic_msgs.msg", "python3-diagnostic-msgs"),
+)
+
+
 def main(body, description, add_arguments=None, deadline=150.0):
     """Runs body(ctx) with a master environment set up; prints the summary and the failures; returns 0 or 1.
     `deadline`: the hard limit of wall time [s], or a function of the parsed arguments that gives it."""
@@ -451,15 +463,20 @@ def main(body, description, add_arguments=None, deadline=150.0):
     if callable(deadline):
         deadline = deadline(args)
 
-    for module in ("rospy", "rosgraph", "geometry_msgs", "nav_msgs", "std_msgs", "rosgraph_msgs",
-                   "diagnostic_msgs"):
-        if importlib.util.find_spec(module) is None:
-            print(f"{name}: FAILED: {sys.executable} has no Python module {module} "
-                  "(scripts/install-deps.sh installs Debian's python3-* ROS packages)")
+    # Everything the tests import, imported here: a missing or broken one fails the test in one line that names
+    # the module and its Debian package, never a skip. (importlib.util.find_spec alone would pass a package
+    # whose .msg module is missing.)
+    for module, package in REQUIRED_MODULES:
+        try:
+            importlib.import_module(module)
+        except ImportError as e:
+            print(f"{name}: FAILED: {sys.executable} cannot import the Python module {module} ({e}): install "
+                  f"Debian's {package} (scripts/install-deps.sh does)")
             return 1
-    for tool in ("roscore", "roslaunch"):
+    for tool, package in (("roscore", "python3-roslaunch"), ("roslaunch", "python3-roslaunch")):
         if shutil.which(tool) is None:
-            print(f"{name}: FAILED: {tool} is not installed (Debian: ros-core)")
+            print(f"{name}: FAILED: {tool} is not on PATH: install Debian's {package} "
+                  "(scripts/install-deps.sh does)")
             return 1
 
     tmp = tempfile.mkdtemp(prefix=f"tentacles-{name}-")
