@@ -15,6 +15,7 @@
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/robot.hpp"
+#include "tentacles/session.hpp"
 #include "tentacles/simulator.hpp"
 #include "tentacles/speed_set.hpp"
 #include "tentacles/world.hpp"
@@ -547,6 +548,138 @@ std::unique_ptr<PlanRun> Planner::plan(const State& start, const Point& goal,
     impl->follower.emplace(impl->plan, impl->start,
                            tentacles::FollowerGains{gains.lateral, gains.heading, gains.max_path_error});
   return std::unique_ptr<PlanRun>(new PlanRun(std::move(impl)));
+}
+
+// --- the receding horizon
+// ------------------------------------------------------------------------------------
+
+namespace {
+
+SessionStatus from_library(t::SessionStatus status) {
+  switch (status) {
+    case t::SessionStatus::driving:
+      return SessionStatus::driving;
+    case t::SessionStatus::committed:
+      return SessionStatus::committed;
+    case t::SessionStatus::arrived:
+      return SessionStatus::arrived;
+    case t::SessionStatus::blocked:
+      return SessionStatus::blocked;
+    case t::SessionStatus::no_progress:
+      return SessionStatus::no_progress;
+    case t::SessionStatus::iteration_limit:
+      return SessionStatus::iteration_limit;
+    case t::SessionStatus::destination_invalid:
+      return SessionStatus::destination_invalid;
+    case t::SessionStatus::unusable_measurement:
+      return SessionStatus::unusable_measurement;
+  }
+  return SessionStatus::blocked;
+}
+
+t::SessionStatus to_library(SessionStatus status) {
+  for (const t::SessionStatus s :
+       {t::SessionStatus::driving, t::SessionStatus::committed, t::SessionStatus::arrived,
+        t::SessionStatus::blocked, t::SessionStatus::no_progress, t::SessionStatus::iteration_limit,
+        t::SessionStatus::destination_invalid, t::SessionStatus::unusable_measurement})
+    if (from_library(s) == status) return s;
+  return t::SessionStatus::blocked;
+}
+
+t::SessionParams to_library(const SessionSettings& s) {
+  t::SessionParams p;
+  p.progress_timeout = s.progress_timeout;
+  p.commitment_tolerance = s.commitment_tolerance;
+  p.min_commitment_length = s.min_commitment_length;
+  translated([&] {
+    t::validate(p);
+    return 0;
+  });
+  return p;
+}
+
+}  // namespace
+
+std::string to_string(SessionStatus status) {
+  return std::string(t::to_string(to_library(status)));
+}
+
+bool is_final(SessionStatus status) {
+  return t::is_final(to_library(status));
+}
+
+void validate(const SessionSettings& settings) {
+  to_library(settings);
+}
+
+struct Session::Impl {
+  // The session's own copy of the planner, which the library's session refers to: use() replaces it in
+  // place, so that a new map changes the world and nothing of the session's state.
+  t::Planner planner;
+  t::PlanningSession session;
+  t::Vec2 goal;
+
+  Impl(const t::Planner& p, t::Vec2 g, const t::MotionState& start, const t::SessionParams& params)
+      : planner(p), session(planner, g, start, params), goal(g) {}
+};
+
+Session::Session(const Planner& planner, const Point& goal, const State& start,
+                 const SessionSettings& settings) {
+  const t::SessionParams params = to_library(settings);
+  impl_ = translated([&] {
+    return std::make_unique<Impl>(planner.impl_->planner, t::Vec2{goal.x, goal.y}, to_library(start), params);
+  });
+}
+
+Session::~Session() = default;
+
+SessionUpdate Session::update(const State& measured, double speed, double time, bool plan,
+                              int points_per_candidate, double path_spacing) {
+  t::SessionInput input;
+  input.time = time;
+  input.measured = to_library(measured);
+  input.measured_speed = speed;
+  input.plan = plan;
+  const t::SessionUpdate u = translated([&] { return impl_->session.update(input); });
+  SessionUpdate out;
+  out.status = from_library(u.status);
+  out.command = {u.command.speed, u.command.yaw_rate};
+  out.zoom = u.zoom;
+  out.message = u.message;
+  out.distance = std::hypot(impl_->goal.x - measured.pose.x, impl_->goal.y - measured.pose.y);
+  if (u.tentacle) {
+    out.tentacle = u.tentacle->index();
+    if (u.step) {
+      if (!(path_spacing > 0.0)) throw Error("path_spacing = " + number(path_spacing) + ": must be > 0 [m]");
+      for (const auto& s : sample(*u.tentacle, u.checked_length, path_spacing))
+        out.path.push_back(from_library(s.pose));
+    }
+  }
+  if (u.step) {
+    out.planned = true;
+    out.candidates = candidates_of(*u.step, points_per_candidate);
+  }
+  return out;
+}
+
+void Session::use(const Planner& planner) {
+  impl_->planner = planner.impl_->planner;
+}
+
+SessionStatus Session::status() const {
+  return from_library(impl_->session.status());
+}
+double Session::total_distance() const {
+  return impl_->session.total_distance();
+}
+double Session::travelled() const {
+  return impl_->session.travelled();
+}
+int Session::steps() const {
+  return impl_->session.steps();
+}
+int Session::committed_steps() const {
+  return impl_->session.committed_steps();
 }
 
 // --- simulation

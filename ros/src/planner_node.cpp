@@ -1,7 +1,7 @@
 // tentacles_planner: the modified-tentacles planner as a ROS 1 node. Every planning decision is the library's
-// (Planner::step in receding_horizon mode, Planner::plan in thesis mode, the code the CLI runs, through
-// core.hpp); this file gathers the inputs, keeps the robot safe when they are missing or wrong, and
-// publishes.
+// (its PlanningSession in receding_horizon mode: arrival, the progress window, the commitment to the last
+// feasible tentacle; Planner::plan and its follower in thesis mode; the code the CLI runs, through core.hpp);
+// this file gathers the inputs, keeps the robot safe when they are missing, wrong or late, and publishes.
 //
 // Two threads. The control thread (the global callback queue: the control timer, odometry, goals, cancel)
 // publishes cmd_vel at ~control_rate whatever the planner does. The planning thread (its own queue and
@@ -50,8 +50,6 @@ namespace tentacles_ros {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 /// printf into a std::string; the attribute lets the compiler check each format against its arguments.
 [[gnu::format(printf, 1, 2)]] std::string format(const char* pattern, ...) {
   va_list args, again;
@@ -84,12 +82,12 @@ struct Settings {
   double transform_timeout =
       1.0;  // the pose from tf may be this old; 0: any age [s]. Above odom_timeout, so
             // that lost odometry (which also stops tf from a simulator) is reported as such
-  double progress_timeout = 30.0;  // receding_horizon: give up after this long without progress [s]
-  double step_deadline = 0.2;      // receding_horizon: a step running longer brakes the robot [s]
-  double plan_deadline = 5.0;      // thesis: a plan taking longer fails the goal [s]
-  double path_spacing = 0.05;      // between the poses of the published path [m]
-  int marker_points = 40;          // LINE_STRIP vertices per tentacle marker
-  bool ramp_yaw_rate = true;       // cmd_vel's yaw rate moves toward omega_j at no more than alpha
+  core::SessionSettings session;  // receding_horizon: the library's PlanningSession's own settings
+  double step_deadline = 0.2;     // receding_horizon: a step running longer brakes the robot [s]
+  double plan_deadline = 5.0;     // thesis: a plan taking longer fails the goal [s]
+  double path_spacing = 0.05;     // between the poses of the published path [m]
+  int marker_points = 40;         // LINE_STRIP vertices per tentacle marker
+  bool ramp_yaw_rate = true;      // cmd_vel's yaw rate moves toward omega_j at no more than alpha
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
   InputLimits limits;      // what the topics may carry
   CommandLimits commands;  // what cmd_vel may carry
@@ -117,9 +115,9 @@ Settings read_settings(ParamReader& p) {
   s.transform_timeout = p.real("transform_timeout", s.transform_timeout);
   if (!(s.transform_timeout >= 0.0 && s.transform_timeout <= 60.0))
     p.fail("transform_timeout", format("= %g: must be in [0, 60] s (0: any age)", s.transform_timeout));
-  s.progress_timeout = p.real("progress_timeout", s.progress_timeout);
-  if (!(s.progress_timeout > 0.0 && s.progress_timeout <= 3600.0))
-    p.fail("progress_timeout", format("= %g: must be in (0, 3600] s", s.progress_timeout));
+  s.session.progress_timeout = p.real("progress_timeout", s.session.progress_timeout);
+  if (!(s.session.progress_timeout > 0.0 && s.session.progress_timeout <= 3600.0))
+    p.fail("progress_timeout", format("= %g: must be in (0, 3600] s", s.session.progress_timeout));
   s.step_deadline = p.real("step_deadline", s.step_deadline);
   if (!(s.step_deadline > 0.0 && s.step_deadline <= 10.0))
     p.fail("step_deadline", format("= %g: must be in (0, 10] s", s.step_deadline));
@@ -156,6 +154,9 @@ Settings read_settings(ParamReader& p) {
   s.robot = read_robot(p);
   s.padding = p.real("footprint_padding", s.padding);
   validated([&] { s.planning_robot = core::padded(s.robot, s.padding); });
+  // The robot may drive on along the last feasible tentacle while its footprint is within half the padding
+  // of it (at least 1 cm), and only while the rest lasts until the next planning step: v_k / replan_rate.
+  s.session.commitment_tolerance = std::max(0.5 * s.padding, 0.01);
 
   // What cmd_vel may carry: the speed set's v_k, and the tightest tentacle's yaw rate at the smallest zoom
   // plus, in thesis mode, the follower's largest correction.
@@ -165,6 +166,8 @@ Settings read_settings(ParamReader& p) {
     step_yaw_rate = core::max_step_yaw_rate(s.planner);
   });
   s.commands.max_speed = speed;
+  s.session.min_commitment_length = speed / s.replan_rate;
+  validated([&] { core::validate(s.session); });
   s.commands.max_yaw_rate =
       step_yaw_rate +
       (s.mode == Mode::thesis ? speed * (s.gains.lateral * s.gains.max_path_error + s.gains.heading) : 0.0);
@@ -215,7 +218,6 @@ class PlannerNode {
         odom_tracker_(s_.limits),
         tf_tracker_(s_.limits) {
     planning_nh_.setCallbackQueue(&planning_queue_);
-    for (const core::Point& v : s_.planning_robot.footprint) reach_ = std::max(reach_, std::hypot(v.x, v.y));
     cmd_pub_ = nh.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     path_pub_ = nh.advertise<nav_msgs::Path>("plan", 1, true);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("tentacles", 1, true);
@@ -252,12 +254,11 @@ class PlannerNode {
   struct Goal {
     std::uint64_t generation = 0;  // generation_ when it was accepted
     core::Point point;
-    double total_distance = 0.0;  // from where it was accepted [m]
-    double travelled = 0.0;       // driven since [m]
-    core::Pose last_pose;
-    double best_distance = INFINITY;
-    ros::Time best_time, accepted;
-    int steps = 0;                            // receding_horizon: Planner::step calls ...
+    ros::Time accepted;
+    // receding_horizon: the library's loop for this goal. Called by one thread at a time: the planning
+    // thread while in_flight_ is set, else either thread under mutex_.
+    std::shared_ptr<core::Session> session;
+    int steps = 0;                            // receding_horizon: planning updates ...
     double step_ms = 0.0, max_step_ms = 0.0;  // ... their total and longest wall time
   };
   /// A goal that passed the message checks, waiting for the planning thread to check it against the map.
@@ -276,11 +277,6 @@ class PlannerNode {
     std::uint64_t generation = 0;
     ros::Time started;
     bool missed = false;  // the control thread found it past its deadline
-  };
-  struct Commitment {
-    core::Command command;
-    double until = 0.0;            // Goal::travelled at the end of the tentacle's checked length [m]
-    std::vector<core::Pose> path;  // the tentacle, every ~path_spacing along that length
   };
   struct Refusals {
     std::uint64_t count = 0;
@@ -450,9 +446,10 @@ class PlannerNode {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         have_map_ = true;
-        // The last chosen tentacle was checked on the old map: it must not be driven on past its next step.
-        committed_.reset();
         if (!goal_) return;
+        // The receding horizon's session goes on over the new map: the last chosen tentacle, checked on the
+        // old one, is driven on only where the new map leaves its rest free.
+        if (goal_->session) goal_->session->use(*planner_);
         // The thesis mode's chain was checked on the old map: it is planned anew from where the robot is.
         // The receding horizon plans on the new map from its next step, now.
         if (s_.mode == Mode::thesis) {
@@ -499,20 +496,27 @@ class PlannerNode {
     Goal goal;
     goal.generation = pending.generation;
     goal.point = pending.point;
-    goal.total_distance =
+    goal.accepted = ros::Time::now();
+    const double distance =
         std::hypot(goal.point.x - measured->state.pose.x, goal.point.y - measured->state.pose.y);
-    goal.last_pose = measured->state.pose;
-    goal.best_distance = goal.total_distance;
-    goal.accepted = goal.best_time = ros::Time::now();
-    goal_ = goal;
+    if (s_.mode == Mode::receding_horizon) {
+      try {
+        goal.session = std::make_shared<core::Session>(*planner_, goal.point, measured->state, s_.session);
+      } catch (const core::Error& e) {
+        return reject(std::string("cannot plan from the measured state: ") + e.what());
+      }
+      if (goal.session->status() == core::SessionStatus::destination_invalid)
+        return reject("the planner refused the goal");
+    }
+    goal_ = std::move(goal);
     ROS_INFO("tentacles_planner: goal (%.3f, %.3f) accepted, %.2f m from the robot at (%.3f, %.3f, %.3f)",
-             goal.point.x, goal.point.y, goal.total_distance, measured->state.pose.x, measured->state.pose.y,
+             goal_->point.x, goal_->point.y, distance, measured->state.pose.x, measured->state.pose.y,
              measured->state.pose.theta);
     if (s_.mode == Mode::thesis) {
       set_status("driving", "planning the chain");
       plan_thesis(lock, measured->state);
     } else {
-      set_status("driving", format("goal accepted, %.2f m to go", goal.total_distance));
+      set_status("driving", format("goal accepted, %.2f m to go", distance));
     }
   }
 
@@ -571,7 +575,7 @@ class PlannerNode {
       return;
     }
     if (run->segment_count() == 0)  // already within the tolerance
-      return arrive(std::hypot(point.x - start.pose.x, point.y - start.pose.y));
+      return arrive(std::hypot(point.x - start.pose.x, point.y - start.pose.y), 0.0);
     run_ = std::move(run);
     shown_segment_ = -1;
     path_pub_.publish(path_msg(run_->path(s_.path_spacing), s_.map_frame, ros::Time::now()));
@@ -579,46 +583,32 @@ class PlannerNode {
     set_status("driving", run_->message());
   }
 
-  /// Receding horizon: one Planner::step from the measured state, without the lock, under ~step_deadline.
+  /// Receding horizon: one planning update of the goal's session from the measured state, without the lock,
+  /// under ~step_deadline. The session decides; this publishes what it decided.
   void step() {
     std::unique_lock<std::mutex> lock(mutex_);
-    if (!goal_ || !planner_ || (in_flight_ && in_flight_->generation == goal_->generation)) return;
+    if (!goal_ || !goal_->session || (in_flight_ && in_flight_->generation == goal_->generation)) return;
     const std::optional<Measured> measured = fresh_measurement();
     if (!measured) {
       command_.reset();  // the control loop stops the robot and says why
-      committed_.reset();
       return;
     }
     if (!goal_) return;  // measuring found the pose jumped, and dropped the goal
-    const core::State state = measured->state;
-    Goal& goal = *goal_;
-    goal.travelled += std::hypot(state.pose.x - goal.last_pose.x, state.pose.y - goal.last_pose.y);
-    goal.last_pose = state.pose;
-    const double distance = std::hypot(goal.point.x - state.pose.x, goal.point.y - state.pose.y);
-    if (distance <= s_.planner.arrival_tolerance) return arrive(distance);
+    const std::shared_ptr<core::Session> session = goal_->session;
+    const std::uint64_t generation = goal_->generation;
     const ros::Time now = ros::Time::now();
-    if (distance < goal.best_distance - s_.planner.min_progress) {
-      goal.best_distance = distance;
-      goal.best_time = now;
-    } else if ((now - goal.best_time).toSec() > s_.progress_timeout) {
-      return finish(
-          "failed",
-          format("no_progress: %.1f s without coming %.2f m nearer than %.2f m to the goal (the greedy "
-                 "heuristic is stuck, e.g. behind a wall): stopping",
-                 (now - goal.best_time).toSec(), s_.planner.min_progress, goal.best_distance));
-    }
-    const std::uint64_t generation = goal.generation;
-    const core::Point point = goal.point;
-    const double travelled = goal.travelled;
-    const double zoom = planner_->zoom(distance, goal.total_distance);
     const bool show = marker_pub_.getNumSubscribers() > 0;
     in_flight_ = InFlight{generation, now, false};
     lock.unlock();
 
     const auto started = std::chrono::steady_clock::now();
-    core::Step step;
+    core::SessionUpdate update;
+    std::string refused;  // the library refused the update's input (a clock that went back)
     try {
-      step = planner_->step(state, point, zoom, travelled, show ? s_.marker_points : 0, s_.path_spacing);
+      update = session->update(measured->state, measured->speed, now.toSec(), true,
+                               show ? s_.marker_points : 0, s_.path_spacing);
+    } catch (const core::Error& e) {
+      refused = e.what();
     } catch (...) {
       lock.lock();
       in_flight_.reset();
@@ -638,69 +628,43 @@ class PlannerNode {
       ++stats_.late_results;
       return;
     }
+    if (!refused.empty()) return finish("failed", "the planning session refused the update: " + refused);
     ++goal_->steps;
     goal_->step_ms += ms;
     goal_->max_step_ms = std::max(goal_->max_step_ms, ms);
-    if (show) marker_pub_.publish(markers_.update(step.candidates, s_.map_frame, now));
-    if (!step.chosen) {
-      // Every tentacle from here is blocked. The last chosen one was checked along its whole length (and its
-      // end has a way on): drive on along it while it lasts, then stop.
-      const double off = committed_ ? off_tentacle(state.pose, committed_->path) : 0.0;
-      if (committed_ && goal_->travelled < committed_->until && off > commitment_tolerance()) {
-        // The tentacle was checked, not the robot's way: a robot that has left it drives unchecked ground.
-        command_.reset();
-        committed_.reset();
-        ROS_WARN_THROTTLE(1.0,
-                          "tentacles_planner: %s, and the robot is %.3f m off the last feasible tentacle",
-                          step.message.c_str(), off);
-        set_status("blocked", format("%s, and the robot is %.3f m off the last feasible tentacle (at most "
-                                     "%.3f m): stopping",
-                                     step.message.c_str(), off, commitment_tolerance()));
-        return;
-      }
-      if (committed_ && goal_->travelled < committed_->until) {
-        command_ = committed_->command;
-        command_time_ = ros::Time::now();
-        ROS_WARN_THROTTLE(
-            1.0, "tentacles_planner: %s; driving on along the last feasible tentacle, %.2f m of it left",
-            step.message.c_str(), committed_->until - goal_->travelled);
-        set_status("driving", format("on the last feasible tentacle, %.2f m to go", distance));
-        return;
-      }
-      command_.reset();
-      committed_.reset();
-      ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", step.message.c_str());
-      set_status("blocked", step.message);
-      return;
-    }
-    command_ = step.command;
-    command_time_ = ros::Time::now();
-    committed_ = Commitment{step.command, goal_->travelled + step.candidates[*step.chosen].checked_length,
-                            step.chosen_path};
-    path_pub_.publish(path_msg(step.chosen_path, s_.map_frame, now));
-    set_status("driving", format("tentacle %d, zoom %.2f, %.2f m to go", step.candidates[*step.chosen].index,
-                                 zoom, distance));
+    if (show && update.planned) marker_pub_.publish(markers_.update(update.candidates, s_.map_frame, now));
+    publish_decision(update, now);
   }
 
-  /// How far the robot's footprint may be from where it would be on the last feasible tentacle, for the robot
-  /// to drive on along it: half the padding, at least 1 cm [m].
-  double commitment_tolerance() const { return std::max(0.5 * s_.padding, 0.01); }
-
-  /// How far a pose is from a path: the distance to its nearest point plus the heading error there times the
-  /// footprint's reach, a bound on how far any point of the footprint is from where it would be [m].
-  double off_tentacle(const core::Pose& pose, const std::vector<core::Pose>& path) const {
-    double best = INFINITY;
-    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-      const core::Pose &a = path[i], &b = path[i + 1];
-      const double dx = b.x - a.x, dy = b.y - a.y, length2 = dx * dx + dy * dy;
-      const double t =
-          length2 > 0.0 ? std::clamp(((pose.x - a.x) * dx + (pose.y - a.y) * dy) / length2, 0.0, 1.0) : 0.0;
-      const double turn =
-          std::remainder(pose.theta - (a.theta + t * std::remainder(b.theta - a.theta, 2 * kPi)), 2 * kPi);
-      best =
-          std::min(best, std::hypot(pose.x - a.x - t * dx, pose.y - a.y - t * dy) + std::abs(turn) * reach_);
+  /// What the session decided, on cmd_vel (through the control loop), ~status and the path.
+  void publish_decision(const core::SessionUpdate& update, const ros::Time& now) {
+    const std::string name = core::to_string(update.status);
+    switch (update.status) {
+      case core::SessionStatus::driving:
+        command_ = update.command;
+        command_time_ = ros::Time::now();
+        if (update.planned) path_pub_.publish(path_msg(update.path, s_.map_frame, now));
+        return set_status("driving", update.message);
+      case core::SessionStatus::committed:
+        command_ = update.command;
+        command_time_ = ros::Time::now();
+        ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", update.message.c_str());
+        return set_status("driving", update.message);
+      case core::SessionStatus::arrived:
+        return arrive(update);
+      case core::SessionStatus::blocked:
+        command_.reset();
+        ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", update.message.c_str());
+        return set_status("blocked", update.message);
+      case core::SessionStatus::unusable_measurement:
+        command_.reset();
+        ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", update.message.c_str());
+        return set_status("stopped", "the measured state is out of the planner's range: " + update.message);
+      case core::SessionStatus::no_progress:
+      case core::SessionStatus::iteration_limit:
+      case core::SessionStatus::destination_invalid:
+        return finish("failed", name + ": " + update.message + ": stopping");
     }
-    return best;
   }
 
   // --- goals (either thread, under the lock) ---------------------------------------------------------------
@@ -717,17 +681,17 @@ class PlannerNode {
     goal_.reset();
     run_.reset();
     command_.reset();
-    committed_.reset();
   }
 
-  void arrive(double distance) {
-    if (run_) goal_->travelled = run_->progress();
+  void arrive(const core::SessionUpdate& update) { arrive(update.distance, goal_->session->travelled()); }
+
+  void arrive(double distance, double travelled) {
     if (goal_->steps > 0)
       ROS_INFO("tentacles_planner: %d planning steps, %.2f ms on average, %.2f ms at most", goal_->steps,
                goal_->step_ms / goal_->steps, goal_->max_step_ms);
     const double seconds = (ros::Time::now() - goal_->accepted).toSec();
     finish("arrived", format("within %.3f m of the goal (tolerance %g m) after %.1f s and %.2f m", distance,
-                             s_.planner.arrival_tolerance, seconds, goal_->travelled));
+                             s_.planner.arrival_tolerance, seconds, travelled));
   }
 
   void finish(const std::string& status, const std::string& detail) {
@@ -844,7 +808,6 @@ class PlannerNode {
       return finish("failed", format("planning has run for %.2f s, over ~plan_deadline = %.2f s: stopping",
                                      running, deadline));
     command_.reset();
-    committed_.reset();
     ROS_WARN_THROTTLE(
         1.0,
         "tentacles_planner: the planning step has run for %.3f s, over ~step_deadline = %.3f s (%llu missed "
@@ -868,7 +831,6 @@ class PlannerNode {
       measured_.reset();
       last_why_ = why;
       publish_zero();
-      committed_.reset();  // once stopped, the robot no longer drives that tentacle
       if (goal_) {
         ROS_WARN_THROTTLE(1.0, "tentacles_planner: stopping: %s", why.c_str());
         if (!stopped_) set_status("stopped", why);  // once: the reason's numbers change every tick
@@ -886,13 +848,24 @@ class PlannerNode {
     if (!goal_) return publish_zero();
     const bool resumed = std::exchange(stopped_, false);
     if (resumed) ROS_INFO("tentacles_planner: inputs are back: driving on");
-    const double distance = std::hypot(goal_->point.x - state->pose.x, goal_->point.y - state->pose.y);
-    if (distance <= s_.planner.arrival_tolerance) return arrive(distance);
     if (s_.mode == Mode::thesis) {
+      const double distance = std::hypot(goal_->point.x - state->pose.x, goal_->point.y - state->pose.y);
+      if (distance <= s_.planner.arrival_tolerance) return arrive(distance, run_ ? run_->progress() : 0.0);
       if (!run_) return publish_zero();  // still planning
       return follow(*state, distance, resumed);
     }
-    // receding_horizon: the last chosen tentacle's command, while it is fresh.
+    // receding_horizon: between two planning steps the session judges arrival at the control rate (not while
+    // a step runs on the planning thread: the session has one caller at a time). Then the last chosen
+    // tentacle's command, while it is fresh.
+    if (goal_->session && !in_flight_) {
+      core::SessionUpdate update;
+      try {
+        update = goal_->session->update(*state, odom_->speed, now.toSec(), false, 0, s_.path_spacing);
+      } catch (const core::Error& e) {
+        return finish("failed", std::string("the planning session refused the update: ") + e.what());
+      }
+      if (update.status == core::SessionStatus::arrived) return arrive(update);
+    }
     if (!command_) return publish_zero();
     const double max_age = std::max(3.0 / s_.replan_rate, 0.5);
     const double age = (now - command_time_).toSec();
@@ -1070,11 +1043,9 @@ class PlannerNode {
   std::optional<InFlight> in_flight_;
   std::optional<core::Command> command_;  // receding_horizon: the chosen tentacle's (v_k, omega_j)
   ros::Time command_time_;
-  std::optional<Commitment> committed_;  // receding_horizon: the last chosen tentacle
-  std::unique_ptr<core::PlanRun> run_;   // thesis: the chain and its follower
+  std::unique_ptr<core::PlanRun> run_;  // thesis: the chain and its follower
   int shown_segment_ = -1;
   std::optional<double> last_yaw_rate_;  // the yaw rate last sent on cmd_vel, none after a stop [rad/s]
-  double reach_ = 0.0;                   // the footprint's farthest point from the axle midpoint [m]
   bool stopped_ = false;                 // stopped for missing inputs while a goal is active
   TentacleMarkers markers_;
   std::string last_status_;

@@ -1,11 +1,12 @@
 // The nodes' boundary to the library (core.hpp) and the thesis mode's follower, against the library itself
-// (C++20, no ROS): the corridor map files, maps and clearances, planning through core, and the follower
-// driving the library's simulator.
+// (C++20, no ROS): the corridor map files, maps and clearances, planning through core, the receding horizon's
+// session against the library's, and the follower driving the library's simulator.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -17,6 +18,7 @@
 #include "tentacles/io/scenario.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/session.hpp"
 #include "tentacles/simulator.hpp"
 #include "tentacles_ros/core.hpp"
 
@@ -322,6 +324,242 @@ TEST(RosCore, DestinationsAreChecked) {
   ASSERT_TRUE(inside);
   EXPECT_NE(inside->find("inside an obstacle"), std::string::npos) << *inside;
   EXPECT_TRUE(planner.check_destination({20.0, 2.0}));  // off the map
+}
+
+// --- the receding horizon's session through core.hpp -----------------------------------------------------
+
+// The node's session settings for the corridor (ros/config/norma_corridor.yaml: padding 0.05 m, 10 Hz).
+core::SessionSettings corridor_session() {
+  core::SessionSettings s;
+  s.progress_timeout = 30.0;
+  s.commitment_tolerance = 0.025;         // half the padding
+  s.min_commitment_length = 0.25 / 10.0;  // v_k / replan_rate
+  return s;
+}
+
+struct SessionDrive {
+  std::map<std::string, int> statuses;  // of the planning updates
+  core::SessionStatus final_status = core::SessionStatus::blocked;
+  double final_distance = INFINITY;
+  double min_clearance = INFINITY;  // of the unpadded footprint [m]
+  double time = 0.0;                // [s]
+  int planning_updates = 0;
+};
+
+// The node's receding-horizon loop without ROS: a planning update at 10 Hz, arrival at the 30 Hz control rate
+// in between, the yaw rate ramped at alpha, the robot the library's simulator. With `reference`, the
+// library's own PlanningSession is given the same inputs at every update and must decide the same.
+SessionDrive drive_session(const core::Map& map, const core::Planner& planner,
+                           const core::ModelSettings& model, tentacles::PlanningSession* reference,
+                           const core::SessionSettings& session_settings = corridor_session()) {
+  const core::PlannerSettings settings = corridor_settings();
+  const core::Robot norma = core::named_robot("norma");
+  const core::State start{{1.0, 2.0, 0.0}, 0.0};
+  const core::Point goal{9.0, 7.0};
+  core::Session session(planner, goal, start, session_settings);
+  EXPECT_NEAR(session.total_distance(), std::hypot(8.0, 5.0), 1e-12);
+  core::Simulator robot(model);
+  robot.reset(start, 0.0);
+  const double rate = 30.0, dt = 1.0 / rate;
+  std::optional<double> last_yaw_rate;
+  SessionDrive d;
+  for (int tick = 0; tick < 30 * 200; ++tick) {  // no_progress ends a run long before 200 s
+    const core::SimState sim = robot.state();
+    const core::State measured{sim.pose, sim.yaw_rate};
+    const bool plan = tick % 3 == 0;
+    const core::SessionUpdate u = session.update(measured, sim.speed, sim.time, plan, 10, 0.05);
+    if (reference) {
+      tentacles::SessionInput input;
+      input.time = sim.time;
+      input.measured = {{sim.pose.x, sim.pose.y, sim.pose.theta}, sim.yaw_rate};
+      input.measured_speed = sim.speed;
+      input.plan = plan;
+      const tentacles::SessionUpdate r = reference->update(input);
+      EXPECT_EQ(core::to_string(u.status), tentacles::to_string(r.status)) << tick;
+      EXPECT_EQ(u.command.speed, r.command.speed) << tick;
+      EXPECT_EQ(u.command.yaw_rate, r.command.yaw_rate) << tick;
+      EXPECT_EQ(u.message, r.message) << tick;
+      EXPECT_EQ(u.planned, r.step.has_value()) << tick;
+      EXPECT_EQ(u.tentacle.has_value(), r.tentacle.has_value()) << tick;
+      if (u.tentacle && r.tentacle) {
+        EXPECT_EQ(*u.tentacle, r.tentacle->index()) << tick;
+        if (u.planned) {  // the path is the tentacle's part that counts
+          const tentacles::MotionState end = r.tentacle->state_at(r.checked_length);
+          EXPECT_NEAR(u.path.back().x, end.pose.x, 1e-9) << tick;
+          EXPECT_NEAR(u.path.back().y, end.pose.y, 1e-9) << tick;
+          EXPECT_NEAR(u.path.front().x, r.tentacle->start().pose.x, 1e-12) << tick;
+        }
+      }
+      if (r.step) {
+        EXPECT_EQ(u.candidates.size(), r.step->tentacles.size()) << tick;
+      }
+      EXPECT_EQ(session.travelled(), reference->travelled()) << tick;
+      EXPECT_EQ(session.steps(), reference->steps()) << tick;
+    }
+    if (plan) {
+      ++d.planning_updates;
+      ++d.statuses[core::to_string(u.status)];
+    }
+    d.time = sim.time;
+    d.final_status = u.status;
+    d.final_distance = u.distance;
+    EXPECT_NEAR(u.distance, std::hypot(goal.x - sim.pose.x, goal.y - sim.pose.y), 1e-12);
+    d.min_clearance = std::min(d.min_clearance, map.clearance(norma, sim.pose, 0.2));  // up to 0.2 m
+    if (core::is_final(u.status)) break;
+    core::Command command;
+    if (u.status == core::SessionStatus::driving || u.status == core::SessionStatus::committed) {
+      command = u.command;
+      command.yaw_rate = core::ramp_yaw_rate(command.yaw_rate, last_yaw_rate, sim.yaw_rate,
+                                             settings.rotational_acceleration / rate);
+      last_yaw_rate = command.yaw_rate;
+    } else {
+      last_yaw_rate.reset();
+    }
+    robot.command(command);
+    robot.advance(dt);
+  }
+  return d;
+}
+
+// The facade passes the library's session through: every decision of a drive down the corridor is the one
+// that tentacles::PlanningSession makes from the same inputs. The thesis model integrates the planner's own
+// equations: this is a consistency check of the node's loop, not evidence about driving.
+TEST(RosSession, IsTheLibrarysSession) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Robot norma = core::named_robot("norma");
+  const core::Planner planner(map, core::padded(norma, 0.05), corridor_settings());
+  auto scenario = tentacles::io::read_scenario(kSource + "/scenarios/corridor_map.yaml");
+  scenario.planner.candidate_checks = tentacles::CandidateChecks::all;  // as core.cpp configures it
+  tentacles::Robot padded = tentacles::norma();
+  padded.footprint = tentacles::inflate(padded.footprint, 0.05);
+  const tentacles::Planner library(
+      std::make_shared<const tentacles::CollisionMap>(tentacles::io::build_world(scenario)), padded,
+      scenario.planner);
+  tentacles::SessionParams params;
+  params.progress_timeout = 30.0;
+  params.commitment_tolerance = 0.025;
+  params.min_commitment_length = 0.025;
+  tentacles::PlanningSession reference(library, {9.0, 7.0}, {{1.0, 2.0, 0.0}, 0.0}, params);
+
+  const SessionDrive d = drive_session(map, planner, core::default_model_settings(), &reference);
+  EXPECT_EQ(d.final_status, core::SessionStatus::arrived);
+  EXPECT_LE(d.final_distance, 0.5);
+  EXPECT_GT(d.min_clearance, 0.0);
+  EXPECT_GT(d.planning_updates, 100);
+  std::cout << "thesis model: arrived after " << d.time << " s, " << d.planning_updates
+            << " planning updates, clearance " << d.min_clearance << " m\n";
+}
+
+// The node's loop closed over the realistic model (latency, motor lag, wheel noise), over seeded runs. Every
+// run ends (arrived, or no_progress after progress_timeout) and the unpadded footprint never touches a wall.
+// It does not always arrive: the tracking error can carry the robot into its 5 cm of padding, where the
+// padded footprint collides at the start of every tentacle, and the session stops and stays blocked
+// (measured: seeds 2 and 3 arrive, 1 ends in no_progress 0.92 m from the goal and 0.040 m from the wall).
+TEST(RosSession, NeverTouchesAWallOnTheRealisticModel) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Planner planner(map, core::padded(core::named_robot("norma"), 0.05), corridor_settings());
+  core::SessionSettings settings = corridor_session();
+  settings.progress_timeout = 10.0;
+  int arrived = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    core::ModelSettings m = core::default_model_settings();
+    m.kind = "realistic";
+    m.latency = 0.05;
+    m.motor_lag = 0.1;
+    m.wheel_noise = 0.005;
+    m.seed = seed;
+    SessionDrive d = drive_session(map, planner, m, nullptr, settings);
+    EXPECT_TRUE(core::is_final(d.final_status)) << "seed " << seed << ": " << core::to_string(d.final_status);
+    EXPECT_GT(d.min_clearance, 0.0) << "seed " << seed;
+    arrived += d.final_status == core::SessionStatus::arrived;
+    std::cout << "realistic model, seed " << seed << ": " << core::to_string(d.final_status) << " after "
+              << d.time << " s, " << d.final_distance << " m from the goal, clearance " << d.min_clearance
+              << " m, planning updates: " << d.statuses["driving"] << " driving, " << d.statuses["committed"]
+              << " committed, " << d.statuses["blocked"] << " blocked\n";
+  }
+  std::cout << "realistic model: " << arrived << " of 3 seeded runs arrived\n";
+}
+
+// A new map under a running session (Session::use): the goal's d_total and distance travelled carry over,
+// the next step plans on the new map, and a wall across the way stops the robot before its footprint
+// reaches it; with no way on, the goal ends in no_progress after progress_timeout of robot time.
+TEST(RosSession, ANewMapChangesTheWorldAndNothingElse) {
+  const core::Map map = core::Map::load(kCorridorMap, false);
+  const core::Robot norma = core::named_robot("norma");
+  const core::Robot padded = core::padded(norma, 0.05);
+  const core::Planner planner(map, padded, corridor_settings());
+  // The same corridor with a wall across the first leg at x = 4 m.
+  core::Grid walled = map.grid();
+  for (int y = 0; y < walled.height; ++y)
+    for (int x = 0; x < walled.width; ++x) {
+      const double wx = walled.origin.x + (x + 0.5) * walled.resolution;
+      if (wx >= 4.0 && wx < 4.2) walled.data[static_cast<std::size_t>(y) * walled.width + x] = 100;
+    }
+  const core::Map wall_map = core::Map::from_grid(walled, false);
+  const core::Planner wall_planner(wall_map, padded, corridor_settings());
+
+  core::SessionSettings settings = corridor_session();
+  settings.progress_timeout = 5.0;
+  const core::State start{{1.0, 2.0, 0.0}, 0.0};
+  core::Session session(planner, {9.0, 7.0}, start, settings);
+  core::Simulator robot(core::default_model_settings());
+  robot.reset(start, 0.0);
+  const auto tick = [&](bool plan) {
+    const core::SimState s = robot.state();
+    const core::SessionUpdate u = session.update({s.pose, s.yaw_rate}, s.speed, s.time, plan, 0, 0.05);
+    const bool drive = u.status == core::SessionStatus::driving || u.status == core::SessionStatus::committed;
+    robot.command(drive ? u.command : core::Command{});
+    robot.advance(0.1);
+    return u;
+  };
+  while (robot.state().pose.x < 2.0) ASSERT_EQ(tick(true).status, core::SessionStatus::driving);
+  const double total = session.total_distance(), travelled = session.travelled();
+  const int steps = session.steps();
+  session.use(wall_planner);
+  EXPECT_EQ(session.total_distance(), total);
+  EXPECT_EQ(session.travelled(), travelled);
+  EXPECT_EQ(session.steps(), steps);
+  // The next step sees the wall: some tentacles that were free are blocked by an obstacle now.
+  const core::SimState s = robot.state();
+  const core::Step before = planner.step({s.pose, s.yaw_rate}, {9.0, 7.0}, 1.0, 0.0, 0, 0.05);
+  core::SessionUpdate u = tick(true);
+  ASSERT_TRUE(u.planned);
+  int blocked = 0;
+  for (const core::Candidate& c : u.candidates) blocked += c.verdict == core::Verdict::obstacle;
+  EXPECT_GT(blocked, before.counts[1]);
+  double nearest = INFINITY;
+  std::map<std::string, int> seen;
+  for (int i = 0; i < 200 && !core::is_final(u.status); ++i) {
+    u = tick(true);
+    ++seen[core::to_string(u.status)];
+    nearest = std::min(nearest, wall_map.clearance(norma, robot.state().pose, 1.0));
+  }
+  EXPECT_EQ(u.status, core::SessionStatus::no_progress) << u.message;
+  EXPECT_GT(seen["blocked"], 0);
+  EXPECT_GT(nearest, 0.0);
+  EXPECT_LT(robot.state().pose.x, 4.0);
+}
+
+TEST(RosSession, BadSettingsAreOneLineErrorsThatNameTheField) {
+  core::SessionSettings s = corridor_session();
+  s.progress_timeout = -1.0;
+  try {
+    core::validate(s);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("progress_timeout = -1"), std::string::npos) << e.what();
+  }
+  s = corridor_session();
+  s.commitment_tolerance = 11.0;
+  EXPECT_THROW(core::validate(s), core::Error);
+  const core::Planner planner(core::Map::load(kCorridorMap, false), core::named_robot("norma"),
+                              corridor_settings());
+  EXPECT_THROW(core::Session(planner, {9.0, 7.0}, {{1.0, 2.0, 0.0}, 99.0}, corridor_session()), core::Error);
+  EXPECT_EQ(core::Session(planner, {4.0, 6.0}, {{1.0, 2.0, 0.0}, 0.0}, corridor_session()).status(),
+            core::SessionStatus::destination_invalid);
+  core::Session session(planner, {9.0, 7.0}, {{1.0, 2.0, 0.0}, 0.0}, corridor_session());
+  session.update({{1.0, 2.0, 0.0}, 0.0}, 0.0, 5.0, true, 0, 0.05);
+  EXPECT_THROW(session.update({{1.0, 2.0, 0.0}, 0.0}, 0.0, 4.0, true, 0, 0.05), core::Error);  // time back
 }
 
 struct Drive {

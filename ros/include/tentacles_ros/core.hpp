@@ -6,7 +6,8 @@
 // std::allocator<void>::rebind, which C++20 removed. The library is C++20. So the nodes' translation units
 // are C++17 and include this header and ROS, never a library header; ros/src/core.cpp, built as C++20,
 // implements it with the library. The types here are plain values. Every planning decision is still the
-// library's: Planner::step and Planner::plan, the code the CLI runs.
+// library's: PlanningSession (the receding horizon) and Planner::plan (the thesis mode), the code the CLI
+// runs.
 
 #include <array>
 #include <cstdint>
@@ -213,6 +214,8 @@ class PlanRun {
   std::unique_ptr<Impl> impl_;
 };
 
+class Session;
+
 class Planner {
  public:
   /// Throws Error naming a bad setting.
@@ -230,6 +233,82 @@ class Planner {
             double path_spacing) const;
   /// Planner::plan, and a follower for the result.
   std::unique_ptr<PlanRun> plan(const State& start, const Point& goal, const FollowerGains& gains) const;
+
+ private:
+  friend class Session;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// --- the receding horizon: the library's PlanningSession
+// ------------------------------------------------------
+
+/// tentacles::SessionStatus.
+enum class SessionStatus {
+  driving,               // the chosen tentacle's command
+  committed,             // every tentacle blocked: driving on along the checked rest of the last chosen one
+  arrived,               // within the arrival tolerance: stop, final
+  blocked,               // nothing to drive: stop (a later update may find a way)
+  no_progress,           // the goal came no nearer by min_progress for progress_timeout: stop, final
+  iteration_limit,       // (offline only) stop, final
+  destination_invalid,   // the planner refused the goal: stop, final
+  unusable_measurement,  // the measured state is outside the library's range: stop this cycle
+};
+/// The library's name: "driving", "no_progress", ...
+std::string to_string(SessionStatus status);
+/// arrived, no_progress, iteration_limit and destination_invalid: later updates change nothing.
+bool is_final(SessionStatus status);
+
+/// tentacles::SessionParams, online.
+struct SessionSettings {
+  double progress_timeout = 30.0;      // no progress for this long of robot time ends the goal [s]
+  double commitment_tolerance = 0.01;  // how far the footprint may be off the committed tentacle [m]
+  double min_commitment_length = 0.0;  // the committed rest must be at least this long to drive on [m]
+};
+/// Throws Error naming the first bad field.
+void validate(const SessionSettings& settings);
+
+/// What one Session::update decided.
+struct SessionUpdate {
+  SessionStatus status = SessionStatus::blocked;
+  Command command;              // (v, omega) to send; zero when stopping
+  std::optional<int> tentacle;  // the index of the tentacle driven (chosen, or the committed one's)
+  std::vector<Pose> path;       // what is driven, its part that counts, every path_spacing metres (planning
+                                // updates only; empty when stopping)
+  bool planned = false;         // a planning step ran
+  double zoom = 1.0;            // its beta
+  std::vector<Candidate> candidates;  // its candidates, when it ran
+  double distance = 0.0;              // from the measured pose to the goal [m]
+  std::string message;                // the library's words, for logs and ~status
+};
+
+/// The receding-horizon loop: tentacles::PlanningSession, one goal from one start. It owns d_total, the
+/// distance travelled, the progress window, arrival and the commitment to the last feasible tentacle; the
+/// node only measures, calls update(), and publishes. Not thread-safe: one caller at a time.
+class Session {
+ public:
+  /// Throws Error naming a bad setting or a start out of the library's range. A goal the planner refuses
+  /// is status() destination_invalid.
+  Session(const Planner& planner, const Point& goal, const State& start, const SessionSettings& settings);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  /// One cycle at robot time `time` [s] from the measured state and speed [m/s]. `plan` false (between two
+  /// planning cycles): arrival only, the last decision returned as it was. `points_per_candidate` > 1
+  /// samples every candidate for the markers; the path is sampled every `path_spacing` metres (> 0).
+  /// Throws Error for a time that goes back.
+  SessionUpdate update(const State& measured, double speed, double time, bool plan, int points_per_candidate,
+                       double path_spacing);
+  /// A new map: the session goes on over this planner's map (the same goal, d_total, distance travelled and
+  /// progress window); the commitment is driven on only where the new map leaves its rest free.
+  void use(const Planner& planner);
+
+  SessionStatus status() const;   // of the last update
+  double total_distance() const;  // d_total [m]
+  double travelled() const;       // [m]
+  int steps() const;              // planning steps so far
+  int committed_steps() const;    // updates that drove on along the commitment
 
  private:
   struct Impl;
