@@ -27,6 +27,8 @@ GOAL = (9.0, 7.0)  # scenarios/corridor.yaml's destination
 TOLERANCE = 0.5  # [m], as ros/config/norma_corridor.yaml sets it
 STALE_STOP = 1.0  # [s]: zero cmd_vel at most this long after the odometry stops
 ARRIVAL_BOUND = 100.0  # [s] from the goal to the arrival (about 50 s of driving)
+BRAKING_BOUND = 5.0  # [s]: from 0.25 m/s on set 0's tightest turn (0.589 rad/s) the thesis model brakes at
+#   alpha/kappa = 0.2 / 2.36 = 0.085 m/s^2 along the curve: about 3 s to rest
 
 
 def run(ctx):
@@ -157,14 +159,23 @@ def run(ctx):
     ctx.summary["arrival after the goal [s]"] = round(arrival_time, 1)
     ctx.summary["of which paused [s]"] = round(resumed - paused, 1)
     check(arrived.startswith("arrived"), f"the planner did not arrive: {arrived}")
-    time.sleep(0.5)
-    with rec.lock:
-        _, x, y, _, v, _ = rec.odom
+    # The chair brakes along its curvature within its limits (a stop no longer spins it on the spot), so it comes
+    # to rest within a few seconds, not at once: wait for it, then check where it stands.
+    braking_until = time.monotonic() + BRAKING_BOUND
+    time.sleep(0.5)  # the last five commands (1/6 s at 30 Hz) are all after the arrival
+    while True:
+        time.sleep(0.1)
+        with rec.lock:
+            _, x, y, _, v, _ = rec.odom
+        if v == 0.0 or time.monotonic() > braking_until:
+            break
+    ctx.summary["came to rest after arrival within [s]"] = round(time.monotonic() - (braking_until - BRAKING_BOUND), 1)
     last = rec.commands()[-5:]
     distance = math.hypot(GOAL[0] - x, GOAL[1] - y)
     ctx.summary["final distance to the goal [m]"] = round(distance, 3)
     check(distance <= TOLERANCE, f"the robot stopped {distance:.3f} m from the goal, tolerance {TOLERANCE} m")
-    check(v == 0.0 and all(c[1] == 0.0 and c[2] == 0.0 for c in last), "the robot did not stop on arrival")
+    check(v == 0.0 and all(c[1] == 0.0 and c[2] == 0.0 for c in last),
+          f"the robot did not stop on arrival: odometry speed {v} m/s, last cmd_vel (t, v, w) {last}")
     check(rec.collided is False, f"the simulator reports a collision of the footprint (collided = {rec.collided})")
     ctx.summary["closest approach of the footprint to a wall [m]"] = (
         None if rec.clearance is None else round(rec.clearance, 4))
