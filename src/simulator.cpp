@@ -60,6 +60,13 @@ double speed_change_limit(const RobotModelParams& p, double curvature, double li
   return limit;
 }
 
+double braking_limit(const RobotModelParams& p, double curvature) {
+  double limit = p.max_deceleration > 0.0 ? p.max_deceleration : INFINITY;
+  if (p.kind == RobotModelKind::realistic && p.wheel_acceleration_limit > 0.0)
+    limit = std::min(limit, p.wheel_acceleration_limit / (1.0 + std::abs(curvature) * p.track_width / 2.0));
+  return limit;
+}
+
 DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
     : params_((validate(params), params)), rng_(params.seed) {}
 
@@ -121,7 +128,16 @@ void DifferentialDriveSimulator::command(const VelocityCommand& command) {
 void DifferentialDriveSimulator::apply_due_commands() {
   while (!pending_.empty() && pending_.front().first <= state_.time + 1e-12) {
     active_ = pending_.front().second;
-    if (active_.speed == 0.0) cruising_ = false;
+    if (active_.speed == 0.0) {
+      cruising_ = false;
+      // Nothing limits the braking (the thesis model at its defaults): the robot stops at once, along its
+      // curvature, so without turning.
+      if (state_.reference_speed != 0.0 && std::isinf(braking_limit(params_, 0.0))) {
+        state_.speed = state_.reference_speed = 0.0;
+        state_.yaw_rate = state_.reference_yaw_rate = 0.0;
+        state_.left_wheel = state_.right_wheel = 0.0;
+      }
+    }
     pending_.pop_front();
   }
 }
@@ -158,10 +174,15 @@ void DifferentialDriveSimulator::step_reference(double h) {
     // Between moving commands the thesis model's speed follows at once (spec §8).
   } else if (command_speed == 0.0) {
     if (v != 0.0) {
-      // A stop: both wheels brake along the current curvature.
+      // A stop: both wheels brake along the current curvature, within their limits. The yaw rate falls with
+      // the speed, κ times it: braking both wheels in that ratio is not the steering transient that α
+      // limits, and holding the yaw rate to α would either spin the chair or stretch its braking distance to
+      // v ω / 2α (5.6 m from 1.12 m/s at 1 rad/s and α = 0.1).
       const double curvature = w / v;
-      speed = toward(v, 0.0, speed_change_limit(params_, curvature, params_.max_deceleration) * h);
-      target_yaw_rate = curvature * speed;
+      speed = toward(v, 0.0, braking_limit(params_, curvature) * h);
+      state_.reference_speed = speed;
+      state_.reference_yaw_rate = curvature * speed;
+      return;
     }  // at rest, the yaw rate slews toward the command's: a turn in place
   } else {
     // Toward a moving command along its curvature.

@@ -56,17 +56,18 @@ Stop brake(const RobotModelParams& model, double speed, double curvature) {
 // brake along κ, so the heading turns by exactly κ times the distance driven meanwhile, and that distance has
 // a closed form:
 //  - the latency L: the robot drives on at v for L, a distance v L;
-//  - the braking: the reference speed falls at the constant b = min(max_deceleration, w / (1 + |κ| ℓ / 2),
-//    α / |κ|) from v to 0, a distance v² / (2 b), while the reference yaw rate follows κ times it;
+//  - the braking: the reference speed falls at the constant b = min(max_deceleration, w / (1 + |κ| ℓ / 2))
+//    (braking_limit(); α does not bind a stop) from v to 0, a distance v² / (2 b), while the reference yaw
+//    rate follows κ times it;
 //  - the motor lag τ: each wheel is the first-order lag of its reference, y' = (x - y) / τ, so ∫ y dt =
 //    ∫ x dt + τ (y(0) - y(∞)) = ∫ x dt + τ y(0): the lag adds τ v. Both wheels lag alike and start in the
 //    ratio of κ, so the curvature stays κ all along (the wheel limit never clips: the reference already
 //    keeps the outer wheel within it, and a first-order lag never steepens a ramp).
 // So |Δθ| = |κ| (v L + v² / (2 b) + v τ). The thesis model has no latency or lag and no linear or wheel limit
-// at its defaults: |Δθ| = |κ| v² / (2 α / |κ|) = ω² / (2 α). Before issue 11 the thesis model stopped the
-// speed at once and spun in place by ω² / (2 α) with no distance at all: at set 0's tightest turn, 0.87 rad
-// where a chair drives on 0.37 m. The realistic model's noise is off here: the noise is a random curvature
-// of its own, bounded by tracking_margin(), not by this closed form.
+// at its defaults (b infinite): it stops at once and |Δθ| = 0. Before issue 11 the thesis model stopped the
+// speed at once and spun in place by ω² / (2 α) with no distance at all: at set 0's tightest turn, 0.87 rad.
+// The realistic model's noise is off here: the noise is a random curvature of its own, bounded by
+// tracking_margin(), not by this closed form.
 TEST(ChairStop, BrakingFromTheTightestTurnRotatesKappaTimesTheBrakingDistance) {
   const PlannerConfig config = chair_planner_config();
   int checked = 0;
@@ -81,7 +82,7 @@ TEST(ChairStop, BrakingFromTheTightestTurnRotatesKappaTimesTheBrakingDistance) {
       realistic.wheel_speed_noise = 0.0;
       for (const RobotModelParams& model : {thesis, realistic}) {
         const bool real = model.kind == RobotModelKind::realistic;
-        const double b = speed_change_limit(model, kappa, model.max_deceleration);
+        const double b = braking_limit(model, kappa);
         const double latency = real ? model.command_latency : 0.0;
         const double lag = real ? model.motor_time_constant : 0.0;
         const double distance = v * latency + v * v / (2.0 * b) + v * lag;

@@ -110,6 +110,9 @@ TEST(ClosedLoop, TheThesisModelDrivesTheChosenModifiedTentacleExactly) {
       travelled += std::hypot(s.pose.x - last.x, s.pose.y - last.y);
       last = s.pose;
       if (!trace[k].planned || trace[k].sent != Claim::chosen) continue;
+      // From rest (after a stop) the thesis robot sets off through α / |κ|, which no tentacle plans for: the
+      // claim is about a robot already at v_k.
+      if (s.speed != v) continue;
       const double distance = std::hypot(c.destination.x - s.pose.x, c.destination.y - s.pose.y);
       const StepResult step = planner.step({s.pose, s.yaw_rate}, c.destination,
                                            zoom_in_rate(distance, total, config.sigma), travelled);
@@ -207,7 +210,7 @@ TEST(ClosedLoop, ArrivesInTheOpenAndBrakesToRest) {
 
 TEST(ClosedLoop, StopsFreeWhenWalledIn) {
   // A ring of wall 1.5 m from the start: every tentacle of set 0 (0.8 m and longer, tightest radius 0.42 m)
-  // leaves the room or meets the wall; the stop, a spin in place that ends inside the room, is free.
+  // leaves the room or meets the wall; the stop, along the curvature inside the room, is free.
   World world = empty_world(10.0, 10.0, 0.05);
   for (const Shape& wall :
        {Shape{Rectangle{{5.0, 3.5}, 3.4, 0.2, 0.0}}, Shape{Rectangle{{5.0, 6.5}, 3.4, 0.2, 0.0}},
@@ -221,16 +224,13 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
     const ClosedLoopResult r =
         drive_closed_loop(planner, planner.checker(), {{5.0, 5.0, 0.3}, 0.1}, {9.0, 9.0}, model.params, {});
     for (const auto& collision : r.collision) EXPECT_FALSE(collision) << model.name;
-    if (!starts_at_rest(model.params)) {
-      EXPECT_EQ(r.outcome, LoopOutcome::blocked) << model.name;
-      EXPECT_GE(r.stops, 1) << model.name;
-    } else {
-      // Set off from rest with no yaw rate (the realistic model's start), the chair finds the tightest
-      // tentacles' circle inside the room free and drives it, never colliding, until no progress ends the
-      // run: a safe end too.
-      EXPECT_TRUE(r.outcome == LoopOutcome::blocked || r.outcome == LoopOutcome::no_progress)
-          << model.name << ": " << to_string(r.outcome);
-    }
+    // Moving at the start (the thesis model), every tentacle is blocked and the loop stops. At rest (after
+    // that stop, which the thesis model makes at once, or from the realistic model's start) the chair finds
+    // the tightest tentacles' circle inside the room free and may drive it, never colliding, until no
+    // progress ends the run: a safe end too.
+    if (!starts_at_rest(model.params)) EXPECT_GE(r.stops, 1) << model.name;
+    EXPECT_TRUE(r.outcome == LoopOutcome::blocked || r.outcome == LoopOutcome::no_progress)
+        << model.name << ": " << to_string(r.outcome);
   }
 }
 

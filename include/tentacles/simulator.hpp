@@ -27,13 +27,14 @@ RobotModelKind parse_robot_model(std::string_view text);
 /// The differential-drive robot's dynamics. Every realistic effect is off (0) by default.
 ///
 /// How the speed changes. A stop (a command of speed 0) brakes both wheels along the current curvature κ =
-/// ω / v: the yaw rate follows v κ down to rest, at a deceleration of the least of max_deceleration, the
-/// wheel acceleration limit for the outer wheel, w / (1 + |κ| ℓ / 2), and α / |κ| (so that the yaw rate
-/// slows at no more than α). A speed that rises (a start from rest, or the realistic model toward any faster
-/// command) accelerates along the commanded curvature ω_c / v_c within the same three limits, with
-/// max_acceleration in place of max_deceleration; the realistic model lowers a speed toward a slower moving
-/// command the same way. The thesis model changes a moving speed to another at once (spec §8). A limit of 0
-/// is none: the thesis model at its defaults stops a straight drive at once and brakes a turn at α / |κ|.
+/// ω / v: the yaw rate follows v κ down to rest, at a deceleration of the lesser of max_deceleration and the
+/// wheel acceleration limit for the outer wheel, w / (1 + |κ| ℓ / 2) (braking_limit(); α does not bind a
+/// stop: the yaw rate falls with the speed). A speed that rises (a start from rest, or the realistic model
+/// toward any faster command) accelerates along the commanded curvature ω_c / v_c within the same three
+/// limits, with max_acceleration in place of max_deceleration; the realistic model lowers a speed toward a
+/// slower moving command the same way. The thesis model changes a moving speed to another at once (spec §8).
+/// A limit of 0 is none: the thesis model at its defaults stops at once, without turning, and starts a turn
+/// at α / |κ|.
 struct RobotModelParams {
   RobotModelKind kind = RobotModelKind::thesis;
   double track_width = 0.54;              // ℓ [m], in [0.01, 10]
@@ -62,6 +63,12 @@ RobotModelParams documented_realistic_model(double track_width);
 /// for the outer wheel (the realistic model's; 0 = none) and α / |κ| [m/s^2]; infinite when nothing limits
 /// it (a straight drive with neither limit set).
 double speed_change_limit(const RobotModelParams& params, double curvature, double linear_limit);
+
+/// The deceleration of a stop along curvature `curvature` [m/s^2]: the least of the braking limit (0 = none)
+/// and the realistic model's wheel limit for the outer wheel (0 = none); infinite when neither is set (the
+/// thesis model at its defaults stops at once). α does not bind it: the yaw rate falls with the speed, κ
+/// times it.
+double braking_limit(const RobotModelParams& params, double curvature);
 
 /// Whether a run of this model starts from rest: the realistic model's do, as a chair sets off from standing
 /// and reaches its speed through its limits; the thesis model's keep the thesis's moving start (chapter 6:
