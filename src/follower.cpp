@@ -33,7 +33,9 @@ PlanFollower::PlanFollower(const PlanResult& plan, const MotionState& start, Fol
     TentacleSample cursor{0.0, 0.0, t.start()};
     const auto steps = std::max(1L, static_cast<long>(std::ceil(segment.length / sample_spacing - 1e-9)));
     for (long n = 1; n <= steps; ++n) {
-      cursor = t.step(cursor, n == steps ? segment.length : segment.length * static_cast<double>(n) / steps);
+      cursor =
+          t.step(cursor, n == steps ? segment.length
+                                    : segment.length * static_cast<double>(n) / static_cast<double>(steps));
       samples_.push_back({s0 + cursor.arc_length, cursor.state.pose.x, cursor.state.pose.y});
     }
     s0 += segment.length;

@@ -219,6 +219,10 @@ LoopRun run_receding(const Planner& planner, const CollisionChecker& truth, cons
       run.outcome = DriveOutcome::time_limit;
       run.message = "still going at the time limit";
       break;
+    case LoopOutcome::destination_invalid:
+      run.outcome = DriveOutcome::invalid_destination;
+      run.message = planner.check_destination(destination).reason;
+      break;
   }
   run.time = result.time;
   take_footprint(result, run);
