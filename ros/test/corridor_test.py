@@ -153,7 +153,12 @@ def run(ctx):
     pause.publish(Bool(data=False))
 
     # Arrival.
-    arrived = next_status(n, ("arrived", "failed", "blocked", "rejected"), ARRIVAL_BOUND - (time.monotonic() - sent))
+    # "blocked" is not an end in receding_horizon mode: the chair is braked to rest, and a later step may find a
+    # way on (the session's blocked status is not final). The run ends arrived, failed or rejected, or the
+    # arrival bound fails it.
+    arrived = next_status(n, ("arrived", "failed", "rejected"), ARRIVAL_BOUND - (time.monotonic() - sent))
+    with rec.lock:
+        ctx.summary["blocked statuses on the way"] = sum(1 for _, s in rec.status[n:] if s.startswith("blocked"))
     arrival_time = time.monotonic() - sent
     ctx.summary["planner"] = arrived
     ctx.summary["arrival after the goal [s]"] = round(arrival_time, 1)
