@@ -50,6 +50,18 @@ void add_sweep_figures(int maps, const std::vector<io::SweepSummary>& summary, i
   out.add("sweep.svg", plot::draw_sweep(title, boxes, plot::ImageFormat::svg));
 }
 
+// What summary.json says of the sweep in every mode, before its summary.
+nlohmann::json summary_header(const SweepOptions& o, const SweepParams& params, double seconds) {
+  return {{"maps", o.maps},
+          {"seed", o.seed},
+          {"speed_sets", o.speed_sets},
+          {"robot", params.robot.name},
+          {"resolution", o.resolution},
+          {"robot_model", io::robot_model_to_json(params.model)},
+          {"jobs", params.jobs},
+          {"seconds", seconds}};
+}
+
 // The files of a sweep in a loop mode (receding, replan-on-deviation): the loop's columns, summary and
 // figure.
 void write_loop_sweep(const SweepOptions& o, const SweepParams& params, const std::vector<SweepRow>& rows,
@@ -57,16 +69,9 @@ void write_loop_sweep(const SweepOptions& o, const SweepParams& params, const st
                       Context& context) {
   const auto summary = io::summarize_loop(rows, o.speed_sets);
   out.add("sweep.csv", io::loop_sweep_to_csv(rows));
-  nlohmann::json json = {{"maps", o.maps},
-                         {"seed", o.seed},
-                         {"speed_sets", o.speed_sets},
-                         {"robot", params.robot.name},
-                         {"resolution", o.resolution},
-                         {"robot_model", io::robot_model_to_json(params.model)},
-                         {"loop", io::loop_params_to_json(params.loop)},
-                         {"jobs", params.jobs},
-                         {"seconds", seconds},
-                         {"summary", io::loop_summary_to_json(summary)}};
+  nlohmann::json json = summary_header(o, params, seconds);
+  json["loop"] = io::loop_params_to_json(params.loop);
+  json["summary"] = io::loop_summary_to_json(summary);
   out.add("summary.json", json_text(json, 1) + "\n");
   const std::string table = io::loop_summary_to_markdown(summary, params.loop.mode);
   const bool deviation = params.loop.mode == LoopMode::replan_on_deviation;
@@ -150,15 +155,8 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
 
   const auto summary = io::summarize(rows, o.speed_sets);
   out.add("sweep.csv", io::sweep_to_csv(rows));
-  nlohmann::json json = {{"maps", o.maps},
-                         {"seed", o.seed},
-                         {"speed_sets", o.speed_sets},
-                         {"robot", params.robot.name},
-                         {"resolution", o.resolution},
-                         {"robot_model", io::robot_model_to_json(params.model)},
-                         {"jobs", params.jobs},
-                         {"seconds", seconds},
-                         {"summary", io::summary_to_json(summary)}};
+  nlohmann::json json = summary_header(o, params, seconds);
+  json["summary"] = io::summary_to_json(summary);
   out.add("summary.json", json_text(json, 1) + "\n");
   const std::string table = io::summary_to_markdown(summary);
   out.add("summary.md",
