@@ -52,6 +52,7 @@ add_library(tentacles
   src/clearance_critic.cpp
   src/planner.cpp
   src/session.cpp
+  src/sweep_summary.cpp
   src/simulator.cpp
   src/execution.cpp
   src/follower.cpp

@@ -41,7 +41,7 @@ struct SweepOptions {
   LoopOptions loop;
 };
 
-void add_sweep_figures(int maps, const std::vector<io::SweepSummary>& summary, io::OutputSet& out) {
+void add_sweep_figures(int maps, const std::vector<SweepSummary>& summary, io::OutputSet& out) {
   std::vector<plot::DeviationBox> boxes;
   for (const auto& s : summary) boxes.push_back({s.speed_set, s.method, s.deviation});
   const std::string title =
@@ -67,7 +67,7 @@ nlohmann::json summary_header(const SweepOptions& o, const SweepParams& params, 
 void write_loop_sweep(const SweepOptions& o, const SweepParams& params, const std::vector<SweepRow>& rows,
                       double seconds, const std::vector<std::string>& names, io::OutputSet& out,
                       Context& context) {
-  const auto summary = io::summarize_loop(rows, o.speed_sets);
+  const auto summary = summarize_loop(rows, o.speed_sets);
   out.add("sweep.csv", io::loop_sweep_to_csv(rows));
   nlohmann::json json = summary_header(o, params, seconds);
   json["loop"] = io::loop_params_to_json(params.loop);
@@ -153,7 +153,7 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
   if (params.loop.mode != LoopMode::open)
     return write_loop_sweep(o, params, rows, seconds, names, out, context);
 
-  const auto summary = io::summarize(rows, o.speed_sets);
+  const auto summary = summarize(rows, o.speed_sets);
   out.add("sweep.csv", io::sweep_to_csv(rows));
   nlohmann::json json = summary_header(o, params, seconds);
   json["summary"] = io::summary_to_json(summary);

@@ -15,14 +15,11 @@ ClearanceCritic::ClearanceCritic(CollisionChecker checker, double wanted)
 double ClearanceCritic::score(const StepContext&, const CandidateView& candidate) const {
   const Tentacle& tentacle = *candidate.tentacle;
   const double length = std::clamp(candidate.length, 0.0, tentacle.length());
-  const auto steps = static_cast<long>(std::ceil(length / kClearanceSpacing - 1e-9));
   double total = 0.0;
-  TentacleSample cursor{0.0, 0.0, tentacle.start()};
-  for (long n = 0; n <= steps; ++n) {
-    cursor = tentacle.step(cursor, n == steps ? length : static_cast<double>(n) * kClearanceSpacing);
-    total += wanted_ - std::min(wanted_, checker_.clearance(cursor.state.pose));
-  }
-  return total / static_cast<double>(steps + 1);
+  const std::vector<TentacleSample> samples = tentacle.sample(kClearanceSpacing, length);
+  for (const TentacleSample& sample : samples)
+    total += wanted_ - std::min(wanted_, checker_.clearance(sample.state.pose));
+  return total / static_cast<double>(samples.size());
 }
 
 }  // namespace tentacles

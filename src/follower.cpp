@@ -30,14 +30,10 @@ PlanFollower::PlanFollower(const PlanResult& plan, const MotionState& start, Fol
   for (const Segment& segment : segments_) {
     segment_start_.push_back(s0);
     const Tentacle& t = segment.tentacle;
-    TentacleSample cursor{0.0, 0.0, t.start()};
-    const auto steps = std::max(1L, static_cast<long>(std::ceil(segment.length / sample_spacing - 1e-9)));
-    for (long n = 1; n <= steps; ++n) {
-      cursor =
-          t.step(cursor, n == steps ? segment.length
-                                    : segment.length * static_cast<double>(n) / static_cast<double>(steps));
-      samples_.push_back({s0 + cursor.arc_length, cursor.state.pose.x, cursor.state.pose.y});
-    }
+    const std::vector<TentacleSample> along = t.sample(sample_spacing, segment.length, SampleSpacing::even);
+    // The first is the previous segment's end, already in.
+    for (std::size_t n = 1; n < along.size(); ++n)
+      samples_.push_back({s0 + along[n].arc_length, along[n].state.pose.x, along[n].state.pose.y});
     s0 += segment.length;
     segment_end_.push_back(s0);
   }

@@ -109,11 +109,11 @@ std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& st
   double t0 = 0.0;
   for (const auto& segment : plan.segments) {
     const Tentacle& t = segment.tentacle;
-    TentacleSample cursor{0.0, 0.0, t.start()};
-    const auto steps = static_cast<long>(detail::sample_steps(segment.length, spacing));
-    for (long n = 1; n <= steps; ++n) {
-      cursor = t.step(cursor, n == steps ? segment.length : static_cast<double>(n) * spacing);
-      points.push_back({cursor.state.pose.x, cursor.state.pose.y, cursor.state.pose.theta, t0 + cursor.time});
+    const std::vector<TentacleSample> samples = t.sample(spacing, segment.length);
+    // The first is the previous segment's end, already in.
+    for (std::size_t n = 1; n < samples.size(); ++n) {
+      const MotionState& s = samples[n].state;
+      points.push_back({s.pose.x, s.pose.y, s.pose.theta, t0 + samples[n].time});
     }
     t0 += segment.length / t.speed();
   }

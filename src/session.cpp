@@ -120,20 +120,16 @@ double PlanningSession::off_commitment(const Pose& pose) const {
   const double length = committed_->checked_length;
   const double reach = planner_->checker().robot().footprint.circumscribed_radius();
   const double spacing = std::max(0.02, length / 2000.0);
-  const auto pieces = static_cast<long>(detail::sample_steps(length, spacing));
-  TentacleSample a{0.0, 0.0, t.start()};
-  a = t.step(a, 0.0);
+  const std::vector<TentacleSample> samples = t.sample(spacing, length);
   double best = INFINITY;
-  for (long n = 1; n <= pieces; ++n) {
-    const TentacleSample b = t.step(a, n == pieces ? length : static_cast<double>(n) * spacing);
-    const Pose &p = a.state.pose, &q = b.state.pose;
+  for (std::size_t n = 1; n < samples.size(); ++n) {
+    const Pose &p = samples[n - 1].state.pose, &q = samples[n].state.pose;
     const double dx = q.x - p.x, dy = q.y - p.y, length2 = dx * dx + dy * dy;
     const double u =
         length2 > 0.0 ? std::clamp(((pose.x - p.x) * dx + (pose.y - p.y) * dy) / length2, 0.0, 1.0) : 0.0;
     const double heading = p.theta + u * std::remainder(q.theta - p.theta, 2.0 * std::numbers::pi);
     const double turn = std::remainder(pose.theta - heading, 2.0 * std::numbers::pi);
     best = std::min(best, std::hypot(pose.x - p.x - u * dx, pose.y - p.y - u * dy) + std::abs(turn) * reach);
-    a = b;
   }
   return best;
 }

@@ -209,16 +209,21 @@ TentacleSample Tentacle::step(const TentacleSample& from, double to) const {
   return sample;
 }
 
-std::vector<TentacleSample> Tentacle::sample(double spacing) const {
+std::vector<TentacleSample> Tentacle::sample(double spacing, double up_to, SampleSpacing spacing_rule) const {
   require_positive("spacing", spacing);
-  const double points = detail::sample_steps(spec_.length, spacing) + 1.0;
-  detail::require_points(spacing, points, spec_.length, 1, kMaxTentacleSamples, "tentacle");
-  const auto steps = static_cast<std::size_t>(points - 1.0);
+  if (!(up_to >= 0.0 && up_to <= spec_.length))
+    detail::fail("up_to", up_to, "in [0, " + detail::format_number(spec_.length) + "]");
+  const bool even = spacing_rule == SampleSpacing::even;
+  const double pieces = std::max(even ? 1.0 : 0.0, detail::sample_steps(up_to, spacing));
+  detail::require_points(spacing, pieces + 1.0, up_to, 1, kMaxTentacleSamples, "tentacle");
+  const auto steps = static_cast<std::size_t>(pieces);
   std::vector<TentacleSample> samples;
   samples.reserve(steps + 1);
   TentacleSample previous{0.0, 0.0, start_};
   for (std::size_t n = 0; n <= steps; ++n) {
-    const double s = n == steps ? spec_.length : static_cast<double>(n) * spacing;
+    const double s = n == steps ? up_to
+                     : even     ? up_to * static_cast<double>(n) / static_cast<double>(steps)
+                                : static_cast<double>(n) * spacing;
     previous = step(previous, s);
     samples.push_back(previous);
   }

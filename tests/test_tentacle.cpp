@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -195,6 +196,45 @@ TEST(Tentacle, SamplesAreEvenlySpacedAndAgreeWithStateAt) {
     }
   }
   EXPECT_LT(distance(samples.back().state.pose, t.end().pose), 1e-12);
+}
+
+TEST(Tentacle, SamplesUpToALengthExactlyOrEvenlySpacedOverSeededCases) {
+  // Over seeded tentacles, spacings and lengths: every sample is state_at's state at its arc length, the
+  // last is at up_to, and the arc lengths are n * spacing (exact) or n * up_to / pieces (even), with the
+  // counts that those rules give.
+  const PatternParams params;
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int c = 0; c < 200; ++c) {
+    const SpeedSet set(params, static_cast<int>(unit(rng) * 16.0) % 16);
+    const Tentacle t(Method::modified, {{0.0, 0.0, 0.0}, 0.4 * unit(rng) - 0.2},
+                     tentacle_spec(params, set, static_cast<int>(unit(rng) * 81.0) % 81));
+    const double spacing = 0.01 + 2.0 * unit(rng);
+    // Now and then a whole number of spacings, or nothing at all.
+    const double up_to = c % 10 == 0   ? 0.0
+                         : c % 10 == 1 ? std::min(t.length(), 3.0 * spacing)
+                                       : t.length() * unit(rng);
+    for (SampleSpacing rule : {SampleSpacing::exact, SampleSpacing::even}) {
+      const auto samples = t.sample(spacing, up_to, rule);
+      long pieces = 0;
+      while (static_cast<double>(pieces) * spacing < up_to - 1e-9 * spacing) ++pieces;
+      if (rule == SampleSpacing::even) pieces = std::max(1L, pieces);
+      ASSERT_EQ(samples.size(), static_cast<std::size_t>(pieces + 1)) << "case " << c;
+      for (std::size_t n = 0; n < samples.size(); ++n) {
+        const double expected = n + 1 == samples.size()        ? up_to
+                                : rule == SampleSpacing::exact ? static_cast<double>(n) * spacing
+                                                               : up_to * static_cast<double>(n) / pieces;
+        EXPECT_DOUBLE_EQ(samples[n].arc_length, expected) << "case " << c << ", sample " << n;
+        EXPECT_LT(distance(samples[n].state.pose, t.state_at(expected).pose), 1e-9) << "case " << c;
+        if (n > 0) EXPECT_LE(samples[n].arc_length - samples[n - 1].arc_length, spacing * (1.0 + 1e-9));
+      }
+    }
+  }
+  const Tentacle t(Method::modified, {}, TentacleSpec{0, 1.0, 0.1, 5.0, 0.2});
+  EXPECT_THROW(t.sample(0.1, 5.1), InvalidArgument);
+  EXPECT_THROW(t.sample(0.1, -0.1), InvalidArgument);
+  EXPECT_THROW(t.sample(0.1, std::nan("")), InvalidArgument);
+  EXPECT_THROW(t.sample(1e-7, 5.0), InvalidArgument);  // more than 1e6 samples
 }
 
 TEST(Tentacle, ZoomScalesTheLengthAndTheClassicShape) {

@@ -32,6 +32,12 @@ struct TentacleSpec {
   double rotational_acceleration = 0.2;  // α [rad/s^2], in [0.01, 100]; unused by the classic method
 };
 
+/// How Tentacle::sample spaces its samples.
+enum class SampleSpacing {
+  exact,  // every `spacing` metres, and one at the end: for rows and pictures at a stated spacing
+  even,   // equal pieces of at most `spacing`: for polylines whose chords should be alike
+};
+
 /// One tentacle: a curve of piecewise-linear curvature in arc length. The modified kind is a clothoid (the
 /// yaw rate ramps at α from ω0 to ω_j) followed by the circle of curvature κ_j; the classic kind is the
 /// circle alone. The description is analytic, so any state along it is exact (to quadrature round-off), not
@@ -75,9 +81,14 @@ class Tentacle {
   /// state_at for a short step inside the transient). Throws InvalidArgument unless from.arc_length <= to <=
   /// L.
   TentacleSample step(const TentacleSample& from, double to) const;
-  /// Samples from s = 0 to L, every `spacing` metres, the last one exactly at L: ceil(L / spacing) + 1 of
-  /// them. Throws InvalidArgument when that is more than kMaxTentacleSamples (1e6), naming the least spacing.
-  std::vector<TentacleSample> sample(double spacing = 0.02) const;
+  /// Samples from s = 0 up to `up_to` (in [0, L]), the last one exactly there. `exact`: every `spacing`
+  /// metres, ceil(up_to / spacing) + 1 of them; `even`: ceil(up_to / spacing) pieces of equal length (at
+  /// least one, so at least two samples), none longer than `spacing`. Throws InvalidArgument when there are
+  /// more than kMaxTentacleSamples (1e6), naming the least spacing.
+  std::vector<TentacleSample> sample(double spacing, double up_to,
+                                     SampleSpacing spacing_rule = SampleSpacing::exact) const;
+  /// The whole tentacle, every `spacing` metres: sample(spacing, length()).
+  std::vector<TentacleSample> sample(double spacing = 0.02) const { return sample(spacing, length()); }
 
   /// Curvature at arc length s [1/m].
   double curvature_at(double arc_length) const;

@@ -17,12 +17,8 @@ nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, cons
     const StepResult& step = plan.steps[segment.step];
     nlohmann::json points = nlohmann::json::array();
     const Tentacle& t = segment.tentacle;
-    TentacleSample cursor{0.0, 0.0, t.start()};
-    const auto steps = static_cast<long>(std::ceil(segment.length / spacing - 1e-9));
-    for (long n = 0; n <= steps; ++n) {
-      cursor = t.step(cursor, n == steps ? segment.length : static_cast<double>(n) * spacing);
-      points.push_back({cursor.state.pose.x, cursor.state.pose.y});
-    }
+    for (const TentacleSample& sample : t.sample(spacing, segment.length))
+      points.push_back({sample.state.pose.x, sample.state.pose.y});
     segments.push_back({{"index", t.index()},
                         {"start", to_json(t.start())},
                         {"length", segment.length},

@@ -68,38 +68,6 @@ std::string sweep_to_csv(const std::vector<SweepRow>& rows) {
   return out;
 }
 
-std::vector<SweepSummary> summarize(const std::vector<SweepRow>& rows, const std::vector<int>& speed_sets) {
-  std::vector<SweepSummary> summary;
-  for (int k : speed_sets)
-    for (Method method : {Method::modified, Method::classic}) {
-      SweepSummary s;
-      s.speed_set = k;
-      s.method = method;
-      std::vector<double> deviations, cross;
-      int arrived = 0, blocked = 0, collided = 0;
-      for (const SweepRow& r : rows) {
-        if (r.speed_set != k || r.method != method) continue;
-        ++s.runs;
-        arrived += r.status == PlanStatus::arrived;
-        blocked += r.status == PlanStatus::all_blocked;
-        collided += r.collided;
-        if (r.segments > 0) {
-          deviations.push_back(r.max_deviation);
-          cross.push_back(r.max_cross_track);
-        }
-      }
-      if (s.runs > 0) {
-        s.arrived = static_cast<double>(arrived) / s.runs;
-        s.blocked = static_cast<double>(blocked) / s.runs;
-        s.collided = static_cast<double>(collided) / s.runs;
-      }
-      s.deviation = spread(deviations);
-      s.cross_track = spread(cross);
-      summary.push_back(s);
-    }
-  return summary;
-}
-
 nlohmann::json summary_to_json(const std::vector<SweepSummary>& summary) {
   nlohmann::json rows = nlohmann::json::array();
   for (const SweepSummary& s : summary)

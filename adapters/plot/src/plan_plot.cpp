@@ -8,13 +8,8 @@ namespace tentacles::plot {
 
 std::vector<Point> tentacle_polyline(const Tentacle& tentacle, double length) {
   std::vector<Point> points;
-  const double step = std::max(0.02, length / 200.0);
-  TentacleSample cursor{0.0, 0.0, tentacle.start()};
-  const auto steps = static_cast<long>(std::ceil(length / step - 1e-9));
-  for (long n = 0; n <= steps; ++n) {
-    cursor = tentacle.step(cursor, n == steps ? length : static_cast<double>(n) * step);
-    points.push_back({cursor.state.pose.x, cursor.state.pose.y});
-  }
+  for (const TentacleSample& sample : tentacle.sample(std::max(0.02, length / 200.0), length))
+    points.push_back({sample.state.pose.x, sample.state.pose.y});
   return points;
 }
 

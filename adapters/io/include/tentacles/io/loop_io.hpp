@@ -6,6 +6,7 @@
 
 #include "tentacles/experiment.hpp"
 #include "tentacles/replanning.hpp"
+#include "tentacles/sweep_summary.hpp"
 
 namespace tentacles::io {
 
@@ -26,20 +27,6 @@ nlohmann::json loop_run_to_json(const LoopRun& run, const Planner& planner, cons
 /// Sweep rows of a loop mode as CSV with a header line.
 std::string loop_sweep_to_csv(const std::vector<SweepRow>& rows);
 
-/// Per method and speed set, over the runs of a loop mode: the shares that arrived, ended blocked, without
-/// progress or at the time limit, and whose footprint collided; the re-plans per 100 m driven (all of them
-/// over all the metres); and the spread of each run's biggest path error.
-struct LoopSweepSummary {
-  int speed_set = 0;
-  Method method = Method::modified;
-  int runs = 0;
-  double arrived = 0.0, blocked = 0.0, no_progress = 0.0, time_limit = 0.0, collided = 0.0;  // in [0, 1]
-  double driven_length = 0.0;  // summed over the runs [m]
-  double replans_per_100m = 0.0, deviation_replans_per_100m = 0.0;
-  Spread path_error;  // of max_path_error [m]
-};
-std::vector<LoopSweepSummary> summarize_loop(const std::vector<SweepRow>& rows,
-                                             const std::vector<int>& speed_sets);
 nlohmann::json loop_summary_to_json(const std::vector<LoopSweepSummary>& summary);
 std::string loop_summary_to_markdown(const std::vector<LoopSweepSummary>& summary, LoopMode mode);
 

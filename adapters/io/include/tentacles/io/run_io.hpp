@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "tentacles/experiment.hpp"
+#include "tentacles/sweep_summary.hpp"
 
 namespace tentacles::io {
 
@@ -22,17 +23,6 @@ nlohmann::json run_to_json(const Run& run, const Planner& planner, const MotionS
 /// Sweep rows as CSV with a header line.
 std::string sweep_to_csv(const std::vector<SweepRow>& rows);
 
-/// Per method and speed set: runs, shares arrived / blocked / collided, and the deviation's median, p95 and
-/// max.
-struct SweepSummary {
-  int speed_set = 0;
-  Method method = Method::modified;
-  int runs = 0;
-  double arrived = 0.0, blocked = 0.0, collided = 0.0;  // shares in [0, 1]
-  Spread deviation;                                     // of max_deviation [m]
-  Spread cross_track;                                   // of max_cross_track [m]
-};
-std::vector<SweepSummary> summarize(const std::vector<SweepRow>& rows, const std::vector<int>& speed_sets);
 nlohmann::json summary_to_json(const std::vector<SweepSummary>& summary);
 std::string summary_to_markdown(const std::vector<SweepSummary>& summary);
 
