@@ -55,6 +55,8 @@ add_library(tentacles
   src/sweep_summary.cpp
   src/simulator.cpp
   src/execution.cpp
+  src/deviation.cpp
+  src/true_path_collision.cpp
   src/follower.cpp
   src/experiment.cpp
   src/closed_loop.cpp

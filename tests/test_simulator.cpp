@@ -5,6 +5,7 @@
 #include <random>
 
 #include "reference.hpp"
+#include "tentacles/deviation.hpp"
 #include "tentacles/execution.hpp"
 #include "tentacles/pattern.hpp"
 

@@ -45,28 +45,4 @@ Execution execute_open_loop(const PlanResult& plan, const MotionState& start,
 /// The planned state at time t (finite) along the chain of segments; t is clamped to [0, plan duration].
 MotionState planned_state_at(const PlanResult& plan, const MotionState& start, double time);
 
-/// How far the true path strays from the planned one (spec §9).
-struct Deviation {
-  std::vector<double> time_aligned;  // |p_planned(t) − p_true(t)| at each tick up to the plan's end [m]
-  std::vector<double>
-      cross_track;  // distance of each such true point to the nearest point of the planned path [m]
-  double max_time_aligned = 0.0;  // the thesis's "biggest deviation" [m]
-  double rms_time_aligned = 0.0;
-  double max_cross_track = 0.0;
-  double rms_cross_track = 0.0;
-};
-
-/// Samples the planned path every 2 cm (path_points: at most 1e7 points, so plans up to 200 km) and measures
-/// each tick against it, each in at most twice the path's chords of work.
-Deviation measure_deviation(const PlanResult& plan, const MotionState& start, const Execution& execution);
-
-/// Where the footprint, swept along the true path, first collides; empty when it never does.
-struct TruePathCollision {
-  Elimination reason = Elimination::none;
-  double time = 0.0;  // [s]
-  Pose pose;
-};
-std::optional<TruePathCollision> find_collision(const Execution& execution, const CollisionChecker& checker,
-                                                const ExecutionParams& params);
-
 }  // namespace tentacles

@@ -6,9 +6,11 @@
 #include <optional>
 #include <vector>
 
+#include "tentacles/deviation.hpp"
 #include "tentacles/execution.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/replanning.hpp"
+#include "tentacles/true_path_collision.hpp"
 #include "tentacles/world.hpp"
 
 namespace tentacles {
