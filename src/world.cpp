@@ -83,7 +83,6 @@ void validate(const World& world) {
     throw InvalidArgument("world.grid: must have at least one cell and a value for each (" +
                           std::to_string(grid.data().size()) + " values for " + std::to_string(grid.width()) +
                           " x " + std::to_string(grid.height()) + " cells)");
-  detail::require_count("world.occupied_threshold", world.occupied_threshold, 0, 100);
   for (std::size_t i = 0; i < world.obstacles.size(); ++i)
     validate(world.obstacles[i], "world.obstacles[" + std::to_string(i) + "]");
   for (std::size_t i = 0; i < world.boundaries.size(); ++i) {

@@ -240,13 +240,6 @@ TEST(Limits, MapRangesNameTheRealProblem) {
                        rasterize(grid, Rectangle{{5.0, 5.0}, length, 1.0, 0.3});
                      },
                      1e9, 1e300, "shape.length = 1e+300: must be in [0, 1000000000] m"},
-           RangeCase{"occupied_threshold",
-                     [](double threshold) {
-                       auto world = std::make_shared<World>(empty_world(1.0, 1.0, 0.1));
-                       world->occupied_threshold = static_cast<int>(threshold);
-                       CollisionMap map(world);
-                     },
-                     100, 101, "world.occupied_threshold = 101: must be in 0..100"},
        })
     expect_range(c);
   // The corner of a map that starts in range but reaches out of it.

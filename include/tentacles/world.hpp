@@ -17,21 +17,22 @@ struct World {
   std::vector<Shape> obstacles;  // exact geometry behind the grid; empty for a map loaded from a file
   std::vector<Boundary> boundaries;
   bool unknown_is_free = false;  // unknown cells (-1) count as occupied unless this is set
-  int occupied_threshold = 50;   // a cell with a value at or above this is an obstacle, in 0..100
 };
 
 /// Checks a shape: its centre within kMaxCoordinate (1e8 m) of the origin in x and y, its radius or sides in
 /// [0, kMaxShapeSize] (1e9 m), a finite yaw. Throws InvalidArgument naming `name`.field.
 void validate(const Shape& shape, std::string_view name);
 
-/// Checks a world: a grid with a value per cell, occupied_threshold in 0..100, every obstacle shape (see
+/// Checks a world: a grid with a value per cell, every obstacle shape (see
 /// validate(Shape)), and every boundary with at least two points in range, no two consecutive ones equal.
 void validate(const World& world);
 
 /// The occupancy rule, the one place it is written: a cell with this value counts as an obstacle in this
-/// world (unknown, any negative value, unless unknown_is_free; else at or above occupied_threshold).
+/// world (unknown, any negative value, unless unknown_is_free; else at or above kOccupiedValue, as
+/// nav_msgs/OccupancyGrid's probabilities read). A map_server file's thresholds are applied as it is read.
+inline constexpr std::int8_t kOccupiedValue = 50;
 inline bool is_obstacle_value(const World& world, std::int8_t value) {
-  return value < 0 ? !world.unknown_is_free : value >= world.occupied_threshold;
+  return value < 0 ? !world.unknown_is_free : value >= kOccupiedValue;
 }
 
 /// True when cell (x, y), which must be on the grid, counts as an obstacle in this world.
