@@ -49,6 +49,8 @@ add_library(tentacles
   src/distance_field.cpp
   src/collision.cpp
   src/critics.cpp
+  src/selection_tally.cpp
+  src/prerequisites.cpp
   src/clearance_critic.cpp
   src/planner.cpp
   src/session.cpp

@@ -82,7 +82,7 @@ void planning_step(benchmark::State& state, const BenchScenario& (*make)(), Chec
   for (auto _ : state) {
     const StepResult step = planner.step(scenario->start, scenario->destination, 1.0, 0.0);
     chosen = step.chosen.value_or(-1);
-    feasible = step.feasible();
+    feasible = step.tally.feasible;
     checked = static_cast<int>(step.tentacles.size()) - step.unchecked;
     benchmark::DoNotOptimize(chosen);
   }

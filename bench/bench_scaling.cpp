@@ -41,7 +41,7 @@ void run_step(benchmark::State& state, const Planner& planner) {
   int feasible = 0, checked = 0;
   for (auto _ : state) {
     const StepResult step = planner.step({{20.0, 25.0, 0.6}, 0.0}, {65.0, 55.0}, 1.0, 0.0);
-    feasible = step.feasible();
+    feasible = step.tally.feasible;
     checked = static_cast<int>(step.tentacles.size()) - step.unchecked;
     benchmark::DoNotOptimize(feasible);
   }

@@ -11,9 +11,22 @@
 #include "check.hpp"
 #include "tentacles/clearance_critic.hpp"
 #include "tentacles/pattern.hpp"
+#include "tentacles/prerequisites.hpp"
 #include "tentacles/session.hpp"
 
 namespace tentacles {
+
+std::string_view to_string(StepStatus status) {
+  switch (status) {
+    case StepStatus::chosen:
+      return "chosen";
+    case StepStatus::all_eliminated:
+      return "all_eliminated";
+    case StepStatus::all_passed_over:
+      return "all_passed_over";
+  }
+  return "unknown";
+}
 
 std::string_view to_string(PlanStatus status) {
   switch (status) {
@@ -33,7 +46,7 @@ std::string_view to_string(PlanStatus status) {
 
 namespace {
 
-// What make_tentacle() does to a length when the control period is set: whole periods, at least one.
+// What tentacle() does to a length when the control period is set: whole periods, at least one.
 double quantised_length(double length, double speed, double control_period) {
   if (control_period <= 0.0) return length;
   const double period_length = speed * control_period;
@@ -143,7 +156,8 @@ std::optional<double> first_arrival(const Tentacle& tentacle, Vec2 destination, 
 }
 
 Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerConfig config,
-                 std::vector<WeightedCritic> critics)
+                 std::vector<WeightedCritic> critics,
+                 std::vector<std::shared_ptr<const Prerequisite>> prerequisites)
     : config_((validate(config), config)),
       set_(config.pattern, config.speed_set),
       checker_(std::move(map), std::move(robot), config.check_mode),
@@ -158,6 +172,29 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
     if (!critics_[i].critic) throw InvalidArgument("critics[" + std::to_string(i) + "]: must not be null");
     detail::require_in("critics[" + std::to_string(i) + "].weight", critics_[i].weight, 0.0, kMaxWeight);
   }
+  prerequisites_.push_back(std::make_shared<FootprintSweep>());
+  if (config_.dead_end_check) look_aheads_.push_back(std::make_shared<DeadEndLookAhead>());
+  for (std::size_t i = 0; i < prerequisites.size(); ++i) {
+    if (!prerequisites[i])
+      throw InvalidArgument("prerequisites[" + std::to_string(i) + "]: must not be null");
+    (prerequisites[i]->stage() == SelectionStage::prerequisite ? prerequisites_ : look_aheads_)
+        .push_back(std::move(prerequisites[i]));
+  }
+  for (const auto* stage : {&prerequisites_, &look_aheads_})
+    for (const auto& prerequisite : *stage) {
+      std::vector<EliminationReason> reasons = prerequisite->reasons();
+      for (std::size_t j = 0; j < reasons.size(); ++j) {
+        EliminationReason& reason = reasons[j];
+        const std::string field = fmt::format("prerequisite {}: reasons[{}]", prerequisite->name(), j);
+        validate(reason, field);
+        if (std::any_of(empty_tally_.reasons.begin(), empty_tally_.reasons.end(),
+                        [&](const ReasonCount& r) { return r.reason.name == reason.name; }))
+          throw InvalidArgument(fmt::format("{}.name = \"{}\": must be unique: another prerequisite gives it",
+                                            field, reason.name));
+        empty_tally_.reasons.push_back({std::move(reason), prerequisite->stage(), 0});
+      }
+    }
+  empty_tally_.candidates = set_.tentacle_count();
   // Here, where every command, experiment and node builds its planner, so that no run drives a speed set that
   // its chair cannot.
   const Robot& chair = checker_.robot();
@@ -194,7 +231,7 @@ double Planner::worst_sweep_samples() const {
   return worst;
 }
 
-Tentacle Planner::make_tentacle(const MotionState& state, int index, double zoom) const {
+Tentacle Planner::tentacle(const MotionState& state, int index, double zoom) const {
   TentacleSpec spec = tentacle_spec(config_.pattern, set_, index, zoom);
   // Whole control periods, so that a controller switching on its ticks drives exactly this length.
   spec.length = quantised_length(spec.length, spec.speed, config_.control_period);
@@ -204,7 +241,7 @@ Tentacle Planner::make_tentacle(const MotionState& state, int index, double zoom
 std::vector<Tentacle> Planner::generate(const MotionState& state, double zoom) const {
   std::vector<Tentacle> tentacles;
   tentacles.reserve(set_.tentacle_count());
-  for (int j = 0; j < set_.tentacle_count(); ++j) tentacles.push_back(make_tentacle(state, j, zoom));
+  for (int j = 0; j < set_.tentacle_count(); ++j) tentacles.push_back(tentacle(state, j, zoom));
   return tentacles;
 }
 
@@ -221,8 +258,10 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   result.zoom = zoom;
   result.tentacles = generate(state, zoom);
   result.verdicts.resize(result.tentacles.size());
-  // The heuristic needs no collision check, so it comes first: then the sweeps can go in order of cost.
-  const StepContext context{destination, travelled_length, set_.speed()};
+  result.tally = empty_tally_;
+  // The heuristic needs no collision check, so it comes first: then the checks can go in order of cost.
+  const StepContext context{destination, travelled_length, set_.speed(), zoom, this};
+  std::vector<CandidateView> views(result.tentacles.size());
   for (std::size_t i = 0; i < result.tentacles.size(); ++i) {
     const Tentacle& tentacle = result.tentacles[i];
     CandidateVerdict& verdict = result.verdicts[i];
@@ -230,21 +269,31 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     const auto arrival = first_arrival(tentacle, destination, config_.arrival_tolerance);
     verdict.arrives = arrival.has_value();
     verdict.checked_length = arrival.value_or(tentacle.length());
-    const CandidateView view{&tentacle, verdict.checked_length,
-                             arrival ? tentacle.state_at(verdict.checked_length) : tentacle.end()};
+    CandidateView& view = views[i];
+    view = {&tentacle, verdict.checked_length,
+            arrival ? tentacle.state_at(verdict.checked_length) : tentacle.end(), verdict.arrives};
     verdict.goal_distance = std::hypot(view.end.pose.x - destination.x, view.end.pose.y - destination.y);
     double cost = 0.0;
     for (const auto& term : critics_) cost += term.weight * term.critic->score(context, view);
     verdict.cost = cost;
   }
+  // A candidate passes a stage when none of its prerequisites, in order, eliminates it; the first that does
+  // gives the reason it is counted for.
+  auto passes = [&](const std::vector<std::shared_ptr<const Prerequisite>>& stage, int i) {
+    for (const auto& prerequisite : stage) {
+      const PrerequisiteVerdict found = prerequisite->check(context, views[i], result.work);
+      if (found.passed()) continue;
+      result.tally.add(found.reason);
+      result.verdicts[i].eliminated_by = found.reason;
+      result.verdicts[i].blocked_at = found.at;
+      return false;
+    }
+    return true;
+  };
   auto check = [&](int i) {
-    CandidateVerdict& verdict = result.verdicts[i];
-    const SweepResult sweep = checker_.sweep(result.tentacles[i], verdict.checked_length);
-    ++result.sweeps;
-    result.samples_visited += sweep.visited;
-    verdict.reason = sweep.reason;
-    if (sweep.reason != Elimination::none) verdict.blocked_at = sweep.arc_length;
-    ++result.counts[static_cast<std::size_t>(sweep.reason)];
+    if (!passes(prerequisites_, i)) return;
+    result.verdicts[i].feasible = true;
+    ++result.tally.feasible;
   };
   const bool check_all = config_.candidate_checks == CandidateChecks::all;
   std::vector<int> order(result.verdicts.size());
@@ -252,60 +301,25 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     order[i] = static_cast<int>(i);
     if (check_all) check(order[i]);
   }
-  // Final selection: the lowest h among the feasible wins (the lower index on a tie), unless it leads into a
-  // dead end. Checking in this order and stopping at the winner chooses the same one.
+  // Final selection: the lowest h among the feasible wins (the lower index on a tie), unless a look-ahead
+  // passes it over. Checking in this order and stopping at the winner chooses the same one.
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return result.verdicts[a].cost < result.verdicts[b].cost; });
   for (std::size_t k = 0; k < order.size(); ++k) {
     const int i = order[k];
-    CandidateVerdict& verdict = result.verdicts[i];
     if (!check_all) check(i);
-    if (verdict.reason != Elimination::none) continue;
-    // One that does not arrive counts whole, so its way on starts at its end.
-    if (config_.dead_end_check && !verdict.arrives &&
-        !has_way_on(result.tentacles[i].end(), destination, zoom, verdict.index, result)) {
-      verdict.dead_end = true;
-      ++result.dead_ends;
-      continue;
-    }
+    if (!result.verdicts[i].feasible || !passes(look_aheads_, i)) continue;
     result.chosen = i;
+    result.status = StepStatus::chosen;
     if (!check_all) {
       for (std::size_t rest = k + 1; rest < order.size(); ++rest)
         result.verdicts[order[rest]].checked = false;
       result.unchecked = static_cast<int>(order.size() - k - 1);
     }
-    break;
+    return result;
   }
+  result.status = result.tally.feasible == 0 ? StepStatus::all_eliminated : StepStatus::all_passed_over;
   return result;
-}
-
-bool Planner::has_way_on(const MotionState& state, Vec2 destination, double zoom, int index,
-                         StepResult& work) const {
-  // Try the tentacle that keeps the current turn first, then its neighbours outward: in the common case the
-  // first one is free and the check costs one tentacle and one sweep. Proving a dead end needs every
-  // tentacle blocked, but not where first: neighbours tend to be blocked where the last one was, so one
-  // sample there usually proves it without a sweep.
-  std::optional<double> last_blocked_at;
-  auto free = [&](int j) {
-    const Tentacle next = make_tentacle(state, j, zoom);
-    ++work.look_ahead_tentacles;
-    const double up_to = first_arrival(next, destination, config_.arrival_tolerance).value_or(next.length());
-    if (last_blocked_at && checker_.check_sample(next, up_to, *last_blocked_at) != Elimination::none)
-      return false;
-    const SweepResult sweep = checker_.sweep(next, up_to);
-    ++work.sweeps;
-    work.samples_visited += sweep.visited;
-    if (sweep.reason == Elimination::none) return true;
-    last_blocked_at = sweep.arc_length;
-    return false;
-  };
-  const int count = set_.tentacle_count();
-  for (int offset = 0; offset < count; ++offset) {
-    const int below = index - offset, above = index + offset;
-    if (below >= 0 && free(below)) return true;
-    if (offset > 0 && above < count && free(above)) return true;
-  }
-  return false;
 }
 
 namespace {

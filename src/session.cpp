@@ -48,20 +48,6 @@ void validate(const SessionParams& p) {
 
 namespace {
 
-std::string counts_text(const EliminationCounts& counts) {
-  return fmt::format("{} by obstacles, {} by boundaries, {} off the map", counts[1], counts[2], counts[3]);
-}
-
-// Why nothing was chosen, for a step that chose nothing; `index` is the step's, from 0.
-std::string blocked_text(const StepResult& step, int index) {
-  if (step.feasible() == 0)
-    return fmt::format("every one of the {} tentacles is blocked at step {} ({}): stopping",
-                       step.tentacles.size(), index, counts_text(step.counts));
-  return fmt::format(
-      "all {} feasible tentacles at step {} lead into dead ends, the other {} are blocked ({}): stopping",
-      step.feasible(), index, step.tentacles.size() - step.feasible(), counts_text(step.counts));
-}
-
 // Why a measured state cannot be planned from, if it cannot: outside the core's range of a state.
 std::optional<std::string> unusable(const SessionInput& input) {
   try {
@@ -243,7 +229,7 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
         "tentacle {} of step {} is vetoed: what the robot would drive under it is not proven free", t.index(),
         index);
   } else {
-    why = blocked_text(step, index);
+    why = step.tally.blocked_message(index);
     if (why.ends_with(": stopping")) why.resize(why.size() - std::string_view(": stopping").size());
   }
 

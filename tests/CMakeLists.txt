@@ -14,6 +14,7 @@ add_executable(tentacles_tests
   test_session.cpp
   test_replanning.cpp
   test_clearance.cpp
+  test_pipeline.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

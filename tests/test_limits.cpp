@@ -546,22 +546,23 @@ TEST(Limits, AStepSweepsAtMostItsCandidatesAndTheirLookAheads) {
                           norma(), config);
     const StepResult step =
         planner.step({{20.0, 20.0, any_heading(rng)}, 0.05 * any_yaw_rate(rng)}, {38.0, 38.0}, 1.0, 0.0);
-    EXPECT_LE(step.sweeps, n + n * n);
-    EXPECT_LE(step.look_ahead_tentacles, n * n);
-    EXPECT_LE(static_cast<double>(step.samples_visited), step.sweeps * planner.worst_sweep_samples());
+    EXPECT_LE(step.work.sweeps, n + n * n);
+    EXPECT_LE(step.work.look_ahead_tentacles, n * n);
+    EXPECT_LE(static_cast<double>(step.work.samples_visited),
+              step.work.sweeps * planner.worst_sweep_samples());
     int checked = 0;
     for (const CandidateVerdict& v : step.verdicts) checked += v.checked;
     // Every checked candidate is swept once; each look-ahead tentacle at most once.
-    EXPECT_GE(step.sweeps, checked);
-    EXPECT_LE(step.sweeps, checked + step.look_ahead_tentacles);
-    with_dead_ends += step.dead_ends > 0;
+    EXPECT_GE(step.work.sweeps, checked);
+    EXPECT_LE(step.work.sweeps, checked + step.work.look_ahead_tentacles);
+    with_dead_ends += step.tally.count("dead_end") > 0;
   }
   EXPECT_GT(with_dead_ends, 0) << "the look-ahead's worst case was not exercised";
   // The common case: the cheapest candidate is free, and so is the first tentacle from its end.
   const Planner open(empty_map(80.0, 40.0, 0.1), norma(), config);
   const StepResult step = open.step({{20.0, 20.0, 0.0}, 0.0}, {75.0, 25.0}, 1.0, 0.0);
-  EXPECT_EQ(step.sweeps, 2);
-  EXPECT_EQ(step.look_ahead_tentacles, 1);
+  EXPECT_EQ(step.work.sweeps, 2);
+  EXPECT_EQ(step.work.look_ahead_tentacles, 1);
 }
 
 TEST(Limits, ExecutionCountsItsPosesBeforeDriving) {

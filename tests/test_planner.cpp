@@ -119,7 +119,7 @@ TEST(Planner, StopsAndCountsReasonsWhenEveryTentacleIsBlocked) {
   PlanResult plan = boxed_planner.plan({{20.0, 20.0, 0.3}, 0.0}, {35.0, 35.0});
   ASSERT_EQ(plan.status, PlanStatus::all_blocked);
   ASSERT_EQ(plan.steps.size(), 1u);
-  EXPECT_EQ(plan.steps[0].counts[static_cast<int>(Elimination::obstacle)], 81);
+  EXPECT_EQ(plan.steps[0].tally.count("obstacle"), 81);
   EXPECT_NE(plan.message.find("81 by obstacles"), std::string::npos) << plan.message;
   EXPECT_TRUE(plan.segments.empty());
 
@@ -127,7 +127,7 @@ TEST(Planner, StopsAndCountsReasonsWhenEveryTentacleIsBlocked) {
   const Planner edge_planner(prepare(empty_world(40.0, 40.0, 0.05)), norma(), thesis_config());
   plan = edge_planner.plan({{38.0, 20.0, 0.0}, 0.0}, {5.0, 20.0});
   ASSERT_EQ(plan.status, PlanStatus::all_blocked);
-  EXPECT_EQ(plan.steps[0].counts[static_cast<int>(Elimination::off_map)], 81);
+  EXPECT_EQ(plan.steps[0].tally.count("off_map"), 81);
 
   // Facing a boundary 1 m ahead.
   World road = empty_world(40.0, 40.0, 0.05);
@@ -136,7 +136,7 @@ TEST(Planner, StopsAndCountsReasonsWhenEveryTentacleIsBlocked) {
   const Planner road_planner(prepare(road), point_robot(), thesis_config());
   plan = road_planner.plan({{29.0, 20.0, 0.0}, 0.0}, {5.0, 20.0});
   ASSERT_EQ(plan.status, PlanStatus::all_blocked);
-  EXPECT_EQ(plan.steps[0].counts[static_cast<int>(Elimination::boundary)], 81);
+  EXPECT_EQ(plan.steps[0].tally.count("boundary"), 81);
 }
 
 TEST(Planner, ChainsTentaclesFromTheLastEndStateAndZoomsIn) {
@@ -211,7 +211,7 @@ TEST(Planner, FinalSelectionPicksTheLowestHeuristic) {
     double best_cost = INFINITY;
     int feasible = 0;
     for (std::size_t i = 0; i < step.tentacles.size(); ++i) {
-      if (step.verdicts[i].reason != Elimination::none) continue;
+      if (!step.verdicts[i].feasible) continue;
       ++feasible;
       const MotionState end = step.tentacles[i].state_at(step.verdicts[i].checked_length);
       const double d_g = std::hypot(end.pose.x - destination.x, end.pose.y - destination.y);
@@ -219,8 +219,8 @@ TEST(Planner, FinalSelectionPicksTheLowestHeuristic) {
       const double h = 4.0 * d_g + 1.0 * t_path;
       if (h < best_cost) best_cost = h, best = static_cast<int>(i);
     }
-    EXPECT_EQ(step.feasible(), feasible);
-    EXPECT_EQ(step.counts[0] + step.counts[1] + step.counts[2] + step.counts[3], 81);
+    EXPECT_EQ(step.tally.feasible, feasible);
+    EXPECT_EQ(step.tally.feasible + step.tally.eliminated(SelectionStage::prerequisite), 81);
     EXPECT_EQ(step.chosen, best) << trial;
   }
 }
@@ -323,7 +323,7 @@ TEST(Planner, FastAndReferenceChecksPlanTheSamePath) {
     ASSERT_EQ(a.segments.size(), b.segments.size());
     for (std::size_t i = 0; i < a.segments.size(); ++i) {
       EXPECT_EQ(a.segments[i].tentacle.index(), b.segments[i].tentacle.index());
-      EXPECT_EQ(a.steps[a.segments[i].step].counts, b.steps[b.segments[i].step].counts);
+      EXPECT_EQ(a.steps[a.segments[i].step].tally, b.steps[b.segments[i].step].tally);
     }
   }
 }
@@ -352,19 +352,25 @@ TEST(Planner, CheckingUntilChosenChoosesWhatTheReferenceChooses) {
       const StepResult a = Planner(map, robot, fast).step(start, destination, zoom, travelled);
       const StepResult b = Planner(map, robot, reference).step(start, destination, zoom, travelled);
       ASSERT_EQ(a.chosen, b.chosen) << "trial " << trial << " state " << state_trial;
-      EXPECT_EQ(a.dead_ends, b.dead_ends);
+      EXPECT_EQ(a.status, b.status);
+      EXPECT_EQ(a.tally.count("dead_end"), b.tally.count("dead_end"));
       int checked = 0;
       for (std::size_t i = 0; i < a.verdicts.size(); ++i) {
         EXPECT_DOUBLE_EQ(a.verdicts[i].cost, b.verdicts[i].cost);
         if (!a.verdicts[i].checked) continue;
         ++checked;
-        ASSERT_EQ(a.verdicts[i].reason, b.verdicts[i].reason) << "trial " << trial << " tentacle " << i;
+        ASSERT_EQ(a.verdicts[i].eliminated_by, b.verdicts[i].eliminated_by)
+            << "trial " << trial << " tentacle " << i;
+        EXPECT_EQ(a.verdicts[i].feasible, b.verdicts[i].feasible);
         EXPECT_DOUBLE_EQ(a.verdicts[i].blocked_at, b.verdicts[i].blocked_at);
       }
       EXPECT_EQ(checked + a.unchecked, 81);
-      for (std::size_t r = 0; r < kEliminationKinds; ++r) EXPECT_LE(a.counts[r], b.counts[r]);
+      EXPECT_LE(a.tally.feasible, b.tally.feasible);
+      ASSERT_EQ(a.tally.reasons.size(), b.tally.reasons.size());
+      for (std::size_t r = 0; r < a.tally.reasons.size(); ++r)
+        EXPECT_LE(a.tally.reasons[r].count, b.tally.reasons[r].count) << a.tally.reasons[r].reason.name;
       if (!a.chosen) {
-        EXPECT_EQ(a.counts, b.counts) << "with nothing chosen, every candidate is checked";
+        EXPECT_EQ(a.tally, b.tally) << "with nothing chosen, every candidate is checked";
         ++blocked_steps;
       }
       chosen += a.chosen.has_value();

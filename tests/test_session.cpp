@@ -471,7 +471,8 @@ void expect_same(const PlanResult& a, const PlanResult& b, const std::string& wh
   }
   for (std::size_t i = 0; i < a.steps.size(); ++i) {
     EXPECT_EQ(a.steps[i].chosen, b.steps[i].chosen) << what << " step " << i;
-    EXPECT_EQ(a.steps[i].counts, b.steps[i].counts) << what << " step " << i;
+    EXPECT_EQ(a.steps[i].status, b.steps[i].status) << what << " step " << i;
+    EXPECT_EQ(a.steps[i].tally, b.steps[i].tally) << what << " step " << i;
     EXPECT_EQ(a.steps[i].zoom, b.steps[i].zoom) << what << " step " << i;
   }
 }

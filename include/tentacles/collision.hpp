@@ -1,6 +1,5 @@
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <string_view>
@@ -14,12 +13,10 @@
 namespace tentacles {
 
 /// Why the prerequisite selection eliminated a tentacle (spec §6), or `none` when it survived.
+/// The planner's tally names them by to_string(): "obstacle", "boundary", "off_map" (and "feasible" for
+/// none).
 enum class Elimination : std::uint8_t { none = 0, obstacle = 1, boundary = 2, off_map = 3 };
-inline constexpr std::size_t kEliminationKinds = 4;
 std::string_view to_string(Elimination reason);
-
-/// Counts per reason, indexed by Elimination.
-using EliminationCounts = std::array<int, kEliminationKinds>;
 
 /// A world prepared for collision checks: the obstacle mask (a bit a cell) and its distance field (2 bytes a
 /// cell). Building it costs a pass over the grid; do it once per map, then share it (it is immutable) among

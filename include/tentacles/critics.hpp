@@ -4,29 +4,13 @@
 #include <string_view>
 #include <vector>
 
-#include "tentacles/geometry.hpp"
-#include "tentacles/tentacle.hpp"
+#include "tentacles/step_context.hpp"
 
 namespace tentacles {
 
-/// What the critics know about the step being planned; set once a step through prepare().
-struct StepContext {
-  Vec2 destination;
-  double travelled_length = 0.0;  // length of the tentacles chosen so far [m]
-  double speed = 0.0;             // v_k of the speed set [m/s]
-};
-
-/// One surviving candidate: the tentacle and the part of it that counts (cut where it enters the arrival
-/// circle).
-struct CandidateView {
-  const Tentacle* tentacle = nullptr;
-  double length = 0.0;  // [m]
-  MotionState end;      // the state at `length`
-};
-
 /// A term of the final-selection heuristic (spec §6). Lower is better; weights are applied outside. Critics
 /// hold no per-step state (the step's context comes with every call), so one planner can serve several
-/// threads.
+/// threads. A step scores every candidate before any is checked, so that the checks can go in order of cost.
 class Critic {
  public:
   virtual ~Critic() = default;

@@ -8,6 +8,8 @@
 #include "tentacles/collision.hpp"
 #include "tentacles/critics.hpp"
 #include "tentacles/params.hpp"
+#include "tentacles/prerequisites.hpp"
+#include "tentacles/selection_tally.hpp"
 #include "tentacles/speed_set.hpp"
 #include "tentacles/tentacle.hpp"
 
@@ -49,16 +51,28 @@ void validate(const PlannerConfig& config);
 /// What the prerequisite and final selection made of one candidate.
 struct CandidateVerdict {
   int index = 0;
-  bool checked = true;  // swept for collisions; false only when candidate_checks stopped before it
-  Elimination reason = Elimination::none;
+  bool checked = true;    // by the prerequisite selection; false only when candidate_checks stopped before it
+  bool feasible = false;  // checked, and passed every prerequisite of the prerequisite selection
+  std::string eliminated_by;  // the name of the reason it was eliminated for, as the tally counts it: at
+                              // the prerequisite selection ("obstacle", ...; then not feasible), or by a
+                              // look-ahead at final selection ("dead_end"; feasible, passed over); empty
+                              // when neither eliminated it
   double checked_length =
       0.0;  // how much of it counts: its length, or less where it enters the arrival circle [m]
-  double blocked_at = 0.0;     // arc length of the first failing sample, when eliminated [m]
+  double blocked_at = 0.0;     // where the prerequisite that eliminated it failed: the sweep's first failing
+                               // sample, the end of one that leads into a dead end [m]
   bool arrives = false;        // enters the arrival circle
   double cost = 0.0;           // h, whether feasible or not
   double goal_distance = 0.0;  // d_g at checked_length [m]
-  bool dead_end = false;  // feasible, but every tentacle from its end is blocked (checked only as needed)
 };
+
+/// How a step ended.
+enum class StepStatus {
+  chosen,           // a candidate is chosen
+  all_eliminated,   // the prerequisite selection eliminated every candidate (spec §7, step 3)
+  all_passed_over,  // some are feasible, but a look-ahead passed over each one (they lead into dead ends)
+};
+std::string_view to_string(StepStatus status);
 
 /// One planning step: state -> candidates -> verdicts -> choice (or why nothing survived).
 struct StepResult {
@@ -66,17 +80,14 @@ struct StepResult {
   double zoom = 1.0;
   std::vector<Tentacle> tentacles;
   std::vector<CandidateVerdict> verdicts;
-  std::optional<int> chosen;   // index into tentacles
-  EliminationCounts counts{};  // per reason over the checked candidates, counts[none] the feasible ones;
-                               // every candidate is checked when nothing is chosen
-  int unchecked = 0;           // candidates left unchecked (candidate_checks = until_chosen)
-  int dead_ends = 0;           // feasible candidates passed over because they lead into a dead end
+  StepStatus status = StepStatus::all_eliminated;
+  std::optional<int> chosen;  // index into tentacles, when status is chosen
+  SelectionTally tally;       // per reason over the checked candidates; every candidate is checked when
+                              // nothing is chosen
+  int unchecked = 0;          // candidates left unchecked (candidate_checks = until_chosen)
   // The work it took: at most n + n² sweeps and n² look-ahead tentacles for n tentacles per set, and at most
   // Planner::worst_sweep_samples() samples visited per sweep.
-  int sweeps = 0;                // the candidates' and the look-ahead's
-  int look_ahead_tentacles = 0;  // built by the dead-end look-ahead
-  long samples_visited = 0;      // by all the sweeps
-  int feasible() const { return counts[0]; }
+  StepWork work;
 };
 
 enum class PlanStatus { arrived, destination_invalid, all_blocked, iteration_limit, no_progress };
@@ -123,14 +134,19 @@ using StartCheck = EndpointCheck;
 /// sweeps each once over at most N samples, with one first_arrival each (at most L / kMinArrivalStep + 2
 /// states) and one check_sample per look-ahead tentacle. In the default `until_chosen` mode with a free way
 /// on, that is n tentacles, one sweep and one look-ahead tentacle. A plan is at most max_iterations steps,
-/// and keeps every step's n tentacles and verdicts.
+/// and keeps every step's n tentacles and verdicts. Custom critics and prerequisites add their own cost: a
+/// critic's for each of the n candidates, a prerequisite's for each candidate that reaches it.
 class Planner {
  public:
-  /// Validates the config, the critics' weights (in [0, 1e6]) and, through the checker, the robot; and that
+  /// Validates the config, the critics' weights (in [0, 1e6]), the prerequisites' reasons (see
+  /// validate(EliminationReason); each name once) and, through the checker, the robot; and that
   /// worst_sweep_samples() is at most kMaxSweepSamples, so that no step can exceed it. Without `critics`, the
-  /// thesis's heuristic (thesis_critics()), and a ClearanceCritic when config.clearance_weight > 0.
+  /// thesis's heuristic (thesis_critics()), and a ClearanceCritic when config.clearance_weight > 0. The
+  /// prerequisites are the FootprintSweep, then the DeadEndLookAhead when config.dead_end_check; each of
+  /// `prerequisites` comes after the built-in ones of its stage, in the order given.
   Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerConfig config,
-          std::vector<WeightedCritic> critics = {});
+          std::vector<WeightedCritic> critics = {},
+          std::vector<std::shared_ptr<const Prerequisite>> prerequisites = {});
 
   const PlannerConfig& config() const { return config_; }
   const CollisionChecker& checker() const { return checker_; }
@@ -138,8 +154,11 @@ class Planner {
 
   /// The candidate tentacles from a state at a zoom-in rate.
   std::vector<Tentacle> generate(const MotionState& state, double zoom) const;
-  /// One step: generate, prerequisite selection, final selection. The state as validate(MotionState) takes
-  /// it, the destination in range (|x|, |y| <= 1e8 m), zoom in [sigma, 1], travelled_length finite and >= 0.
+  /// Tentacle `index` (in 0..tentacle_count - 1) of generate(state, zoom), alone.
+  Tentacle tentacle(const MotionState& state, int index, double zoom) const;
+  /// One step: generate, score (the critics), prerequisite selection, final selection (with the
+  /// look-aheads). The state as validate(MotionState) takes it, the destination in range (|x|, |y| <= 1e8 m),
+  /// zoom in [sigma, 1], travelled_length finite and >= 0.
   StepResult step(const MotionState& state, Vec2 destination, double zoom, double travelled_length) const;
   DestinationCheck check_destination(Vec2 destination) const;
   /// Whether the robot can start from `start` (as validate(MotionState) takes it): on the map, and its
@@ -157,10 +176,10 @@ class Planner {
   PlannerConfig config_;
   SpeedSet set_;
   CollisionChecker checker_;
-  Tentacle make_tentacle(const MotionState& state, int index, double zoom) const;
-  bool has_way_on(const MotionState& state, Vec2 destination, double zoom, int index, StepResult& work) const;
-
   std::vector<WeightedCritic> critics_;
+  std::vector<std::shared_ptr<const Prerequisite>> prerequisites_;  // the prerequisite selection's, in order
+  std::vector<std::shared_ptr<const Prerequisite>> look_aheads_;    // final selection's, in order
+  SelectionTally empty_tally_;                                      // their reasons, each counted 0
 };
 
 /// Where a tentacle first comes within `tolerance` (in [0, 100] m) of `destination` (|x|, |y| <= 1e8 m),

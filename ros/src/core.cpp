@@ -139,6 +139,15 @@ Verdict from_library(t::Elimination reason) {
   return Verdict::obstacle;
 }
 
+/// A candidate as the markers show it: unchecked and feasible ones alike (a dead end too) as feasible.
+Verdict verdict_of(const t::CandidateVerdict& v) {
+  if (!v.checked || v.feasible) return Verdict::feasible;
+  for (const t::Elimination reason :
+       {t::Elimination::obstacle, t::Elimination::boundary, t::Elimination::off_map})
+    if (v.eliminated_by == t::to_string(reason)) return from_library(reason);
+  return Verdict::obstacle;
+}
+
 /// The first `length` metres of a tentacle, every `spacing` metres and at the end.
 std::vector<t::MotionState> sample(const t::Tentacle& tentacle, double length, double spacing) {
   length = std::clamp(length, 0.0, tentacle.length());
@@ -160,9 +169,9 @@ std::vector<Candidate> candidates_of(const t::StepResult& step, int points_per_c
     const t::CandidateVerdict& v = step.verdicts[i];
     Candidate c;
     c.index = step.tentacles[i].index();
-    c.verdict = from_library(v.reason);
+    c.verdict = verdict_of(v);
     c.chosen = step.chosen && *step.chosen == static_cast<int>(i);
-    c.dead_end = v.dead_end;
+    c.dead_end = v.eliminated_by == t::DeadEndLookAhead::kReason;
     c.checked_length = v.checked_length;
     if (points_per_candidate > 1) {
       const double spacing = std::max(v.checked_length / (points_per_candidate - 1), 1e-9);
@@ -172,11 +181,6 @@ std::vector<Candidate> candidates_of(const t::StepResult& step, int points_per_c
     out.push_back(std::move(c));
   }
   return out;
-}
-
-std::string counts_text(const t::EliminationCounts& counts) {
-  return std::to_string(counts[1]) + " by obstacles, " + std::to_string(counts[2]) + " by boundaries, " +
-         std::to_string(counts[3]) + " off the map";
 }
 
 bool inside_convex(const std::vector<t::Vec2>& polygon, t::Vec2 p) {
@@ -523,21 +527,19 @@ Step Planner::step(const State& state, const Point& goal, double zoom, double tr
   out.zoom = r.zoom;
   out.chosen = r.chosen;
   out.candidates = candidates_of(r, points_per_candidate);
-  for (std::size_t i = 0; i < 4; ++i) out.counts[i] = r.counts[i];
-  out.dead_ends = r.dead_ends;
+  out.counts[static_cast<std::size_t>(Verdict::feasible)] = r.tally.feasible;
+  for (const t::Elimination reason :
+       {t::Elimination::obstacle, t::Elimination::boundary, t::Elimination::off_map})
+    out.counts[static_cast<std::size_t>(from_library(reason))] = r.tally.count(t::to_string(reason));
+  out.dead_ends = r.tally.count(t::DeadEndLookAhead::kReason);
   if (r.chosen) {
     const t::Tentacle& chosen = r.tentacles[*r.chosen];
     out.command = {chosen.speed(), chosen.yaw_rate()};
     for (const auto& s : sample(chosen, r.verdicts[*r.chosen].checked_length, path_spacing))
       out.chosen_path.push_back(from_library(s.pose));
   } else {
-    // Planner::plan's wording, so that the node and the CLI say the same.
-    out.message = r.feasible() == 0 ? "every one of the " + std::to_string(r.tentacles.size()) +
-                                          " tentacles is blocked (" + counts_text(r.counts) + "): stopping"
-                                    : "all " + std::to_string(r.feasible()) +
-                                          " feasible tentacles lead into dead ends, the other " +
-                                          std::to_string(r.tentacles.size() - r.feasible()) +
-                                          " are blocked (" + counts_text(r.counts) + "): stopping";
+    // The library's tally words it, so that the node and the CLI say the same.
+    out.message = r.tally.blocked_message();
   }
   return out;
 }

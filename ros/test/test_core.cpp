@@ -215,7 +215,10 @@ TEST(RosCore, StepIsThePlannersStep) {
   ASSERT_TRUE(expected.chosen);
   ASSERT_EQ(step.chosen, expected.chosen);
   ASSERT_EQ(step.candidates.size(), expected.tentacles.size());
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(step.counts[i], expected.counts[i]) << i;
+  EXPECT_EQ(step.counts[static_cast<std::size_t>(core::Verdict::feasible)], expected.tally.feasible);
+  EXPECT_EQ(step.counts[static_cast<std::size_t>(core::Verdict::obstacle)], expected.tally.count("obstacle"));
+  EXPECT_EQ(step.counts[static_cast<std::size_t>(core::Verdict::boundary)], expected.tally.count("boundary"));
+  EXPECT_EQ(step.counts[static_cast<std::size_t>(core::Verdict::off_map)], expected.tally.count("off_map"));
   EXPECT_GT(step.counts[1], 0);
   const tentacles::Tentacle& chosen = expected.tentacles[*expected.chosen];
   EXPECT_DOUBLE_EQ(step.command.speed, chosen.speed());

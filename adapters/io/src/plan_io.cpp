@@ -4,10 +4,11 @@
 
 namespace tentacles::io {
 
-nlohmann::json eliminated_to_json(const EliminationCounts& counts) {
-  return {{"obstacle", counts[static_cast<std::size_t>(Elimination::obstacle)]},
-          {"boundary", counts[static_cast<std::size_t>(Elimination::boundary)]},
-          {"off_map", counts[static_cast<std::size_t>(Elimination::off_map)]}};
+nlohmann::json eliminated_to_json(const SelectionTally& tally) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const ReasonCount& r : tally.reasons)
+    if (r.stage == SelectionStage::prerequisite) json[r.reason.name] = r.count;
+  return json;
 }
 
 nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, const MotionState& start,
@@ -30,8 +31,8 @@ nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, cons
                         {"zoom", segment.zoom},
                         {"yaw_rate", t.yaw_rate()},
                         {"end", to_json(t.state_at(segment.length))},
-                        {"feasible", step.feasible()},
-                        {"eliminated", eliminated_to_json(step.counts)},
+                        {"feasible", step.tally.feasible},
+                        {"eliminated", eliminated_to_json(step.tally)},
                         {"unchecked", step.unchecked},
                         {"points", std::move(points)}});
   }
@@ -56,7 +57,7 @@ nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, cons
   };
   if (!plan.steps.empty() && plan.status == PlanStatus::all_blocked)
     json["blocked"] = {{"state", to_json(plan.steps.back().state)},
-                       {"eliminated", eliminated_to_json(plan.steps.back().counts)}};
+                       {"eliminated", eliminated_to_json(plan.steps.back().tally)}};
   return json;
 }
 

@@ -77,7 +77,7 @@ void draw_candidates(Panel& panel, const PlanResult& plan) {
     for (std::size_t i = 0; i < step.tentacles.size(); ++i) {
       const CandidateVerdict& v = step.verdicts[i];
       panel.polyline(tentacle_polyline(step.tentacles[i], v.checked_length),
-                     v.reason == Elimination::none ? feasible : eliminated);
+                     v.checked && !v.feasible ? eliminated : feasible);
     }
   for (const Segment& segment : plan.segments)
     panel.polyline(tentacle_polyline(segment.tentacle, segment.length), LineStyle{colors::blue, 2.6, false});

@@ -12,7 +12,9 @@ namespace tentacles::io {
 nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, const MotionState& start,
                             Vec2 destination, double spacing);
 
-/// Per-reason counts as an object {obstacle, boundary, off_map}.
-nlohmann::json eliminated_to_json(const EliminationCounts& counts);
+/// The prerequisite selection's counts per reason as an object keyed by the reasons' names: {obstacle,
+/// boundary, off_map} and any custom prerequisite's. Feasible candidates that a look-ahead passes over
+/// (dead ends) count in `feasible`, not here.
+nlohmann::json eliminated_to_json(const SelectionTally& tally);
 
 }  // namespace tentacles::io

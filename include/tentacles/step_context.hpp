@@ -1,0 +1,28 @@
+#pragma once
+
+#include "tentacles/geometry.hpp"
+#include "tentacles/tentacle.hpp"
+
+namespace tentacles {
+
+class Planner;
+
+/// What a step's critics and prerequisites know about the step being planned: one a step, passed with every
+/// call, so that they need no per-step state and one planner can serve several threads.
+struct StepContext {
+  Vec2 destination;
+  double travelled_length = 0.0;     // length of the tentacles chosen so far [m]
+  double speed = 0.0;                // v_k of the speed set [m/s]
+  double zoom = 1.0;                 // β of the step's candidates
+  const Planner* planner = nullptr;  // the planner taking the step: its tentacles, checker and config
+};
+
+/// One candidate: the tentacle and the part of it that counts (cut where it enters the arrival circle).
+struct CandidateView {
+  const Tentacle* tentacle = nullptr;
+  double length = 0.0;   // [m]
+  MotionState end;       // the state at `length`
+  bool arrives = false;  // enters the arrival circle, at `length`
+};
+
+}  // namespace tentacles
