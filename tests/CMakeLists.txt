@@ -15,6 +15,7 @@ add_executable(tentacles_tests
   test_replanning.cpp
   test_clearance.cpp
   test_sweep_summary.cpp
+  test_pipeline.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
