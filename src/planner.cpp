@@ -261,7 +261,6 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
   result.tally = empty_tally_;
   // The heuristic needs no collision check, so it comes first: then the checks can go in order of cost.
   const StepContext context{destination, travelled_length, set_.speed(), zoom, this};
-  std::vector<CandidateView> views(result.tentacles.size());
   for (std::size_t i = 0; i < result.tentacles.size(); ++i) {
     const Tentacle& tentacle = result.tentacles[i];
     CandidateVerdict& verdict = result.verdicts[i];
@@ -269,19 +268,27 @@ StepResult Planner::step(const MotionState& state, Vec2 destination, double zoom
     const auto arrival = first_arrival(tentacle, destination, config_.arrival_tolerance);
     verdict.arrives = arrival.has_value();
     verdict.checked_length = arrival.value_or(tentacle.length());
-    CandidateView& view = views[i];
-    view = {&tentacle, verdict.checked_length,
-            arrival ? tentacle.state_at(verdict.checked_length) : tentacle.end(), verdict.arrives};
+    const CandidateView view{&tentacle, verdict.checked_length,
+                             arrival ? tentacle.state_at(verdict.checked_length) : tentacle.end(),
+                             verdict.arrives};
     verdict.goal_distance = std::hypot(view.end.pose.x - destination.x, view.end.pose.y - destination.y);
     double cost = 0.0;
     for (const auto& term : critics_) cost += term.weight * term.critic->score(context, view);
     verdict.cost = cost;
   }
+  // The view that the critics scored, again (the arrival's state only for a candidate that arrives).
+  auto view_of = [&](int i) {
+    const Tentacle& tentacle = result.tentacles[i];
+    const CandidateVerdict& verdict = result.verdicts[i];
+    return CandidateView{&tentacle, verdict.checked_length,
+                         verdict.arrives ? tentacle.state_at(verdict.checked_length) : tentacle.end(),
+                         verdict.arrives};
+  };
   // A candidate passes a stage when none of its prerequisites, in order, eliminates it; the first that does
   // gives the reason it is counted for.
   auto passes = [&](const std::vector<std::shared_ptr<const Prerequisite>>& stage, int i) {
     for (const auto& prerequisite : stage) {
-      const PrerequisiteVerdict found = prerequisite->check(context, views[i], result.work);
+      const PrerequisiteVerdict found = prerequisite->check(context, view_of(i), result.work);
       if (found.passed()) continue;
       result.tally.add(found.reason);
       result.verdicts[i].eliminated_by = found.reason;
