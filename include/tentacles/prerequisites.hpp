@@ -15,10 +15,11 @@ struct StepWork {
   long samples_visited = 0;      // by all the sweeps
 };
 
-/// What a prerequisite made of one candidate.
+/// What a prerequisite made of one candidate: `reason` is empty when it passes, else the name of one of the
+/// prerequisite's reasons(). It must outlive the call (a literal, or a string that the prerequisite holds):
+/// the step copies it into the verdict and counts it in the tally.
 struct PrerequisiteVerdict {
-  std::string_view
-      reason;       // empty when the candidate passes; else the name of one of the prerequisite's reasons
+  std::string_view reason;
   double at = 0.0;  // where along the candidate it fails, when it does [m]
   bool passed() const { return reason.empty(); }
 };
