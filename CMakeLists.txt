@@ -57,6 +57,7 @@ add_library(tentacles
   src/follower.cpp
   src/experiment.cpp
   src/closed_loop.cpp
+  src/obstacle_clearance.cpp
   src/replanning.cpp
   src/safety.cpp
 )
@@ -64,7 +65,10 @@ add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(tentacles PUBLIC cxx_std_20)
+# Built as C++20; its public headers are C++17 (tests/cxx17_headers_test.sh), so that C++17 code (the ROS nodes:
+# Debian's ROS 1 message headers do not compile as C++20) can include them and link it. Mixing the two standards
+# is safe with one GCC version: tests/abi/ compares the layouts and the answers (ros/README.md, "C++17 and C++20").
+target_compile_features(tentacles PRIVATE cxx_std_20 INTERFACE cxx_std_17)
 find_package(Threads REQUIRED)
 target_link_libraries(tentacles PRIVATE fmt::fmt PUBLIC Threads::Threads)
 target_compile_options(tentacles PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

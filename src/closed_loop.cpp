@@ -9,6 +9,7 @@
 #include "check.hpp"
 #include "footprint_monitor.hpp"
 #include "grid_geometry.hpp"
+#include "obstacle_distance.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/session.hpp"
 
@@ -60,39 +61,6 @@ void validate(const ClosedLoopParams& p) {
 
 namespace {
 
-// Squared distances, in cells: a point and the closed unit square of cell (i, j); a point and a segment.
-double point_cell_distance2(Vec2 p, int i, int j) {
-  const double dx = std::max({0.0, i - p.x, p.x - (i + 1.0)});
-  const double dy = std::max({0.0, j - p.y, p.y - (j + 1.0)});
-  return dx * dx + dy * dy;
-}
-
-double point_segment_distance2(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double length2 = dot(ab, ab);
-  const double t = length2 > 0.0 ? std::clamp(dot(p - a, ab) / length2, 0.0, 1.0) : 0.0;
-  const Vec2 d = p - (a + t * ab);
-  return dot(d, d);
-}
-
-// The squared distance between a convex polygon (counter-clockwise, or a single point) and the unit square of
-// cell (i, j): 0 when they overlap, else attained between a vertex of one and an edge of the other.
-double polygon_cell_distance2(const std::vector<Vec2>& polygon, int i, int j, double min_x, double max_x,
-                              double min_y, double max_y) {
-  if (polygon.size() == 1) return point_cell_distance2(polygon[0], i, j);
-  if (detail::cell_meets_polygon(i, j, polygon, min_x, max_x, min_y, max_y)) return 0.0;
-  double best = INFINITY;
-  const double fi = i, fj = j;
-  const Vec2 square[4] = {{fi, fj}, {fi + 1.0, fj}, {fi + 1.0, fj + 1.0}, {fi, fj + 1.0}};
-  const std::size_t n = polygon.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    best = std::min(best, point_cell_distance2(polygon[k], i, j));
-    for (const Vec2& corner : square)
-      best = std::min(best, point_segment_distance2(corner, polygon[k], polygon[(k + 1) % n]));
-  }
-  return best;
-}
-
 // The distance between two segments that do not cross [m].
 double segment_distance(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   return std::min({distance_to_segment(a, c, d), distance_to_segment(b, c, d), distance_to_segment(c, a, b),
@@ -132,24 +100,7 @@ double footprint_clearance(const CollisionChecker& checker, const Pose& pose, do
     min_x = std::min(min_x, g.x), max_x = std::max(max_x, g.x);
     min_y = std::min(min_y, g.y), max_y = std::max(max_y, g.y);
   }
-  auto cell_index = [](double value, int cells) {
-    return static_cast<int>(std::clamp(std::floor(value), 0.0, static_cast<double>(cells - 1)));
-  };
-  const int x0 = cell_index(min_x - best, grid.width()), x1 = cell_index(max_x + best, grid.width());
-  const int y0 = cell_index(min_y - best, grid.height()), y1 = cell_index(max_y + best, grid.height());
-  const CollisionMap& map = checker.map();
-  double best2 = best * best;
-  for (int y = y0; y <= y1; ++y) {
-    const double dy = std::max({0.0, min_y - (y + 1.0), y - max_y});
-    if (dy * dy >= best2 || !map.obstacle_in_row(y, x0, x1)) continue;
-    for (int x = x0; x <= x1; ++x) {
-      if (!map.obstacle(x, y)) continue;
-      const double dx = std::max({0.0, min_x - (x + 1.0), x - max_x});
-      if (dx * dx + dy * dy >= best2) continue;
-      best2 = std::min(best2, polygon_cell_distance2(polygon, x, y, min_x, max_x, min_y, max_y));
-      if (best2 <= 0.0) return 0.0;
-    }
-  }
+  const double best2 = detail::obstacle_distance2(checker.map(), polygon, min_x, max_x, min_y, max_y, best);
   return std::min(limit, std::sqrt(best2) * resolution);
 }
 

@@ -14,6 +14,7 @@ add_executable(tentacles_tests
   test_session.cpp
   test_replanning.cpp
   test_clearance.cpp
+  test_obstacle_clearance.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)
@@ -52,6 +53,19 @@ endif()
 add_test(NAME PublicHeaders.CompileAsCxx17
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cxx17_headers_test.sh ${CMAKE_CXX_COMPILER} ${CMAKE_SOURCE_DIR})
 set_tests_properties(PublicHeaders.CompileAsCxx17 PROPERTIES PASS_REGULAR_EXPRESSION "public headers compile as C\\+\\+17")
+
+# C++17 and C++20 objects mix: the same probe compiled as each standard, against the library (C++20).
+foreach(standard 17 20)
+  add_library(tentacles_abi_probe${standard} STATIC abi/probe_cxx${standard}.cpp)
+  target_link_libraries(tentacles_abi_probe${standard} PRIVATE tentacles::tentacles)
+  set_target_properties(tentacles_abi_probe${standard} PROPERTIES CXX_STANDARD ${standard} CXX_STANDARD_REQUIRED ON
+                        CXX_EXTENSIONS OFF)
+  target_compile_options(tentacles_abi_probe${standard} PRIVATE -Wall -Wextra -Wpedantic)
+endforeach()
+add_executable(tentacles_abi_tests abi/test_abi_mix.cpp)
+target_link_libraries(tentacles_abi_tests PRIVATE tentacles_abi_probe17 tentacles_abi_probe20 tentacles::tentacles
+                      GTest::gtest GTest::gtest_main)
+gtest_discover_tests(tentacles_abi_tests DISCOVERY_TIMEOUT 60)
 
 # scripts/ctest.sh, the runner of scripts/test.sh and .ci/run: a skipped test fails it and is named.
 add_test(NAME ScriptsCtest.skips COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ctest_skip_test.sh ${CMAKE_SOURCE_DIR})
