@@ -24,17 +24,13 @@ export CMAKE_PREFIX_PATH="@TENTACLES_ROS_DEVEL@${CMAKE_PREFIX_PATH:+:$CMAKE_PREF
 ]])
 
 # ROS 1's generated message headers compile only up to C++17 (std::allocator<void>::rebind is gone in C++20),
-# and the library is C++20. So the boundary is include/tentacles_ros/core.hpp, plain C++17: tentacles_ros_core
-# implements it with the library (C++20, the library linked privately so that its cxx_std_20 stays inside), and
-# everything that includes a ROS header is C++17 and includes no library header.
-add_library(tentacles_ros_core STATIC src/core.cpp)
-target_include_directories(tentacles_ros_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tentacles_ros_core PRIVATE tentacles::tentacles tentacles::io)
-target_compile_options(tentacles_ros_core PRIVATE -Wall -Wextra -Wpedantic)
-
-# Messages <-> core types, the checks of every incoming message, and parameters (C++17).
-add_library(tentacles_ros STATIC src/convert.cpp src/inputs.cpp src/params.cpp)
-target_link_libraries(tentacles_ros PUBLIC tentacles_ros_core PkgConfig::ROS PkgConfig::ROS_EXTRA)
+# and the library is built as C++20. Its public headers compile as C++17 (tests/cxx17_headers_test.sh) and its
+# target asks its users for C++17 only, so everything here is C++17 and uses the library's own types; C++17 and
+# C++20 objects mix with this toolchain (tests/abi/, ros/README.md). The adapter: the little the nodes add to
+# the library, messages <-> the library's types, the checks of every incoming message, and parameters.
+add_library(tentacles_ros STATIC src/core.cpp src/convert.cpp src/inputs.cpp src/params.cpp)
+target_include_directories(tentacles_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(tentacles_ros PUBLIC tentacles::tentacles tentacles::io PkgConfig::ROS PkgConfig::ROS_EXTRA)
 
 add_executable(tentacles_planner src/planner_node.cpp)
 target_link_libraries(tentacles_planner PRIVATE tentacles_ros)
@@ -68,18 +64,15 @@ install(FILES package.xml README.md DESTINATION share/tentacles_ros)
 install(DIRECTORY config launch maps rviz DESTINATION share/tentacles_ros PATTERN "*.py" EXCLUDE)
 
 if(TENTACLES_BUILD_TESTS)
-  # The adapter without a ROS master: the core boundary and the follower against the library (C++20), and the
-  # message conversions and markers (C++17).
+  # The adapter without a ROS master (C++17, as the nodes): the corridor's map files, the session and the
+  # follower as the nodes drive them, against the library, the message conversions, markers and input checks.
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_executable(tentacles_ros_core_tests test/test_core.cpp)
-  target_link_libraries(tentacles_ros_core_tests PRIVATE tentacles_ros_core tentacles::tentacles tentacles::io
-                        GTest::gtest GTest::gtest_main)
-  target_include_directories(tentacles_ros_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   add_executable(tentacles_ros_tests test/test_convert.cpp test/test_inputs.cpp)
-  target_link_libraries(tentacles_ros_tests PRIVATE tentacles_ros GTest::gtest GTest::gtest_main)
-  set_target_properties(tentacles_ros_tests PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   foreach(target tentacles_ros_core_tests tentacles_ros_tests)
+    target_link_libraries(${target} PRIVATE tentacles_ros GTest::gtest GTest::gtest_main)
+    set_target_properties(${target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
     target_compile_definitions(${target} PRIVATE TENTACLES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     target_compile_options(${target} PRIVATE -Wall -Wextra)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ros)

@@ -1,13 +1,13 @@
 // Fuzz target ros_messages: what tentacles_planner does with the bytes of a message, up to the library's
 // inputs. The first byte picks the message; the rest is its ROS serialisation (what arrives on the wire):
 //   0  nav_msgs/Odometry        check_odometry, a PoseTracker, then a Planner::step from the accepted state
-//   1  nav_msgs/OccupancyGrid   deserialize_grid (the node's own deserialisation), check_map, core::Map and a
-//                               Planner on it, a destination check and a step
+//   1  nav_msgs/OccupancyGrid   deserialize_grid (the node's own deserialisation), check_map, prepare_map and
+//                               a Planner on it, a destination check and a step
 //   2  geometry_msgs/PoseStamped  check_goal, then Planner::check_destination
 //   3  a run of nav_msgs/Odometry, back to back, through one PoseTracker
 //   4  geometry_msgs/TransformStamped  check_transform (the robot's pose, and a goal's static frame)
 // A refusal is fine; an exception, a crash, a sanitizer report, a hang or a leak is a finding. The library
-// may not refuse what the checks accepted: its core::Error escapes here, as it would reach the node's
+// may not refuse what the checks accepted: its InvalidArgument escapes here, as it would reach the node's
 // callback boundary (where it stops the chair). The seed corpus is fuzz/corpus/ros_messages/, written by
 // ros/fuzz/make_corpus.py.
 
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "../test/corridor_settings.hpp"
+#include "tentacles/speed_set.hpp"
 #include "tentacles_ros/core.hpp"
 #include "tentacles_ros/inputs.hpp"
 
@@ -35,27 +36,23 @@ constexpr double kNow = 1000.0;  // [s]: the corpus is stamped about then
 /// The node's defaults for ros/config/norma_corridor.yaml: twice what it commands.
 InputLimits corridor_limits() {
   InputLimits limits;
-  limits.max_speed = 2.0 * core::set_speed(corridor_settings());
-  limits.max_yaw_rate = 2.0 * core::max_step_yaw_rate(corridor_settings());
+  const tentacles::PlannerConfig settings = corridor_settings();
+  limits.max_speed = 2.0 * tentacles::SpeedSet(settings.pattern, settings.speed_set).speed();
+  limits.max_yaw_rate = 2.0 * max_step_yaw_rate(settings);
   limits.max_map_cells = 1 << 20;
   return limits;
 }
 
 /// A 6 m x 4 m room at 0.05 m/cell with a pillar, and Norma's planner on it.
 struct Room {
-  core::Robot robot = core::padded(core::named_robot("norma"), 0.05);
-  core::Map map = make_map();
-  core::Planner planner{map, robot, corridor_settings()};
+  tentacles::Robot robot = padded(tentacles::norma(), 0.05);
+  tentacles::Planner planner{make_map(), robot, corridor_settings()};
 
-  static core::Map make_map() {
-    core::Grid grid;
-    grid.width = 120;
-    grid.height = 80;
-    grid.resolution = 0.05;
-    grid.data.assign(120 * 80, 0);
+  static std::shared_ptr<const tentacles::CollisionMap> make_map() {
+    tentacles::OccupancyGrid grid(tentacles::GridInfo{120, 80, 0.05, {}});
     for (int j = 30; j < 50; ++j)
-      for (int i = 70; i < 80; ++i) grid.data[j * 120 + i] = 100;
-    return core::Map::from_grid(grid, false);
+      for (int i = 70; i < 80; ++i) grid.set(i, j, tentacles::OccupancyGrid::kOccupied);
+    return prepare_map(std::move(grid), false);
   }
 };
 
@@ -79,21 +76,21 @@ bool deserialize(ros::serialization::IStream& stream, Message& message) {
   }
 }
 
-void step_from(const core::Planner& planner, const core::State& state, const core::Point& goal) {
-  const core::Step step = planner.step(state, goal, 1.0, 0.0, 0, 0.05);
+void step_from(const tentacles::Planner& planner, const tentacles::MotionState& state, tentacles::Vec2 goal) {
+  const tentacles::StepResult step = planner.step(state, goal, 1.0, 0.0);
   (void)step;
 }
 
 /// The state the node would plan from, when the message is accepted (now: the target's, or just after the
 /// message's own stamp, so that the stamp checks pass as often as they fail).
-std::optional<core::State> odometry(const nav_msgs::Odometry& m, PoseTracker& tracker) {
+std::optional<tentacles::MotionState> odometry(const nav_msgs::Odometry& m, PoseTracker& tracker) {
   const double stamp = static_cast<double>(m.header.stamp.sec) + 1e-9 * m.header.stamp.nsec;
-  std::optional<core::State> state;
+  std::optional<tentacles::MotionState> state;
   for (const double now : {kNow, stamp + 0.01}) {
     const Checked<OdometryInput> checked = check_odometry(m, limits(), "odom", now);
     if (!checked) continue;
     if (tracker.update(checked.value->pose).verdict == PoseTracker::Verdict::refused) continue;
-    state = core::State{checked.value->pose.pose, checked.value->yaw_rate};
+    state = tentacles::MotionState{checked.value->pose.pose, checked.value->yaw_rate};
   }
   return state;
 }
@@ -121,14 +118,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!message) break;
       const Checked<MapInput> map = check_map(*message.value, limits(), "map", 0.0);
       if (!map) break;
-      const core::Grid& g = map.value->grid;
-      const core::Map prepared =
-          core::Map::from_grid(g, g.data.size() % 2 == 1);  // unknown_is_free, either way
-      const core::Planner planner(prepared, room().robot, corridor_settings());
-      const core::Point centre{g.origin.x + 0.5 * g.width * g.resolution,
-                               g.origin.y + 0.5 * g.height * g.resolution};
+      const tentacles::OccupancyGrid& g = map.value->grid;
+      const tentacles::Pose origin = g.info().origin;
+      const tentacles::Planner planner(
+          prepare_map(g, g.data().size() % 2 == 1),  // unknown_is_free, either way
+          room().robot, corridor_settings());
+      const tentacles::Vec2 centre{origin.x + 0.5 * g.width() * g.resolution(),
+                                   origin.y + 0.5 * g.height() * g.resolution()};
       (void)planner.check_destination(centre);
-      step_from(planner, {{g.origin.x + g.resolution, centre.y, 0.0}, 0.0}, centre);
+      step_from(planner, {{origin.x + g.resolution(), centre.y, 0.0}, 0.0}, centre);
       break;
     }
     case 2: {
@@ -141,7 +139,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 3: {
       PoseTracker tracker(limits());
       nav_msgs::Odometry m;
-      std::optional<core::State> last;
+      std::optional<tentacles::MotionState> last;
       for (int n = 0; n < 64 && stream.getLength() > 0 && deserialize(stream, m); ++n)
         if (const auto state = odometry(m, tracker)) last = state;
       if (last) step_from(room().planner, *last, {5.0, 2.0});

@@ -1,19 +1,18 @@
 #include "tentacles_ros/convert.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
+#include "tentacles/angles.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles_ros/core.hpp"
+
 namespace tentacles_ros {
 
+namespace t = tentacles;
+
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-double wrap(double angle) {
-  double wrapped = std::remainder(angle, 2.0 * kPi);
-  if (wrapped <= -kPi) wrapped += 2.0 * kPi;
-  return wrapped;
-}
 
 std::string number(double value) {
   std::ostringstream out;
@@ -54,9 +53,10 @@ visualization_msgs::Marker deletion(int id, const std::string& frame, const ros:
 double yaw_of(const geometry_msgs::Quaternion& q) {
   const double n = q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w;
   if (!std::isfinite(n) || n < 1e-12)
-    throw core::Error("quaternion (" + number(q.x) + ", " + number(q.y) + ", " + number(q.z) + ", " +
-                      number(q.w) + ") is not a rotation");
-  return wrap(std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z));
+    throw t::InvalidArgument("quaternion (" + number(q.x) + ", " + number(q.y) + ", " + number(q.z) + ", " +
+                             number(q.w) + ") is not a rotation");
+  return t::wrap_angle(
+      std::atan2(2.0 * (q.w * q.z + q.x * q.y), q.w * q.w + q.x * q.x - q.y * q.y - q.z * q.z));
 }
 
 geometry_msgs::Quaternion quaternion_of(double yaw) {
@@ -68,56 +68,67 @@ geometry_msgs::Quaternion quaternion_of(double yaw) {
   return q;
 }
 
-core::Pose pose_of(const geometry_msgs::Pose& pose) {
+t::Pose pose_of(const geometry_msgs::Pose& pose) {
   return {pose.position.x, pose.position.y, yaw_of(pose.orientation)};
 }
 
-geometry_msgs::Pose pose_msg(const core::Pose& pose) {
+geometry_msgs::Pose pose_msg(const t::Pose& pose) {
   geometry_msgs::Pose p;
   p.position = point(pose.x, pose.y);
   p.orientation = quaternion_of(pose.theta);
   return p;
 }
 
-core::Grid grid_of(const nav_msgs::OccupancyGrid& message) {
-  core::Grid grid;
-  grid.width = static_cast<int>(message.info.width);
-  grid.height = static_cast<int>(message.info.height);
-  grid.resolution = message.info.resolution;
+t::OccupancyGrid grid_of(const nav_msgs::OccupancyGrid& message) {
+  const int width = static_cast<int>(message.info.width), height = static_cast<int>(message.info.height);
+  if (width <= 0 || height <= 0)
+    throw t::InvalidArgument("map is " + std::to_string(width) + " x " + std::to_string(height) +
+                             " cells: must have at least one");
+  const double cells = static_cast<double>(width) * height;
+  if (static_cast<double>(message.data.size()) != cells)
+    throw t::InvalidArgument("map data has " + std::to_string(message.data.size()) +
+                             " cells, width x height = " + std::to_string(width) + " x " +
+                             std::to_string(height));
+  t::GridInfo info;
+  info.width = width;
+  info.height = height;
+  info.resolution = message.info.resolution;
   try {
-    grid.origin = pose_of(message.info.origin);
-  } catch (const core::Error& e) {
-    throw core::Error(std::string("map origin: ") + e.what());
+    info.origin = pose_of(message.info.origin);
+  } catch (const t::InvalidArgument& e) {
+    throw t::InvalidArgument(std::string("map origin: ") + e.what());
   }
-  grid.data = message.data;
+  t::OccupancyGrid grid(info);
+  std::copy(message.data.begin(), message.data.end(), grid.data().begin());
   return grid;
 }
 
-nav_msgs::OccupancyGrid grid_msg(const core::Grid& grid, const std::string& frame, const ros::Time& stamp) {
+nav_msgs::OccupancyGrid grid_msg(const t::OccupancyGrid& grid, const std::string& frame,
+                                 const ros::Time& stamp) {
   nav_msgs::OccupancyGrid m;
   m.header.frame_id = frame;
   m.header.stamp = stamp;
   m.info.map_load_time = stamp;
-  m.info.resolution = static_cast<float>(grid.resolution);
-  m.info.width = static_cast<std::uint32_t>(grid.width);
-  m.info.height = static_cast<std::uint32_t>(grid.height);
-  m.info.origin = pose_msg(grid.origin);
-  m.data = grid.data;
+  m.info.resolution = static_cast<float>(grid.resolution());
+  m.info.width = static_cast<std::uint32_t>(grid.width());
+  m.info.height = static_cast<std::uint32_t>(grid.height());
+  m.info.origin = pose_msg(grid.info().origin);
+  m.data = grid.data();
   return m;
 }
 
-geometry_msgs::Twist twist_of(const core::Command& command) {
+geometry_msgs::Twist twist_of(const t::VelocityCommand& command) {
   geometry_msgs::Twist t;
   t.linear.x = command.speed;
   t.angular.z = command.yaw_rate;
   return t;
 }
 
-core::Command command_of(const geometry_msgs::Twist& twist) {
+t::VelocityCommand command_of(const geometry_msgs::Twist& twist) {
   return {twist.linear.x, twist.angular.z};
 }
 
-nav_msgs::Odometry odometry_msg(const core::SimState& state, const std::string& odom_frame,
+nav_msgs::Odometry odometry_msg(const t::RobotState& state, const std::string& odom_frame,
                                 const std::string& base_frame, const ros::Time& stamp) {
   nav_msgs::Odometry o;
   o.header.frame_id = odom_frame;
@@ -129,13 +140,12 @@ nav_msgs::Odometry odometry_msg(const core::SimState& state, const std::string& 
   return o;
 }
 
-nav_msgs::Path path_msg(const std::vector<core::Pose>& poses, const std::string& frame,
-                        const ros::Time& stamp) {
+nav_msgs::Path path_msg(const std::vector<t::Pose>& poses, const std::string& frame, const ros::Time& stamp) {
   nav_msgs::Path path;
   path.header.frame_id = frame;
   path.header.stamp = stamp;
   path.poses.reserve(poses.size());
-  for (const core::Pose& p : poses) {
+  for (const t::Pose& p : poses) {
     geometry_msgs::PoseStamped pose;
     pose.header = path.header;
     pose.pose = pose_msg(p);
@@ -144,12 +154,20 @@ nav_msgs::Path path_msg(const std::vector<core::Pose>& poses, const std::string&
   return path;
 }
 
-geometry_msgs::PolygonStamped polygon_msg(const std::vector<core::Point>& points, const std::string& frame,
+nav_msgs::Path path_msg(const std::vector<t::MotionState>& states, const std::string& frame,
+                        const ros::Time& stamp) {
+  std::vector<t::Pose> poses;
+  poses.reserve(states.size());
+  for (const t::MotionState& s : states) poses.push_back(s.pose);
+  return path_msg(poses, frame, stamp);
+}
+
+geometry_msgs::PolygonStamped polygon_msg(const std::vector<t::Vec2>& points, const std::string& frame,
                                           const ros::Time& stamp) {
   geometry_msgs::PolygonStamped polygon;
   polygon.header.frame_id = frame;
   polygon.header.stamp = stamp;
-  for (const core::Point& v : points) {
+  for (const t::Vec2& v : points) {
     geometry_msgs::Point32 p;
     p.x = static_cast<float>(v.x);
     p.y = static_cast<float>(v.y);
@@ -159,28 +177,33 @@ geometry_msgs::PolygonStamped polygon_msg(const std::vector<core::Point>& points
   return polygon;
 }
 
-visualization_msgs::MarkerArray TentacleMarkers::update(const std::vector<core::Candidate>& candidates,
+visualization_msgs::MarkerArray TentacleMarkers::update(const t::StepResult& step, int points,
                                                         const std::string& frame, const ros::Time& stamp) {
   visualization_msgs::MarkerArray array;
   std::set<int> now;
-  for (const core::Candidate& c : candidates) {
+  for (std::size_t i = 0; i < step.tentacles.size(); ++i) {
+    const t::Tentacle& tentacle = step.tentacles[i];
+    const t::CandidateVerdict& verdict = step.verdicts[i];
+    const bool chosen = step.chosen && *step.chosen == static_cast<int>(i);
     visualization_msgs::Marker m;
     m.header.frame_id = frame;
     m.header.stamp = stamp;
     m.ns = kNamespace;
-    m.id = c.index;
+    m.id = tentacle.index();
     m.type = visualization_msgs::Marker::LINE_STRIP;
     m.action = visualization_msgs::Marker::ADD;
     m.pose.orientation.w = 1.0;
-    m.scale.x = c.chosen ? chosen_line_width : line_width;
-    if (c.chosen)
+    m.scale.x = chosen ? chosen_line_width : line_width;
+    if (chosen)
       m.color = colour(0.58f, 0.0f, 0.83f, 1.0f);  // purple
-    else if (c.verdict != core::Verdict::feasible)
+    else if (verdict.reason != t::Elimination::none)
       m.color = colour(0.9f, 0.1f, 0.1f, 0.6f);  // red
     else
       m.color = colour(0.1f, 0.75f, 0.2f, 0.8f);  // green
-    const double z = c.chosen ? 0.02 : 0.01;      // the chosen one on top
-    for (const core::Point& p : c.points) m.points.push_back(point(p.x, p.y, z));
+    const double z = chosen ? 0.02 : 0.01;        // the chosen one on top
+    const double spacing = std::max(verdict.checked_length / (std::max(points, 2) - 1), 1e-9);
+    for (const t::MotionState& s : sample(tentacle, verdict.checked_length, spacing))
+      m.points.push_back(point(s.pose.x, s.pose.y, z));
     now.insert(m.id);
     array.markers.push_back(std::move(m));
   }

@@ -4,14 +4,14 @@
 #include <cstdint>
 #include <limits>
 
+#include "tentacles/angles.hpp"
+#include "tentacles/error.hpp"
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/params.hpp"
 
 namespace tentacles_ros {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string must(const std::string& field, double value, const std::string& rule) {
   return field + " = " + number(value) + ": must be " + rule;
@@ -71,12 +71,6 @@ std::string check_stamp(const std::string& field, const ros::Time& stamp, double
 std::string check_frame(const std::string& frame, const char* parameter, const std::string& expected) {
   if (frame.empty() || frame == expected) return "";
   return "header.frame_id = \"" + frame + "\": must be " + parameter + ", \"" + expected + "\"";
-}
-
-double wrap(double angle) {
-  double wrapped = std::remainder(angle, 2.0 * kPi);
-  if (wrapped <= -kPi) wrapped += 2.0 * kPi;
-  return wrapped;
 }
 
 }  // namespace
@@ -205,7 +199,11 @@ Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& m, const InputLimits&
                             ": must be -1 (unknown) or 0..100");
   }
   MapInput out;
-  out.grid = grid_of(m);
+  try {
+    out.grid = grid_of(m);  // what the library's grid refuses beyond the checks above
+  } catch (const tentacles::InvalidArgument& e) {
+    return Result::refuse(e.what());
+  }
   out.stamp = stamp;
   return Result::accept(std::move(out));
 }
@@ -239,7 +237,7 @@ std::string check_continuity(const StampedPose& from, const StampedPose& to, con
   if (!(moved <= reach))
     return "the position jumped " + number(moved) + " m in " + number(dt) + " s: must be at most " +
            number(reach) + " m (~max_speed * dt + ~max_pose_jump)";
-  const double turned = std::abs(wrap(to.pose.theta - from.pose.theta));
+  const double turned = std::abs(tentacles::wrap_angle(to.pose.theta - from.pose.theta));
   const double turn_reach = limits.max_yaw_rate * dt + limits.max_heading_jump;
   if (!(turned <= turn_reach))
     return "the heading jumped " + number(turned) + " rad in " + number(dt) + " s: must be at most " +
@@ -282,7 +280,7 @@ void PoseTracker::reset() {
   candidate_.reset();
 }
 
-std::string check_command(const core::Command& c, const CommandLimits& limits) {
+std::string check_command(const tentacles::VelocityCommand& c, const CommandLimits& limits) {
   if (!std::isfinite(c.speed)) return must("linear.x", c.speed, "finite");
   if (!std::isfinite(c.yaw_rate)) return must("angular.z", c.yaw_rate, "finite");
   // A relative margin: v_k and the bounds are computed the same way but not by the same expressions.

@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
+#include <type_traits>
 #include <vector>
+
+#include "tentacles/planner_fields.hpp"
 
 namespace tentacles_ros {
 
@@ -48,7 +52,7 @@ std::string number(double value) {
   return out.str();
 }
 
-std::vector<core::Point> parse_footprint(const std::string& text) {
+std::vector<tentacles::Vec2> parse_footprint(const std::string& text) {
   const auto bad = [&]() -> ParamError {
     return ParamError("~footprint = \"" + text +
                       "\": must be a list of [x, y] vertices, e.g. [[-0.45, -0.32], "
@@ -58,7 +62,7 @@ std::vector<core::Point> parse_footprint(const std::string& text) {
   for (char c : text)
     if (!std::isspace(static_cast<unsigned char>(c))) s += c;
   if (s.size() < 4 || s.compare(0, 2, "[[") != 0 || s.compare(s.size() - 2, 2, "]]") != 0) throw bad();
-  std::vector<core::Point> points;
+  std::vector<tentacles::Vec2> points;
   std::size_t at = 1;  // at the '[' of a vertex
   while (at < s.size() - 1) {
     if (s[at] != '[') throw bad();
@@ -140,69 +144,98 @@ void ParamReader::check_no_others() const {
   }
 }
 
-core::PlannerSettings read_planner_settings(ParamReader& p) {
-  core::PlannerSettings s = core::default_planner_settings();
-  s.method = p.text("method", s.method);
-  s.speed_set = p.integer("speed_set", s.speed_set);
-  s.rotational_acceleration = p.real("rotational_acceleration", s.rotational_acceleration);
-  s.speed_scale = p.real("speed_scale", s.speed_scale);
-  s.length_scale = p.real("length_scale", s.length_scale);
-  s.sigma = p.real("sigma", s.sigma);
-  s.goal_weight = p.real("goal_weight", s.goal_weight);
-  s.time_weight = p.real("time_weight", s.time_weight);
-  s.clearance_weight = p.real("clearance_weight", s.clearance_weight);
-  s.wanted_clearance = p.real("wanted_clearance", s.wanted_clearance);
-  s.arrival_tolerance = p.real("arrival_tolerance", s.arrival_tolerance);
-  s.max_iterations = p.integer("max_iterations", s.max_iterations);
-  s.progress_window = p.integer("progress_window", s.progress_window);
-  s.min_progress = p.real("min_progress", s.min_progress);
-  s.dead_end_check = p.boolean("dead_end_check", s.dead_end_check);
-  s.check = p.text("check", s.check);
-  validated([&] { core::validate(s); });
-  return s;
+tentacles::PlannerConfig read_planner_config(ParamReader& p) {
+  namespace t = tentacles;
+  t::PlannerConfig c;
+  std::string method;
+  t::visit_planner_fields(c, [&](const char* name, auto& field) {
+    using Field = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<Field, t::Method>) {
+      method = p.text(name, std::string(t::to_string(field)));
+    } else if constexpr (std::is_same_v<Field, bool>) {
+      field = p.boolean(name, field);
+    } else if constexpr (std::is_same_v<Field, int>) {
+      field = p.integer(name, field);
+    } else {
+      static_assert(std::is_same_v<Field, double>);
+      if (std::string_view(name) != "control_period") field = p.real(name, field);  // the node's
+    }
+  });
+  const std::string check = p.text("check", "fast");
+  try {
+    c.method = t::parse_method(method);
+  } catch (const t::InvalidArgument&) {
+    throw ParamError("~method = \"" + method + "\": must be modified or classic");
+  }
+  if (check == "fast")
+    c.check_mode = t::CheckMode::fast;
+  else if (check == "reference")
+    c.check_mode = t::CheckMode::reference;
+  else
+    throw ParamError("~check = \"" + check + "\": must be fast or reference");
+  c.candidate_checks = t::CandidateChecks::all;  // the candidate markers show every verdict
+  validated([&] { t::validate(c); });
+  return c;
 }
 
-core::Robot read_robot(ParamReader& p) {
-  core::Robot robot;
+tentacles::Robot read_robot(ParamReader& p) {
+  tentacles::Robot robot;
   const std::string name = p.text("robot", "norma");
-  validated([&] { robot = core::named_robot(name); });
+  if (name == "norma")
+    robot = tentacles::norma();
+  else if (name == "point")
+    robot = tentacles::point_robot();
+  else
+    throw ParamError("~robot = \"" + name + "\": must be norma or point");
   XmlRpc::XmlRpcValue list;
   if (p.raw("footprint", list) && list.getType() == XmlRpc::XmlRpcValue::TypeString) {
     robot.name = "custom";
-    robot.footprint = parse_footprint(static_cast<std::string>(list));
+    robot.footprint.vertices = parse_footprint(static_cast<std::string>(list));
   } else if (list.valid()) {
     if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
       p.fail("footprint", "= " + show(list) + ": must be a list of [x, y] vertices");
     robot.name = "custom";
-    robot.footprint.clear();
+    robot.footprint.vertices.clear();
     for (int i = 0; i < list.size(); ++i) {
       XmlRpc::XmlRpcValue& vertex = list[i];
       if (vertex.getType() != XmlRpc::XmlRpcValue::TypeArray || vertex.size() != 2 || !numeric(vertex[0]) ||
           !numeric(vertex[1]))
         throw ParamError("~footprint[" + std::to_string(i) + "] = " + show(vertex) +
                          ": must be [x, y], two numbers [m]");
-      robot.footprint.push_back({as_double(vertex[0]), as_double(vertex[1])});
+      robot.footprint.vertices.push_back({as_double(vertex[0]), as_double(vertex[1])});
     }
   }
   robot.track_width = p.real("track_width", robot.track_width);
-  validated([&] { core::validate(robot); });
+  validated([&] { tentacles::validate(robot); });
   return robot;
 }
 
-core::ModelSettings read_model_settings(ParamReader& p, double track_width) {
-  core::ModelSettings s = core::default_model_settings();
-  s.kind = p.text("robot_model", s.kind);
-  s.track_width = track_width;
-  s.rotational_acceleration = p.real("rotational_acceleration", s.rotational_acceleration);
-  s.latency = p.real("latency", s.latency);
-  s.motor_lag = p.real("motor_lag", s.motor_lag);
-  s.wheel_accel = p.real("wheel_accel", s.wheel_accel);
-  s.wheel_noise = p.real("wheel_noise", s.wheel_noise);
-  const int seed = p.integer("noise_seed", static_cast<int>(s.seed));
+tentacles::RobotModelParams read_model_params(ParamReader& p, double track_width) {
+  namespace t = tentacles;
+  t::RobotModelParams m;
+  const std::string kind = p.text("robot_model", std::string(t::to_string(m.kind)));
+  m.track_width = track_width;
+  m.rotational_acceleration = p.real("rotational_acceleration", m.rotational_acceleration);
+  m.command_latency = p.real("latency", m.command_latency);
+  m.motor_time_constant = p.real("motor_lag", m.motor_time_constant);
+  m.wheel_acceleration_limit = p.real("wheel_accel", m.wheel_acceleration_limit);
+  m.wheel_speed_noise = p.real("wheel_noise", m.wheel_speed_noise);
+  const int seed = p.integer("noise_seed", static_cast<int>(m.seed));
   if (seed < 0) p.fail("noise_seed", "= " + std::to_string(seed) + ": must be >= 0");
-  s.seed = static_cast<std::uint64_t>(seed);
-  validated([&] { core::validate(s); });
-  return s;
+  m.seed = static_cast<std::uint64_t>(seed);
+  try {
+    m.kind = t::parse_robot_model(kind);
+  } catch (const t::InvalidArgument&) {
+    throw ParamError("~robot_model = \"" + kind + "\": must be thesis or realistic");
+  }
+  if (m.kind == t::RobotModelKind::thesis &&
+      (m.command_latency != 0.0 || m.motor_time_constant != 0.0 || m.wheel_acceleration_limit != 0.0 ||
+       m.wheel_speed_noise != 0.0))
+    throw ParamError(
+        "~robot_model = \"thesis\": latency, motor_lag, wheel_accel and wheel_noise are the realistic "
+        "model's; set robot_model realistic or leave them 0");
+  validated([&] { t::validate(m); });
+  return m;
 }
 
 }  // namespace tentacles_ros

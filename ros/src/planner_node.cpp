@@ -1,6 +1,6 @@
 // tentacles_planner: the modified-tentacles planner as a ROS 1 node. Every planning decision is the library's
 // (its PlanningSession in receding_horizon mode: arrival, the progress window, the commitment to the last
-// feasible tentacle; Planner::plan and its follower in thesis mode; the code the CLI runs, through core.hpp);
+// feasible tentacle; Planner::plan and its follower in thesis mode; the code the CLI runs, its own types);
 // this file gathers the inputs, keeps the robot safe when they are missing, wrong or late, and publishes.
 //
 // Two threads. The control thread (the global callback queue: the control timer, odometry, goals, cancel)
@@ -41,6 +41,12 @@
 #include <utility>
 #include <vector>
 
+#include "tentacles/error.hpp"
+#include "tentacles/follower.hpp"
+#include "tentacles/limits.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/session.hpp"
+#include "tentacles/speed_set.hpp"
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/core.hpp"
 #include "tentacles_ros/inputs.hpp"
@@ -71,18 +77,18 @@ enum class Mode { receding_horizon, thesis };
 
 struct Settings {
   Mode mode = Mode::receding_horizon;
-  core::PlannerSettings planner;
-  core::Robot robot;           // as it is: the published footprint
-  double padding = 0.0;        // the planner keeps this far from obstacles [m]
-  core::Robot planning_robot;  // grown by the padding: what the tentacles are checked with
-  core::FollowerGains gains;
+  tentacles::PlannerConfig planner;
+  tentacles::Robot robot;           // as it is: the published footprint
+  double padding = 0.0;             // the planner keeps this far from obstacles [m]
+  tentacles::Robot planning_robot;  // grown by the padding: what the tentacles are checked with
+  tentacles::FollowerGains gains;
   bool unknown_is_free = false;
   double control_rate = 30.0;  // [Hz]
   double replan_rate = 10.0;   // [Hz]: receding_horizon steps; both modes pick up new goals at this rate
   double transform_timeout =
       1.0;  // the pose from tf may be this old; 0: any age [s]. Above odom_timeout, so
             // that lost odometry (which also stops tf from a simulator) is reported as such
-  core::SessionSettings session;  // receding_horizon: the library's PlanningSession's own settings
+  tentacles::SessionParams session;  // receding_horizon: the library's PlanningSession's own settings
   double step_deadline = 0.2;     // receding_horizon: a step running longer brakes the robot [s]
   double plan_deadline = 5.0;     // thesis: a plan taking longer fails the goal [s]
   double path_spacing = 0.05;     // between the poses of the published path [m]
@@ -115,7 +121,8 @@ Settings read_settings(ParamReader& p) {
   s.transform_timeout = p.real("transform_timeout", s.transform_timeout);
   if (!(s.transform_timeout >= 0.0 && s.transform_timeout <= 60.0))
     p.fail("transform_timeout", format("= %g: must be in [0, 60] s (0: any age)", s.transform_timeout));
-  s.session.progress_timeout = p.real("progress_timeout", s.session.progress_timeout);
+  // Online: no progress is judged in robot time (the library's default, infinity, counts planning steps).
+  s.session.progress_timeout = p.real("progress_timeout", 30.0);
   if (!(s.session.progress_timeout > 0.0 && s.session.progress_timeout <= 3600.0))
     p.fail("progress_timeout", format("= %g: must be in (0, 3600] s", s.session.progress_timeout));
   s.step_deadline = p.real("step_deadline", s.step_deadline);
@@ -148,12 +155,12 @@ Settings read_settings(ParamReader& p) {
   if (s.map_frame.empty()) p.fail("map_frame", "= \"\": must name a frame");
   if (s.odom_frame.empty()) p.fail("odom_frame", "= \"\": must name a frame");
   if (s.base_frame.empty()) p.fail("base_frame", "= \"\": must name a frame");
-  s.planner = read_planner_settings(p);
+  s.planner = read_planner_config(p);
   // The thesis mode drives the chain on control ticks: tentacle lengths in whole control periods (spec §8).
   if (s.mode == Mode::thesis) s.planner.control_period = 1.0 / s.control_rate;
   s.robot = read_robot(p);
   s.padding = p.real("footprint_padding", s.padding);
-  validated([&] { s.planning_robot = core::padded(s.robot, s.padding); });
+  validated([&] { s.planning_robot = padded(s.robot, s.padding); });
   // The robot may drive on along the last feasible tentacle while its footprint is within half the padding
   // of it (at least 1 cm), and only while the rest lasts until the next planning step: v_k / replan_rate.
   s.session.commitment_tolerance = std::max(0.5 * s.padding, 0.01);
@@ -162,19 +169,23 @@ Settings read_settings(ParamReader& p) {
   // plus, in thesis mode, the follower's largest correction.
   double speed = 0.0, step_yaw_rate = 0.0;
   validated([&] {
-    speed = core::set_speed(s.planner);
-    step_yaw_rate = core::max_step_yaw_rate(s.planner);
+    speed = tentacles::SpeedSet(s.planner.pattern, s.planner.speed_set).speed();
+    step_yaw_rate = max_step_yaw_rate(s.planner);
+    // The planner as every map will build it, on one cell: a speed set above the robot's top speed is refused
+    // now rather than when the first map comes.
+    tentacles::Planner(prepare_map(tentacles::OccupancyGrid(tentacles::GridInfo{1, 1, 0.05, {}}), false),
+                       s.planning_robot, s.planner);
   });
   s.commands.max_speed = speed;
   s.session.min_commitment_length = speed / s.replan_rate;
-  validated([&] { core::validate(s.session); });
+  validated([&] { tentacles::validate(s.session); });
   s.commands.max_yaw_rate =
       step_yaw_rate +
       (s.mode == Mode::thesis ? speed * (s.gains.lateral * s.gains.max_path_error + s.gains.heading) : 0.0);
   // What the odometry may carry: by default twice what the node commands. A measurement beyond that is a
   // broken sensor or a robot that something else drives, not one this planner can plan for.
   // Never above the library's range either: the planner could not plan from such a state.
-  const double top_speed = core::library_max_speed(), top_yaw_rate = core::library_max_yaw_rate();
+  const double top_speed = tentacles::kMaxSpeed, top_yaw_rate = tentacles::kMaxYawRate;
   s.limits.max_speed = p.real("max_speed", std::min(2.0 * s.commands.max_speed, top_speed));
   if (!(s.limits.max_speed >= s.commands.max_speed && s.limits.max_speed <= top_speed))
     p.fail("max_speed", format("= %g: must be in [v_k = %g, %g] m/s", s.limits.max_speed, speed, top_speed));
@@ -242,10 +253,10 @@ class PlannerNode {
     ROS_INFO(
         "tentacles_planner: %s mode, %s tentacles, speed set %d (%.3f m/s), alpha %g rad/s^2, robot %s "
         "padded by %g m, control at %g Hz%s; odometry accepted up to %g m/s and %g rad/s",
-        s_.mode == Mode::thesis ? "thesis" : "receding_horizon", s_.planner.method.c_str(),
-        s_.planner.speed_set, s_.commands.max_speed, s_.planner.rotational_acceleration,
-        s_.robot.name.c_str(), s_.padding, s_.control_rate, replanning.c_str(), s_.limits.max_speed,
-        s_.limits.max_yaw_rate);
+        s_.mode == Mode::thesis ? "thesis" : "receding_horizon",
+        std::string(tentacles::to_string(s_.planner.method)).c_str(), s_.planner.speed_set,
+        s_.commands.max_speed, s_.planner.pattern.rotational_acceleration, s_.robot.name.c_str(), s_.padding,
+        s_.control_rate, replanning.c_str(), s_.limits.max_speed, s_.limits.max_yaw_rate);
   }
 
   ros::CallbackQueue& planning_queue() { return planning_queue_; }
@@ -253,24 +264,29 @@ class PlannerNode {
  private:
   struct Goal {
     std::uint64_t generation = 0;  // generation_ when it was accepted
-    core::Point point;
+    tentacles::Vec2 point;
     ros::Time accepted;
     // receding_horizon: the library's loop for this goal. Called by one thread at a time: the planning
     // thread while in_flight_ is set, else either thread under mutex_.
-    std::shared_ptr<core::Session> session;
+    std::shared_ptr<GoalSession> session;
     int steps = 0;                            // receding_horizon: planning updates ...
     double step_ms = 0.0, max_step_ms = 0.0;  // ... their total and longest wall time
   };
   /// A goal that passed the message checks, waiting for the planning thread to check it against the map.
   struct Pending {
     std::uint64_t generation = 0;
-    core::Point point;
+    tentacles::Vec2 point;
   };
   /// The robot's state as the control thread last measured it, for the planning thread.
   struct Measured {
-    core::State state;
+    tentacles::MotionState state;
     double speed = 0.0;  // [m/s]
     ros::Time time;
+  };
+  /// Thesis mode: the chain Planner::plan made once, and its follower.
+  struct ThesisRun {
+    tentacles::PlanResult plan;
+    std::optional<tentacles::PlanFollower> follower;  // when it arrived with at least one segment
   };
   /// The library call running on the planning thread.
   struct InFlight {
@@ -376,7 +392,7 @@ class PlannerNode {
       }
       const Checked<GoalInput> goal = check_goal(*message);
       if (!goal) return reject(goal.reason);
-      core::Point point = goal.value->point;
+      tentacles::Vec2 point = goal.value->point;
       const std::string frame = goal.value->frame.empty() ? s_.map_frame : goal.value->frame;
       if (frame != s_.map_frame) {
         geometry_msgs::TransformStamped t;
@@ -427,12 +443,12 @@ class PlannerNode {
         ROS_ERROR("tentacles_planner: map ignored: %s", map.reason.c_str());
         return;
       }
-      std::shared_ptr<const core::Planner> planner;
+      std::shared_ptr<const tentacles::Planner> planner;
       const auto started = std::chrono::steady_clock::now();
       try {
-        const core::Map prepared = core::Map::from_grid(map.value->grid, s_.unknown_is_free);
-        planner = std::make_shared<const core::Planner>(prepared, s_.planning_robot, s_.planner);
-      } catch (const core::Error& e) {
+        planner = std::make_shared<const tentacles::Planner>(prepare_map(map.value->grid, s_.unknown_is_free),
+                                                             s_.planning_robot, s_.planner);
+      } catch (const tentacles::InvalidArgument& e) {
         std::lock_guard<std::mutex> lock(mutex_);
         refuse("map", e.what());
         ROS_ERROR("tentacles_planner: map ignored: %s", e.what());
@@ -449,7 +465,7 @@ class PlannerNode {
         if (!goal_) return;
         // The receding horizon's session goes on over the new map: the last chosen tentacle, checked on the
         // old one, is driven on only where the new map leaves its rest free.
-        if (goal_->session) goal_->session->use(*planner_);
+        if (goal_->session) goal_->session->planner = *planner_;
         // The thesis mode's chain was checked on the old map: it is planned anew from where the robot is.
         // The receding horizon plans on the new map from its next step, now.
         if (s_.mode == Mode::thesis) {
@@ -487,10 +503,10 @@ class PlannerNode {
       pending_.reset();
       if (!planner_) return reject("no map yet on " + map_sub_.getTopic());
     }
-    const std::optional<std::string> invalid = planner_->check_destination(pending.point);
+    const tentacles::DestinationCheck destination = planner_->check_destination(pending.point);
     std::unique_lock<std::mutex> lock(mutex_);
     if (generation_ != pending.generation) return;  // cancelled or replaced meanwhile
-    if (invalid) return reject(*invalid);
+    if (!destination.valid) return reject(destination.reason);
     const std::optional<Measured> measured = fresh_measurement();
     if (!measured) return reject("cannot plan now: " + last_why_);
     Goal goal;
@@ -501,11 +517,11 @@ class PlannerNode {
         std::hypot(goal.point.x - measured->state.pose.x, goal.point.y - measured->state.pose.y);
     if (s_.mode == Mode::receding_horizon) {
       try {
-        goal.session = std::make_shared<core::Session>(*planner_, goal.point, measured->state, s_.session);
-      } catch (const core::Error& e) {
+        goal.session = std::make_shared<GoalSession>(*planner_, goal.point, measured->state, s_.session);
+      } catch (const tentacles::InvalidArgument& e) {
         return reject(std::string("cannot plan from the measured state: ") + e.what());
       }
-      if (goal.session->status() == core::SessionStatus::destination_invalid)
+      if (goal.session->session.status() == tentacles::SessionStatus::destination_invalid)
         return reject("the planner refused the goal");
     }
     goal_ = std::move(goal);
@@ -534,7 +550,7 @@ class PlannerNode {
       }
     }
     std::string why;
-    const std::optional<core::State> state = measured_state(now, why);
+    const std::optional<tentacles::MotionState> state = measured_state(now, why);
     if (!state) {
       last_why_ = why;
       return std::nullopt;
@@ -543,15 +559,17 @@ class PlannerNode {
   }
 
   /// Thesis mode: Planner::plan, without the lock, under ~plan_deadline.
-  void plan_thesis(std::unique_lock<std::mutex>& lock, const core::State& start) {
+  void plan_thesis(std::unique_lock<std::mutex>& lock, const tentacles::MotionState& start) {
     const std::uint64_t generation = goal_->generation;
-    const core::Point point = goal_->point;
+    const tentacles::Vec2 point = goal_->point;
     in_flight_ = InFlight{generation, ros::Time::now(), false};
     lock.unlock();
     const auto started = std::chrono::steady_clock::now();
-    std::unique_ptr<core::PlanRun> run;
+    auto run = std::make_unique<ThesisRun>();
     try {
-      run = planner_->plan(start, point, s_.gains);
+      run->plan = planner_->plan(start, point);
+      if (run->plan.status == tentacles::PlanStatus::arrived && !run->plan.segments.empty())
+        run->follower.emplace(run->plan, start, s_.gains);
     } catch (...) {
       lock.lock();
       in_flight_.reset();
@@ -566,21 +584,28 @@ class PlannerNode {
       ++stats_.late_results;
       return;  // cancelled, replaced, or failed for the missed deadline
     }
-    if (!run->arrived()) {
-      ROS_WARN("tentacles_planner: no plan (%s): %s", run->status().c_str(), run->message().c_str());
-      const std::string status = run->status() == "destination_invalid" ? "rejected" : "failed";
+    const tentacles::PlanResult& plan = run->plan;
+    if (plan.status != tentacles::PlanStatus::arrived) {
+      const std::string name(tentacles::to_string(plan.status));
+      ROS_WARN("tentacles_planner: no plan (%s): %s", name.c_str(), plan.message.c_str());
+      const std::string status =
+          plan.status == tentacles::PlanStatus::destination_invalid ? "rejected" : "failed";
       drop_goal();
-      set_status(status, run->status() + ": " + run->message());
+      set_status(status, name + ": " + plan.message);
       publish_zero();
       return;
     }
-    if (run->segment_count() == 0)  // already within the tolerance
+    if (plan.segments.empty())  // already within the tolerance
       return arrive(std::hypot(point.x - start.pose.x, point.y - start.pose.y), 0.0);
+    const std::vector<tentacles::PathPoint> points = tentacles::path_points(plan, start, s_.path_spacing);
+    std::vector<tentacles::Pose> path;
+    path.reserve(points.size());
+    for (const tentacles::PathPoint& q : points) path.push_back({q.x, q.y, q.theta});
     run_ = std::move(run);
     shown_segment_ = -1;
-    path_pub_.publish(path_msg(run_->path(s_.path_spacing), s_.map_frame, ros::Time::now()));
-    ROS_INFO("tentacles_planner: planned in %.1f ms: %s", ms, run_->message().c_str());
-    set_status("driving", run_->message());
+    path_pub_.publish(path_msg(path, s_.map_frame, ros::Time::now()));
+    ROS_INFO("tentacles_planner: planned in %.1f ms: %s", ms, run_->plan.message.c_str());
+    set_status("driving", run_->plan.message);
   }
 
   /// Receding horizon: one planning update of the goal's session from the measured state, without the lock,
@@ -594,7 +619,7 @@ class PlannerNode {
       return;
     }
     if (!goal_) return;  // measuring found the pose jumped, and dropped the goal
-    const std::shared_ptr<core::Session> session = goal_->session;
+    const std::shared_ptr<GoalSession> session = goal_->session;
     const std::uint64_t generation = goal_->generation;
     const ros::Time now = ros::Time::now();
     const bool show = marker_pub_.getNumSubscribers() > 0;
@@ -602,12 +627,11 @@ class PlannerNode {
     lock.unlock();
 
     const auto started = std::chrono::steady_clock::now();
-    core::SessionUpdate update;
+    tentacles::SessionUpdate update;
     std::string refused;  // the library refused the update's input (a clock that went back)
     try {
-      update = session->update(measured->state, measured->speed, now.toSec(), true,
-                               show ? s_.marker_points : 0, s_.path_spacing);
-    } catch (const core::Error& e) {
+      update = session->session.update(input(*measured, now, true));
+    } catch (const tentacles::InvalidArgument& e) {
       refused = e.what();
     } catch (...) {
       lock.lock();
@@ -632,37 +656,51 @@ class PlannerNode {
     ++goal_->steps;
     goal_->step_ms += ms;
     goal_->max_step_ms = std::max(goal_->max_step_ms, ms);
-    if (show && update.planned) marker_pub_.publish(markers_.update(update.candidates, s_.map_frame, now));
-    publish_decision(update, now);
+    if (show && update.step)
+      marker_pub_.publish(markers_.update(*update.step, s_.marker_points, s_.map_frame, now));
+    publish_decision(update, measured->state, now);
+  }
+
+  static tentacles::SessionInput input(const Measured& measured, const ros::Time& now, bool plan) {
+    tentacles::SessionInput in;
+    in.time = now.toSec();
+    in.measured = measured.state;
+    in.measured_speed = measured.speed;
+    in.plan = plan;
+    return in;
   }
 
   /// What the session decided, on cmd_vel (through the control loop), ~status and the path.
-  void publish_decision(const core::SessionUpdate& update, const ros::Time& now) {
-    const std::string name = core::to_string(update.status);
+  void publish_decision(const tentacles::SessionUpdate& update, const tentacles::MotionState& measured,
+                        const ros::Time& now) {
+    const std::string name(tentacles::to_string(update.status));
     switch (update.status) {
-      case core::SessionStatus::driving:
+      case tentacles::SessionStatus::driving:
         command_ = update.command;
         command_time_ = ros::Time::now();
-        if (update.planned) path_pub_.publish(path_msg(update.path, s_.map_frame, now));
+        // The tentacle driven, its part that counts.
+        if (update.step && update.tentacle)
+          path_pub_.publish(
+              path_msg(sample(*update.tentacle, update.checked_length, s_.path_spacing), s_.map_frame, now));
         return set_status("driving", update.message);
-      case core::SessionStatus::committed:
+      case tentacles::SessionStatus::committed:
         command_ = update.command;
         command_time_ = ros::Time::now();
         ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", update.message.c_str());
         return set_status("driving", update.message);
-      case core::SessionStatus::arrived:
-        return arrive(update);
-      case core::SessionStatus::blocked:
+      case tentacles::SessionStatus::arrived:
+        return arrive(measured);
+      case tentacles::SessionStatus::blocked:
         command_.reset();
         ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", update.message.c_str());
         return set_status("blocked", update.message);
-      case core::SessionStatus::unusable_measurement:
+      case tentacles::SessionStatus::unusable_measurement:
         command_.reset();
         ROS_WARN_THROTTLE(1.0, "tentacles_planner: %s", update.message.c_str());
         return set_status("stopped", "the measured state is out of the planner's range: " + update.message);
-      case core::SessionStatus::no_progress:
-      case core::SessionStatus::iteration_limit:
-      case core::SessionStatus::destination_invalid:
+      case tentacles::SessionStatus::no_progress:
+      case tentacles::SessionStatus::iteration_limit:
+      case tentacles::SessionStatus::destination_invalid:
         return finish("failed", name + ": " + update.message + ": stopping");
     }
   }
@@ -683,7 +721,11 @@ class PlannerNode {
     command_.reset();
   }
 
-  void arrive(const core::SessionUpdate& update) { arrive(update.distance, goal_->session->travelled()); }
+  /// Receding horizon: the session found the measured state within the tolerance.
+  void arrive(const tentacles::MotionState& measured) {
+    arrive(std::hypot(goal_->point.x - measured.pose.x, goal_->point.y - measured.pose.y),
+           goal_->session->session.travelled());
+  }
 
   void arrive(double distance, double travelled) {
     if (goal_->steps > 0)
@@ -722,7 +764,7 @@ class PlannerNode {
   bool pose_from_odometry() const { return s_.map_frame == s_.odom_frame; }
 
   /// Carries a state `dt` seconds forward at its speed and yaw rate.
-  static void carry(core::State& state, double speed, double dt) {
+  static void carry(tentacles::MotionState& state, double speed, double dt) {
     const double heading = state.pose.theta + 0.5 * state.yaw_rate * dt;
     state.pose.x += speed * dt * std::cos(heading);
     state.pose.y += speed * dt * std::sin(heading);
@@ -738,7 +780,7 @@ class PlannerNode {
   }
 
   /// The robot's pose in the map frame and its measured yaw rate, or why there is none now.
-  std::optional<core::State> measured_state(const ros::Time& now, std::string& why) {
+  std::optional<tentacles::MotionState> measured_state(const ros::Time& now, std::string& why) {
     if (!have_map_) {
       why = "no map on " + map_sub_.getTopic();
       return std::nullopt;
@@ -754,7 +796,7 @@ class PlannerNode {
             refused_since("odometry");
       return std::nullopt;
     }
-    core::State state;
+    tentacles::MotionState state;
     state.yaw_rate = odom_->yaw_rate;
     StampedPose pose = odom_->pose;
     if (!pose_from_odometry()) {
@@ -843,14 +885,15 @@ class PlannerNode {
     measured_ = Measured{*state, odom_->speed, now};
     last_why_.clear();
     if (footprint_pub_.getNumSubscribers() > 0)
-      footprint_pub_.publish(polygon_msg(core::footprint_at(s_.robot, state->pose), s_.map_frame, now));
+      footprint_pub_.publish(polygon_msg(s_.robot.footprint.at(state->pose), s_.map_frame, now));
     publish_diagnostics(now);
     if (!goal_) return publish_zero();
     const bool resumed = std::exchange(stopped_, false);
     if (resumed) ROS_INFO("tentacles_planner: inputs are back: driving on");
     if (s_.mode == Mode::thesis) {
       const double distance = std::hypot(goal_->point.x - state->pose.x, goal_->point.y - state->pose.y);
-      if (distance <= s_.planner.arrival_tolerance) return arrive(distance, run_ ? run_->progress() : 0.0);
+      if (distance <= s_.planner.arrival_tolerance)
+        return arrive(distance, run_ && run_->follower ? run_->follower->progress() : 0.0);
       if (!run_) return publish_zero();  // still planning
       return follow(*state, distance, resumed);
     }
@@ -858,13 +901,13 @@ class PlannerNode {
     // a step runs on the planning thread: the session has one caller at a time). Then the last chosen
     // tentacle's command, while it is fresh.
     if (goal_->session && !in_flight_) {
-      core::SessionUpdate update;
+      tentacles::SessionUpdate update;
       try {
-        update = goal_->session->update(*state, odom_->speed, now.toSec(), false, 0, s_.path_spacing);
-      } catch (const core::Error& e) {
+        update = goal_->session->session.update(input(*measured_, now, false));
+      } catch (const tentacles::InvalidArgument& e) {
         return finish("failed", std::string("the planning session refused the update: ") + e.what());
       }
-      if (update.status == core::SessionStatus::arrived) return arrive(update);
+      if (update.status == tentacles::SessionStatus::arrived) return arrive(*state);
     }
     if (!command_) return publish_zero();
     const double max_age = std::max(3.0 / s_.replan_rate, 0.5);
@@ -876,26 +919,29 @@ class PlannerNode {
     drive(*command_, state->yaw_rate);
   }
 
-  void follow(const core::State& state, double distance, bool resumed) {
-    const core::FollowOutput out = run_->follow(state.pose, 1.0 / s_.control_rate);
+  void follow(const tentacles::MotionState& state, double distance, bool resumed) {
+    const tentacles::PlanFollower::Output out = run_->follower->update(state.pose, 1.0 / s_.control_rate);
+    const tentacles::PlanResult& plan = run_->plan;
+    const double length = plan.length();
     if (out.off_path)
       return finish("failed", format("off the planned path by %.2f m (~max_path_error = %.2f m) at %.2f of "
                                      "%.2f m: stopping; send the goal again to plan anew",
-                                     out.path_error, s_.gains.max_path_error, out.progress, run_->length()));
+                                     out.path_error, s_.gains.max_path_error, out.progress, length));
     // Past the chain's end the last tentacle goes on for up to a second, in case the robot lags the plan.
-    if (out.finished && out.progress > run_->length() + run_->last_speed() * 1.0)
+    if (out.finished && out.progress > length + plan.segments.back().tentacle.speed() * 1.0)
       return finish("failed",
                     format("drove the whole plan (%.2f m) but stopped %.3f m from the goal, outside "
                            "the tolerance of %g m",
-                           run_->length(), distance, s_.planner.arrival_tolerance));
+                           length, distance, s_.planner.arrival_tolerance));
     if (out.segment != shown_segment_ || resumed) {
       shown_segment_ = out.segment;
+      const tentacles::Segment& segment = plan.segments.at(static_cast<std::size_t>(out.segment));
       if (marker_pub_.getNumSubscribers() > 0)
-        marker_pub_.publish(
-            markers_.update(run_->candidates(out.segment, s_.marker_points), s_.map_frame, ros::Time::now()));
+        marker_pub_.publish(markers_.update(plan.steps.at(static_cast<std::size_t>(segment.step)),
+                                            s_.marker_points, s_.map_frame, ros::Time::now()));
       set_status("driving", format("segment %d of %d (tentacle %d), %.2f of %.2f m", out.segment + 1,
-                                   run_->segment_count(), run_->segment_tentacle(out.segment), out.progress,
-                                   run_->length()));
+                                   static_cast<int>(plan.segments.size()), segment.tentacle.index(),
+                                   out.progress, length));
     }
     drive(out.command, state.yaw_rate);
   }
@@ -907,10 +953,10 @@ class PlannerNode {
   /// (the thesis model slews its yaw rate down at alpha) would otherwise first be slowed to zero and drive
   /// wide of the tentacle. A command that is not finite or beyond what the node may command is never sent:
   /// zero instead.
-  void drive(core::Command command, double measured_yaw_rate) {
+  void drive(tentacles::VelocityCommand command, double measured_yaw_rate) {
     if (s_.ramp_yaw_rate)
-      command.yaw_rate = core::ramp_yaw_rate(command.yaw_rate, last_yaw_rate_, measured_yaw_rate,
-                                             s_.planner.rotational_acceleration / s_.control_rate);
+      command.yaw_rate = ramp_yaw_rate(command.yaw_rate, last_yaw_rate_, measured_yaw_rate,
+                                       s_.planner.pattern.rotational_acceleration / s_.control_rate);
     if (const std::string bad = check_command(command, s_.commands); !bad.empty()) {
       ++stats_.bad_commands;
       stats_.last_error = "command refused: " + bad;
@@ -1027,7 +1073,7 @@ class PlannerNode {
   ros::Timer control_timer_, replan_timer_;
 
   // The planning thread's own: the planner for the current map, and that map's stamp.
-  std::shared_ptr<const core::Planner> planner_;
+  std::shared_ptr<const tentacles::Planner> planner_;
   double map_stamp_ = 0.0;
 
   // Shared by both threads: only under mutex_, which nobody holds while the library plans.
@@ -1041,9 +1087,10 @@ class PlannerNode {
   std::optional<Pending> pending_;
   std::optional<Goal> goal_;
   std::optional<InFlight> in_flight_;
-  std::optional<core::Command> command_;  // receding_horizon: the chosen tentacle's (v_k, omega_j)
+  std::optional<tentacles::VelocityCommand>
+      command_;  // receding_horizon: the chosen tentacle's (v_k, omega_j)
   ros::Time command_time_;
-  std::unique_ptr<core::PlanRun> run_;  // thesis: the chain and its follower
+  std::unique_ptr<ThesisRun> run_;  // thesis: the chain and its follower
   int shown_segment_ = -1;
   std::optional<double> last_yaw_rate_;  // the yaw rate last sent on cmd_vel, none after a stop [rad/s]
   bool stopped_ = false;                 // stopped for missing inputs while a goal is active

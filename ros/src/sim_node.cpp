@@ -22,6 +22,11 @@
 #include <memory>
 #include <string>
 
+#include "tentacles/collision.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/io/map_server.hpp"
+#include "tentacles/obstacle_clearance.hpp"
+#include "tentacles/simulator.hpp"
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/core.hpp"
 #include "tentacles_ros/params.hpp"
@@ -33,9 +38,9 @@ namespace {
 struct SimSettings {
   std::string map_file;
   bool unknown_is_free = false;
-  core::Robot robot;
-  core::ModelSettings model;
-  core::State start;
+  tentacles::Robot robot;
+  tentacles::RobotModelParams model;
+  tentacles::MotionState start;
   double rate = 50.0;        // steps and odometry messages per second [Hz]
   double cmd_timeout = 0.5;  // a command older than this is replaced by a stop, as a base's watchdog does [s]
   double clearance_limit = 1.0;  // clearances are searched up to this distance [m]
@@ -50,7 +55,7 @@ SimSettings read_sim_settings(ParamReader& p) {
   if (s.map_file.empty()) p.fail("map_file", "is required: the map_server YAML to serve on map");
   s.unknown_is_free = p.boolean("unknown_is_free", s.unknown_is_free);
   s.robot = read_robot(p);
-  s.model = read_model_settings(p, s.robot.track_width);
+  s.model = read_model_params(p, s.robot.track_width);
   s.start.pose.x = p.real("start_x", 0.0);
   s.start.pose.y = p.real("start_y", 0.0);
   s.start.pose.theta = p.real("start_theta", 0.0);
@@ -84,10 +89,12 @@ SimSettings read_sim_settings(ParamReader& p) {
 class SimNode {
  public:
   SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, SimSettings settings)
-      : s_(std::move(settings)), simulator_(s_.model), map_(load(s_.map_file, s_.unknown_is_free)) {
-    grid_ = map_.grid();
-    for (const core::Point& v : s_.robot.footprint) reach_ = std::max(reach_, std::hypot(v.x, v.y));
-    const std::string at_start = map_.collision(s_.robot, s_.start.pose);
+      : s_(std::move(settings)),
+        simulator_(s_.model),
+        map_(load(s_.map_file, s_.unknown_is_free)),
+        checker_(map_, s_.robot) {
+    reach_ = s_.robot.footprint.circumscribed_radius();
+    const std::string at_start = collision(s_.start.pose);
     if (!at_start.empty())
       throw ParamError("~start_x, ~start_y, ~start_theta = (" + number(s_.start.pose.x) + ", " +
                        number(s_.start.pose.y) + ", " + number(s_.start.pose.theta) +
@@ -108,7 +115,7 @@ class SimNode {
     }
 
     const ros::Time now = this->now();
-    map_pub_.publish(grid_msg(grid_, s_.map_frame, now));
+    map_pub_.publish(grid_msg(map_->grid(), s_.map_frame, now));
     if (s_.map_frame != s_.odom_frame) {
       geometry_msgs::TransformStamped identity;
       identity.header.stamp = now;
@@ -119,7 +126,7 @@ class SimNode {
     }
     publish_collided();
     last_step_ = last_command_ = now;
-    clearance_ = map_.clearance(s_.robot, s_.start.pose, s_.clearance_limit);
+    clearance_ = clearance(s_.start.pose);
     publish_clearance();
     if (s_.time_scale > 0.0) {
       // Each wall tick advances the simulated time by one clock step: on a busy machine the simulated time
@@ -134,8 +141,9 @@ class SimNode {
         "tentacles_sim: %s model, map %s (%d x %d cells at %g m/cell), robot %s at (%.3f, %.3f, %.3f), %g "
         "Hz, "
         "%s",
-        s_.model.kind.c_str(), s_.map_file.c_str(), grid_.width, grid_.height, grid_.resolution,
-        s_.robot.name.c_str(), s_.start.pose.x, s_.start.pose.y, s_.start.pose.theta, s_.rate,
+        std::string(tentacles::to_string(s_.model.kind)).c_str(), s_.map_file.c_str(), map_->grid().width(),
+        map_->grid().height(), map_->grid().resolution(), s_.robot.name.c_str(), s_.start.pose.x,
+        s_.start.pose.y, s_.start.pose.theta, s_.rate,
         s_.time_scale > 0.0
             ? ("simulated time at " + number(s_.time_scale) + " x real time on /clock").c_str()
             : "real time");
@@ -147,12 +155,26 @@ class SimNode {
   }
 
  private:
-  static core::Map load(const std::string& file, bool unknown_is_free) {
+  static std::shared_ptr<const tentacles::CollisionMap> load(const std::string& file, bool unknown_is_free) {
     try {
-      return core::Map::load(file, unknown_is_free);
-    } catch (const core::Error& e) {
+      return prepare_map(tentacles::io::load_map_server(file), unknown_is_free);
+    } catch (const tentacles::InvalidArgument& e) {
+      throw ParamError(std::string("~map_file: ") + e.what());
+    } catch (const std::runtime_error& e) {
       throw ParamError(std::string("~map_file: ") + e.what());
     }
+  }
+
+  /// "" when the footprint at the pose is free, else why not: obstacle, boundary or off_map.
+  std::string collision(const tentacles::Pose& pose) const {
+    const tentacles::Elimination reason = checker_.check_pose(pose);
+    return reason == tentacles::Elimination::none ? "" : std::string(tentacles::to_string(reason));
+  }
+
+  /// The footprint's distance to the nearest obstacle cell, up to ~clearance_limit (the map's edge is not
+  /// one: the corridor is open to it) [m].
+  double clearance(const tentacles::Pose& pose) const {
+    return tentacles::obstacle_clearance(*map_, s_.robot.footprint.at(pose), s_.clearance_limit);
   }
 
   /// Advances the robot to `now`, checking the footprint along the way.
@@ -161,9 +183,9 @@ class SimNode {
     last_step_ = now;
     // Steps short enough that no point of the footprint moves more than a quarter cell, so that the check
     // cannot step over one.
-    const core::SimState state = simulator_.state();
+    const tentacles::RobotState& state = simulator_.state();
     const double speed = std::max(std::abs(state.speed) + std::abs(state.yaw_rate) * reach_, 0.05);
-    const double max_step = std::max(0.25 * grid_.resolution / speed, 1e-3);
+    const double max_step = std::max(0.25 * map_->grid().resolution() / speed, 1e-3);
     while (remaining > 0.0) {
       const double step = std::min(remaining, max_step);
       simulator_.advance(step);
@@ -173,8 +195,8 @@ class SimNode {
   }
 
   void check_pose() {
-    const core::SimState state = simulator_.state();
-    const std::string reason = map_.collision(s_.robot, state.pose);
+    const tentacles::RobotState& state = simulator_.state();
+    const std::string reason = collision(state.pose);
     if (!reason.empty() && !collided_) {
       collided_ = true;
       ROS_ERROR("tentacles_sim: the footprint collides (%s) at (%.3f, %.3f, %.3f), t = %.2f s",
@@ -204,12 +226,12 @@ class SimNode {
   /// Puts the robot at rest at a pose (soak runs start each round somewhere new); refused where the footprint
   /// collides.
   void on_reset(const geometry_msgs::Pose2D::ConstPtr& message) {
-    const core::Pose pose{message->x, message->y, message->theta};
+    const tentacles::Pose pose{message->x, message->y, message->theta};
     if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) {
       ROS_WARN("tentacles_sim: ~reset ignored: the pose is not finite");
       return;
     }
-    const std::string reason = map_.collision(s_.robot, pose);
+    const std::string reason = collision(pose);
     if (!reason.empty()) {
       ROS_WARN("tentacles_sim: ~reset to (%.3f, %.3f, %.3f) ignored: the footprint collides there (%s)",
                pose.x, pose.y, pose.theta, reason.c_str());
@@ -222,7 +244,7 @@ class SimNode {
   }
 
   void on_cmd_vel(const geometry_msgs::Twist::ConstPtr& message) {
-    const core::Command command = command_of(*message);
+    const tentacles::VelocityCommand command = command_of(*message);
     if (!std::isfinite(command.speed) || !std::isfinite(command.yaw_rate)) {
       ROS_WARN_THROTTLE(1.0, "tentacles_sim: cmd_vel ignored: not finite");
       return;
@@ -253,10 +275,10 @@ class SimNode {
         ROS_WARN("tentacles_sim: no cmd_vel for %.2f s (~cmd_timeout): stopping",
                  (now - last_command_).toSec());
     }
-    const core::SimState state = simulator_.state();
-    const double clearance = map_.clearance(s_.robot, state.pose, s_.clearance_limit);  // sampled at ~rate
-    if (clearance < clearance_ - 1e-4) {
-      clearance_ = clearance;
+    const tentacles::RobotState state = simulator_.state();
+    const double now_clearance = clearance(state.pose);  // sampled at ~rate
+    if (now_clearance < clearance_ - 1e-4) {
+      clearance_ = now_clearance;
       publish_clearance();
     }
     if (paused_) return;
@@ -284,9 +306,9 @@ class SimNode {
   }
 
   SimSettings s_;
-  core::Simulator simulator_;
-  core::Map map_;
-  core::Grid grid_;
+  tentacles::DifferentialDriveSimulator simulator_;
+  std::shared_ptr<const tentacles::CollisionMap> map_;
+  tentacles::CollisionChecker checker_;  // the unpadded footprint on map_
   ros::Publisher map_pub_, odom_pub_, collided_pub_, clearance_pub_, clock_pub_;
   ros::Subscriber cmd_sub_, pause_sub_, reset_sub_;
   tf2_ros::TransformBroadcaster broadcaster_;

@@ -1,9 +1,16 @@
-// Messages <-> core types and the tentacle markers, without a ROS master (C++17, like the message headers).
+// Messages <-> the library's types and the tentacle markers, without a ROS master (C++17, like the message
+// headers).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "corridor_settings.hpp"
+#include "tentacles/angles.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/io/map_server.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/robot.hpp"
 #include "tentacles_ros/convert.hpp"
 #include "tentacles_ros/core.hpp"
 #include "tentacles_ros/params.hpp"
@@ -11,7 +18,7 @@
 namespace tentacles_ros {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using tentacles::kPi;
 
 TEST(RosConvert, YawSurvivesTheQuaternionAndScale) {
   for (double yaw : {0.0, 0.3, -1.2, 3.0, -3.1}) {
@@ -23,7 +30,7 @@ TEST(RosConvert, YawSurvivesTheQuaternionAndScale) {
   }
   EXPECT_DOUBLE_EQ(yaw_of(quaternion_of(kPi)), kPi);               // in (-pi, pi]
   EXPECT_NEAR(yaw_of(quaternion_of(-kPi)), kPi, 1e-12);            // -pi wraps to pi
-  EXPECT_THROW(yaw_of(geometry_msgs::Quaternion()), core::Error);  // all zero
+  EXPECT_THROW(yaw_of(geometry_msgs::Quaternion()), tentacles::InvalidArgument);  // all zero
   geometry_msgs::Quaternion tilted;                                // 90 degrees about x, then nothing about z
   tilted.x = std::sin(kPi / 4);
   tilted.w = std::cos(kPi / 4);
@@ -40,13 +47,13 @@ TEST(RosConvert, OccupancyGridRoundTrip) {
   m.info.origin.position.y = -2.0;
   m.info.origin.orientation = quaternion_of(kPi / 2);
   m.data = {0, 100, -1, 0, 0, 50};
-  const core::Grid g = grid_of(m);
-  EXPECT_EQ(g.width, 3);
-  EXPECT_EQ(g.height, 2);
-  EXPECT_DOUBLE_EQ(g.resolution, 0.5);
-  EXPECT_DOUBLE_EQ(g.origin.x, 1.0);
-  EXPECT_NEAR(g.origin.theta, kPi / 2, 1e-12);
-  EXPECT_EQ(g.data, m.data);
+  const tentacles::OccupancyGrid g = grid_of(m);
+  EXPECT_EQ(g.width(), 3);
+  EXPECT_EQ(g.height(), 2);
+  EXPECT_DOUBLE_EQ(g.resolution(), 0.5);
+  EXPECT_DOUBLE_EQ(g.info().origin.x, 1.0);
+  EXPECT_NEAR(g.info().origin.theta, kPi / 2, 1e-12);
+  EXPECT_EQ(g.data(), m.data);
   const nav_msgs::OccupancyGrid back = grid_msg(g, "map", ros::Time(5.0));
   EXPECT_EQ(back.data, m.data);
   EXPECT_EQ(back.info.width, 3u);
@@ -55,8 +62,22 @@ TEST(RosConvert, OccupancyGridRoundTrip) {
   EXPECT_NEAR(yaw_of(back.info.origin.orientation), kPi / 2, 1e-12);
   EXPECT_EQ(back.header.frame_id, "map");
   EXPECT_EQ(back.header.stamp, ros::Time(5.0));
+  nav_msgs::OccupancyGrid bad = m;
+  bad.data.pop_back();
+  try {
+    grid_of(bad);
+    ADD_FAILURE() << "no exception";
+  } catch (const tentacles::InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "map data has 5 cells, width x height = 3 x 2");
+  }
+  bad = m;
+  bad.info.width = 0;
+  EXPECT_THROW(grid_of(bad), tentacles::InvalidArgument);
+  bad = m;
+  bad.info.resolution = 0.0f;
+  EXPECT_THROW(grid_of(bad), tentacles::InvalidArgument);
   m.info.origin.orientation = geometry_msgs::Quaternion();
-  EXPECT_THROW(grid_of(m), core::Error);
+  EXPECT_THROW(grid_of(m), tentacles::InvalidArgument);
 }
 
 TEST(RosConvert, TwistOdometryPathAndPolygon) {
@@ -64,11 +85,11 @@ TEST(RosConvert, TwistOdometryPathAndPolygon) {
   EXPECT_EQ(t.linear.x, 0.25);
   EXPECT_EQ(t.angular.z, -0.1);
   EXPECT_EQ(t.linear.y, 0.0);
-  const core::Command c = command_of(t);
+  const tentacles::VelocityCommand c = command_of(t);
   EXPECT_EQ(c.speed, 0.25);
   EXPECT_EQ(c.yaw_rate, -0.1);
 
-  core::SimState s;
+  tentacles::RobotState s;
   s.pose = {1.0, 2.0, 0.5};
   s.speed = 0.25;
   s.yaw_rate = 0.1;
@@ -80,7 +101,8 @@ TEST(RosConvert, TwistOdometryPathAndPolygon) {
   EXPECT_EQ(o.twist.twist.linear.x, 0.25);
   EXPECT_EQ(o.twist.twist.angular.z, 0.1);
 
-  const nav_msgs::Path p = path_msg({{0, 0, 0}, {1, 0, 0.2}}, "map", ros::Time(3.0));
+  const nav_msgs::Path p =
+      path_msg(std::vector<tentacles::Pose>{{0, 0, 0}, {1, 0, 0.2}}, "map", ros::Time(3.0));
   ASSERT_EQ(p.poses.size(), 2u);
   EXPECT_EQ(p.poses[1].header.frame_id, "map");
   EXPECT_NEAR(yaw_of(p.poses[1].pose.orientation), 0.2, 1e-12);
@@ -90,46 +112,64 @@ TEST(RosConvert, TwistOdometryPathAndPolygon) {
   EXPECT_EQ(f.polygon.points[2].y, 1.0f);
 }
 
-std::vector<core::Candidate> candidates(int count, int chosen) {
-  std::vector<core::Candidate> out;
-  for (int i = 0; i < count; ++i) {
-    core::Candidate c;
-    c.index = i;
-    c.verdict = i % 3 == 0 ? core::Verdict::obstacle : core::Verdict::feasible;
-    c.chosen = i == chosen;
-    c.points = {{0.0, 0.0}, {1.0, 0.1 * i}};
-    out.push_back(c);
-  }
-  return out;
+// A step of the corridor's planner heading for the corner: some candidates are blocked. Every candidate
+// checked, as the node does for its markers.
+tentacles::StepResult corner_step() {
+  const tentacles::Planner planner(
+      prepare_map(
+          tentacles::io::load_map_server(std::string(TENTACLES_SOURCE_DIR) + "/ros/maps/corridor.yaml"),
+          false),
+      tentacles::norma(), corridor_settings());
+  return planner.step({{7.0, 2.0, 0.6}, 0.05}, {9.0, 8.0}, 0.9, 3.0);
 }
 
 TEST(RosConvert, MarkersColourTheVerdictsAndDeleteStaleOnes) {
+  const tentacles::StepResult step = corner_step();
+  ASSERT_EQ(step.tentacles.size(), 81u);
+  ASSERT_TRUE(step.chosen);
+  int eliminated = 0;
+  for (const tentacles::CandidateVerdict& v : step.verdicts)
+    eliminated += v.reason != tentacles::Elimination::none;
+  ASSERT_GT(eliminated, 0);
+  ASSERT_LT(eliminated, 80);
   TentacleMarkers markers;
-  const auto first = markers.update(candidates(81, 40), "map", ros::Time(1.0));
+  const auto first = markers.update(step, 40, "map", ros::Time(1.0));
   ASSERT_EQ(first.markers.size(), 81u);
   int red = 0, green = 0, purple = 0;
-  for (const auto& m : first.markers) {
+  for (std::size_t i = 0; i < first.markers.size(); ++i) {
+    const auto& m = first.markers[i];
     EXPECT_EQ(m.type, visualization_msgs::Marker::LINE_STRIP);
     EXPECT_EQ(m.action, visualization_msgs::Marker::ADD);
     EXPECT_EQ(m.ns, "tentacles");
     EXPECT_EQ(m.header.frame_id, "map");
-    EXPECT_EQ(m.points.size(), 2u);
+    EXPECT_EQ(m.id, step.tentacles[i].index());
+    EXPECT_EQ(m.points.size(), 40u);
     EXPECT_EQ(m.pose.orientation.w, 1.0);
+    // From the start to the end of the part that counts.
+    const tentacles::MotionState end = step.tentacles[i].state_at(step.verdicts[i].checked_length);
+    EXPECT_NEAR(m.points.front().x, 7.0, 1e-12);
+    EXPECT_NEAR(m.points.back().x, end.pose.x, 1e-9);
+    EXPECT_NEAR(m.points.back().y, end.pose.y, 1e-9);
     if (m.color.r > 0.8f && m.color.g < 0.2f)
       ++red;
     else if (m.color.g > 0.7f)
       ++green;
     else if (m.color.b > 0.8f && m.color.r > 0.5f)
       ++purple;
-    if (m.id == 40) {
+    if (static_cast<int>(i) == *step.chosen) {
       EXPECT_GT(m.scale.x, markers.line_width);
     }
   }
   EXPECT_EQ(purple, 1);
-  EXPECT_EQ(red, 27);
-  EXPECT_EQ(green, 81 - 27 - 1);
+  EXPECT_EQ(red, eliminated);
+  EXPECT_EQ(green, 81 - eliminated - 1);
 
-  const auto second = markers.update(candidates(10, -1), "map", ros::Time(2.0));
+  // A step with the first ten candidates only, none chosen: the other 71 markers are deleted.
+  tentacles::StepResult fewer = step;
+  fewer.tentacles.resize(10, fewer.tentacles.front());
+  fewer.verdicts.resize(10);
+  fewer.chosen.reset();
+  const auto second = markers.update(fewer, 2, "map", ros::Time(2.0));
   int added = 0, deleted = 0;
   for (const auto& m : second.markers) {
     if (m.action == visualization_msgs::Marker::DELETE) {
@@ -137,6 +177,7 @@ TEST(RosConvert, MarkersColourTheVerdictsAndDeleteStaleOnes) {
       EXPECT_GE(m.id, 10);
     } else {
       ++added;
+      EXPECT_EQ(m.points.size(), 2u);
     }
   }
   EXPECT_EQ(added, 10);

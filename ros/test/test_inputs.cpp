@@ -246,10 +246,10 @@ TEST(RosInputs, MapsAreCheckedBeforeTheyAreBuilt) {
   m.info.origin.orientation = quaternion_of(0.3);
   const auto checked = check_map(m, {}, "map", 0.0);
   ASSERT_TRUE(checked) << checked.reason;
-  EXPECT_EQ(checked.value->grid.width, 4);
-  EXPECT_EQ(checked.value->grid.height, 3);
-  EXPECT_EQ(checked.value->grid.data, m.data);
-  EXPECT_NEAR(checked.value->grid.origin.theta, 0.3, 1e-6);
+  EXPECT_EQ(checked.value->grid.width(), 4);
+  EXPECT_EQ(checked.value->grid.height(), 3);
+  EXPECT_EQ(checked.value->grid.data(), m.data);
+  EXPECT_NEAR(checked.value->grid.info().origin.theta, 0.3, 1e-6);
 
   EXPECT_EQ(map_refusal(grid(0, 3, 0.05f)), "info.width = 0: must be >= 1 cell");
   EXPECT_EQ(map_refusal(grid(3, 0, 0.05f)), "info.height = 0: must be >= 1 cell");

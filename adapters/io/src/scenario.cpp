@@ -7,10 +7,12 @@
 #include <concepts>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "tentacles/error.hpp"
 #include "tentacles/io/files.hpp"
 #include "tentacles/io/map_server.hpp"
+#include "tentacles/planner_fields.hpp"
 #include "yaml_input.hpp"
 
 namespace tentacles::io {
@@ -304,26 +306,24 @@ Robot read_robot(Section& top) {
 
 PlannerConfig read_planner(Section p) {
   PlannerConfig c;
-  const std::string method = p.text("method", "modified");
-  try {
-    c.method = parse_method(method);
-  } catch (const InvalidArgument& e) {
-    p.fail("method", "= " + quoted(method) + ": must be modified or classic");
-  }
-  c.speed_set = p.whole_number("speed_set", c.speed_set);
-  c.pattern.rotational_acceleration = p.finite("rotational_acceleration", c.pattern.rotational_acceleration);
-  c.pattern.speed_scale = p.finite("speed_scale", c.pattern.speed_scale);
-  c.pattern.length_scale = p.finite("length_scale", c.pattern.length_scale);
-  c.sigma = p.finite("sigma", c.sigma);
-  c.goal_weight = p.finite("goal_weight", c.goal_weight);
-  c.time_weight = p.finite("time_weight", c.time_weight);
-  c.clearance_weight = p.finite("clearance_weight", c.clearance_weight);
-  c.wanted_clearance = p.finite("wanted_clearance", c.wanted_clearance);
-  c.arrival_tolerance = p.finite("arrival_tolerance", c.arrival_tolerance);
-  c.max_iterations = p.whole_number("max_iterations", c.max_iterations);
-  c.progress_window = p.whole_number("progress_window", c.progress_window);
-  c.min_progress = p.finite("min_progress", c.min_progress);
-  c.control_period = p.finite("control_period", c.control_period);
+  visit_planner_fields(c, [&](const char* name, auto& field) {
+    using Field = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<Field, Method>) {
+      const std::string method = p.text(name, std::string(to_string(field)));
+      try {
+        field = parse_method(method);
+      } catch (const InvalidArgument&) {
+        p.fail(name, "= " + quoted(method) + ": must be modified or classic");
+      }
+    } else if constexpr (std::is_same_v<Field, bool>) {
+      field = p.flag(name, field);
+    } else if constexpr (std::is_same_v<Field, int>) {
+      field = p.whole_number(name, field);
+    } else {
+      static_assert(std::is_same_v<Field, double>);
+      field = p.finite(name, field);
+    }
+  });
   p.no_other_keys();
   p.check_fields([&] { validate(c); });
   return c;

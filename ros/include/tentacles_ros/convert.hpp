@@ -1,6 +1,6 @@
 #pragma once
 
-// Messages <-> core.hpp's plain types (C++17, like the message headers). Pure functions and one small marker
+// Messages <-> the library's types (C++17, like the message headers). Pure functions and one small marker
 // book-keeper, tested without a ROS master in ros/test/test_convert.cpp.
 
 #include <geometry_msgs/PolygonStamped.h>
@@ -17,47 +17,56 @@
 #include <string>
 #include <vector>
 
-#include "tentacles_ros/core.hpp"
+#include "tentacles/grid.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/simulator.hpp"
+#include "tentacles/state.hpp"
 
 namespace tentacles_ros {
 
-/// The yaw of a quaternion (its rotation about z), in (-pi, pi]; scale-invariant. Throws core::Error for a
-/// quaternion that is not finite or has zero length.
+/// The yaw of a quaternion (its rotation about z), in (-pi, pi]; scale-invariant. Throws InvalidArgument for
+/// a quaternion that is not finite or has zero length.
 double yaw_of(const geometry_msgs::Quaternion& q);
 geometry_msgs::Quaternion quaternion_of(double yaw);
 
-core::Pose pose_of(const geometry_msgs::Pose& pose);
-geometry_msgs::Pose pose_msg(const core::Pose& pose);
+tentacles::Pose pose_of(const geometry_msgs::Pose& pose);
+geometry_msgs::Pose pose_msg(const tentacles::Pose& pose);
 
-/// The grid's cells, resolution and origin (yaw included); core::Map::from_grid checks the rest. Throws
-/// core::Error for an origin whose orientation is no rotation.
-core::Grid grid_of(const nav_msgs::OccupancyGrid& message);
-nav_msgs::OccupancyGrid grid_msg(const core::Grid& grid, const std::string& frame, const ros::Time& stamp);
+/// The grid's cells, resolution and origin (yaw included). Throws InvalidArgument for a grid without cells,
+/// cells that are not width x height, a resolution or origin that tentacles::OccupancyGrid refuses, and an
+/// origin whose orientation is no rotation.
+tentacles::OccupancyGrid grid_of(const nav_msgs::OccupancyGrid& message);
+nav_msgs::OccupancyGrid grid_msg(const tentacles::OccupancyGrid& grid, const std::string& frame,
+                                 const ros::Time& stamp);
 
-geometry_msgs::Twist twist_of(const core::Command& command);
-core::Command command_of(const geometry_msgs::Twist& twist);
+geometry_msgs::Twist twist_of(const tentacles::VelocityCommand& command);
+tentacles::VelocityCommand command_of(const geometry_msgs::Twist& twist);
 
 /// Odometry of the simulated robot: the pose in `odom_frame`, the twist in `base_frame` (v along x, the yaw
 /// rate about z).
-nav_msgs::Odometry odometry_msg(const core::SimState& state, const std::string& odom_frame,
+nav_msgs::Odometry odometry_msg(const tentacles::RobotState& state, const std::string& odom_frame,
                                 const std::string& base_frame, const ros::Time& stamp);
 
-nav_msgs::Path path_msg(const std::vector<core::Pose>& poses, const std::string& frame,
+nav_msgs::Path path_msg(const std::vector<tentacles::Pose>& poses, const std::string& frame,
+                        const ros::Time& stamp);
+/// The states' poses.
+nav_msgs::Path path_msg(const std::vector<tentacles::MotionState>& states, const std::string& frame,
                         const ros::Time& stamp);
 
-geometry_msgs::PolygonStamped polygon_msg(const std::vector<core::Point>& points, const std::string& frame,
-                                          const ros::Time& stamp);
+geometry_msgs::PolygonStamped polygon_msg(const std::vector<tentacles::Vec2>& points,
+                                          const std::string& frame, const ros::Time& stamp);
 
 /// The candidates of one planning step as LINE_STRIP markers in the namespace "tentacles", as the thesis's
-/// Fig. 7.2 shows them: eliminated red, feasible green, the chosen one purple and wider. It remembers the ids
-/// it published last, so that each update deletes the markers that did not come again.
+/// Fig. 7.2 shows them: eliminated red, feasible green, the chosen one purple and wider, each the part that
+/// counts (its checked length) over `points` vertices (at least 2), its id the tentacle's index. It remembers
+/// the ids it published last, so that each update deletes the markers that did not come again.
 class TentacleMarkers {
  public:
   static constexpr const char* kNamespace = "tentacles";
   double line_width = 0.01;         // [m]
   double chosen_line_width = 0.04;  // [m]
 
-  visualization_msgs::MarkerArray update(const std::vector<core::Candidate>& candidates,
+  visualization_msgs::MarkerArray update(const tentacles::StepResult& step, int points,
                                          const std::string& frame, const ros::Time& stamp);
   /// Deletes every marker published so far.
   visualization_msgs::MarkerArray clear(const std::string& frame, const ros::Time& stamp);

@@ -21,7 +21,10 @@
 #include <string>
 #include <utility>
 
-#include "tentacles_ros/core.hpp"
+#include "tentacles/geometry.hpp"
+#include "tentacles/grid.hpp"
+#include "tentacles/simulator.hpp"
+#include "tentacles/state.hpp"
 
 namespace tentacles_ros {
 
@@ -58,7 +61,7 @@ struct Checked {
 
 /// A pose at a time.
 struct StampedPose {
-  core::Pose pose;
+  tentacles::Pose pose;
   double stamp = 0.0;  // [s] (ROS time: the simulated clock when use_sim_time)
 };
 
@@ -76,7 +79,7 @@ Checked<OdometryInput> check_odometry(const nav_msgs::Odometry& message, const I
                                       const std::string& odom_frame, double now);
 
 struct GoalInput {
-  core::Point point;  // in `frame`
+  tentacles::Vec2 point;  // in `frame`
   std::string frame;  // header.frame_id; empty: the map frame
 };
 
@@ -86,7 +89,7 @@ struct GoalInput {
 Checked<GoalInput> check_goal(const geometry_msgs::PoseStamped& message);
 
 struct MapInput {
-  core::Grid grid;
+  tentacles::OccupancyGrid grid;
   double stamp = 0.0;  // [s]; 0: none
 };
 
@@ -106,7 +109,7 @@ Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std
 /// header.frame_id empty or `map_frame`; width, height >= 1 with width * height == data.size() <=
 /// limits.max_map_cells; a finite resolution in [kMinResolution, kMaxResolution]; a finite origin within
 /// kMaxCoordinate, rotated about z only; every cell -1 or 0..100; a stamp (when set, and `previous_stamp` is)
-/// not before the map in use. core::Map::from_grid then builds it.
+/// not before the map in use. The node then prepares it (prepare_map).
 Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& message, const InputLimits& limits,
                             const std::string& map_frame, double previous_stamp);
 
@@ -153,7 +156,7 @@ struct CommandLimits {
 };
 
 /// "" when the command is finite and within the limits, else why not (the node then publishes zero).
-std::string check_command(const core::Command& command, const CommandLimits& limits);
+std::string check_command(const tentacles::VelocityCommand& command, const CommandLimits& limits);
 
 }  // namespace tentacles_ros
 

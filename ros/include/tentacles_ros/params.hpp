@@ -1,7 +1,7 @@
 #pragma once
 
-// The nodes' private (~) parameters, read into core.hpp's settings with the library's names, defaults and
-// units (C++17). Every error is a ParamError with one line that names the parameter and the value, e.g.
+// The nodes' private (~) parameters, read into the library's own settings with its names, defaults and units
+// (C++17). Every error is a ParamError with one line that names the parameter and the value, e.g.
 // "~speed_set = 16: must be in 0..15".
 
 #include <ros/node_handle.h>
@@ -11,7 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "tentacles_ros/core.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/planner.hpp"
+#include "tentacles/robot.hpp"
+#include "tentacles/simulator.hpp"
 
 namespace tentacles_ros {
 
@@ -46,35 +49,36 @@ class ParamReader {
   std::set<std::string> asked_;
 };
 
-/// ~method, ~speed_set, ~rotational_acceleration, ~speed_scale, ~length_scale, ~sigma, ~goal_weight,
-/// ~time_weight, ~clearance_weight, ~wanted_clearance, ~arrival_tolerance, ~max_iterations, ~progress_window,
-/// ~min_progress, ~dead_end_check and ~check (fast | reference), defaulting to the library's PlannerConfig.
-/// Validated.
-core::PlannerSettings read_planner_settings(ParamReader& params);
+/// PlannerConfig's settings as private parameters with the names that tentacles::visit_planner_fields gives
+/// them (a scenario's `planner:` keys: ~method, ~speed_set, ~rotational_acceleration, ..., ~dead_end_check),
+/// defaulting to the library's PlannerConfig, and ~check (fast | reference). Not ~control_period: the node
+/// sets it (thesis mode: 1 / ~control_rate). Every candidate is checked (CandidateChecks::all), for the
+/// markers. Validated.
+tentacles::PlannerConfig read_planner_config(ParamReader& params);
 
 /// ~robot (norma | point, default norma as in a scenario file), then ~footprint ([[x, y], ...] about the
 /// drive-axle midpoint, convex, counter-clockwise) and ~track_width [m] override its outline and track.
 /// Validated.
-core::Robot read_robot(ParamReader& params);
+tentacles::Robot read_robot(ParamReader& params);
 
 /// The simulated robot's dynamics, with the CLI's names: ~robot_model (thesis | realistic), ~latency [s],
 /// ~motor_lag [s], ~wheel_accel [m/s^2], ~wheel_noise [m/s], ~noise_seed, ~rotational_acceleration [rad/s^2].
 /// Validated.
-core::ModelSettings read_model_settings(ParamReader& params, double track_width);
+tentacles::RobotModelParams read_model_params(ParamReader& params, double track_width);
 
 /// A number as the error messages print it (shortest form, like %g).
 std::string number(double value);
 
 /// A footprint given as text, as roslaunch's <param> and the command line pass a list: "[[x, y], ...]".
 /// Throws ParamError naming ~footprint.
-std::vector<core::Point> parse_footprint(const std::string& text);
+std::vector<tentacles::Vec2> parse_footprint(const std::string& text);
 
-/// Runs a validation, turning its core::Error into a ParamError about "~<field>".
+/// Runs a validation, turning the library's InvalidArgument into a ParamError about "~<field>".
 template <class F>
 void validated(F&& check) {
   try {
     check();
-  } catch (const core::Error& e) {
+  } catch (const tentacles::InvalidArgument& e) {
     throw ParamError(std::string("~") + e.what());
   }
 }
