@@ -13,10 +13,10 @@
   <arg name="map_file" default="$(find tentacles_ros)/maps/corridor.yaml"/>
   <arg name="config" default="$(find tentacles_ros)/config/norma_corridor.yaml"/>
   <arg name="robot_model" default="thesis"/>             <!-- thesis | realistic -->
-  <arg name="latency" default="0.0"/>                    <!-- realistic only [s] -->
-  <arg name="motor_lag" default="0.0"/>                  <!-- realistic only [s] -->
-  <arg name="wheel_accel" default="0.0"/>                <!-- realistic only [m/s^2], 0: none -->
-  <arg name="wheel_noise" default="0.0"/>                <!-- realistic only [m/s] -->
+  <arg name="command_latency" default="0.0"/>                    <!-- realistic only [s] -->
+  <arg name="motor_time_constant" default="0.0"/>                  <!-- realistic only [s] -->
+  <arg name="wheel_acceleration_limit" default="0.0"/>                <!-- realistic only [m/s^2], 0: none -->
+  <arg name="wheel_speed_noise" default="0.0"/>                <!-- realistic only [m/s] -->
   <arg name="noise_seed" default="1"/>
   <arg name="start_x" default="1.0"/>
   <arg name="start_y" default="2.0"/>
@@ -40,10 +40,10 @@
     <param name="robot" value="norma"/>
     <param name="robot_model" value="$(arg robot_model)"/>
     <param name="rotational_acceleration" value="0.2"/>
-    <param name="latency" value="$(arg latency)"/>
-    <param name="motor_lag" value="$(arg motor_lag)"/>
-    <param name="wheel_accel" value="$(arg wheel_accel)"/>
-    <param name="wheel_noise" value="$(arg wheel_noise)"/>
+    <param name="command_latency" value="$(arg command_latency)"/>
+    <param name="motor_time_constant" value="$(arg motor_time_constant)"/>
+    <param name="wheel_acceleration_limit" value="$(arg wheel_acceleration_limit)"/>
+    <param name="wheel_speed_noise" value="$(arg wheel_speed_noise)"/>
     <param name="noise_seed" value="$(arg noise_seed)"/>
     <param name="start_x" value="$(arg start_x)"/>
     <param name="start_y" value="$(arg start_y)"/>

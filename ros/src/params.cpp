@@ -131,6 +131,12 @@ std::string ParamReader::text(const std::string& name, const std::string& fallba
   return static_cast<std::string>(value);
 }
 
+void ParamReader::renamed(const std::string& old_name, const std::string& new_name) const {
+  if (handle_.hasParam(old_name))
+    throw ParamError("~" + old_name + ": renamed ~" + new_name +
+                     ", the library's name; ros/README.md lists them");
+}
+
 void ParamReader::check_no_others() const {
   std::vector<std::string> names;
   if (!handle_.getParamNames(names)) return;  // the master did not answer: nothing to check against
@@ -216,10 +222,14 @@ tentacles::RobotModelParams read_model_params(ParamReader& p, double track_width
   const std::string kind = p.text("robot_model", std::string(t::to_string(m.kind)));
   m.track_width = track_width;
   m.rotational_acceleration = p.real("rotational_acceleration", m.rotational_acceleration);
-  m.command_latency = p.real("latency", m.command_latency);
-  m.motor_time_constant = p.real("motor_lag", m.motor_time_constant);
-  m.wheel_acceleration_limit = p.real("wheel_accel", m.wheel_acceleration_limit);
-  m.wheel_speed_noise = p.real("wheel_noise", m.wheel_speed_noise);
+  p.renamed("latency", "command_latency");
+  p.renamed("motor_lag", "motor_time_constant");
+  p.renamed("wheel_accel", "wheel_acceleration_limit");
+  p.renamed("wheel_noise", "wheel_speed_noise");
+  m.command_latency = p.real("command_latency", m.command_latency);
+  m.motor_time_constant = p.real("motor_time_constant", m.motor_time_constant);
+  m.wheel_acceleration_limit = p.real("wheel_acceleration_limit", m.wheel_acceleration_limit);
+  m.wheel_speed_noise = p.real("wheel_speed_noise", m.wheel_speed_noise);
   const int seed = p.integer("noise_seed", static_cast<int>(m.seed));
   if (seed < 0) p.fail("noise_seed", "= " + std::to_string(seed) + ": must be >= 0");
   m.seed = static_cast<std::uint64_t>(seed);
@@ -232,8 +242,8 @@ tentacles::RobotModelParams read_model_params(ParamReader& p, double track_width
       (m.command_latency != 0.0 || m.motor_time_constant != 0.0 || m.wheel_acceleration_limit != 0.0 ||
        m.wheel_speed_noise != 0.0))
     throw ParamError(
-        "~robot_model = \"thesis\": latency, motor_lag, wheel_accel and wheel_noise are the realistic "
-        "model's; set robot_model realistic or leave them 0");
+        "~robot_model = \"thesis\": command_latency, motor_time_constant, wheel_acceleration_limit and "
+        "wheel_speed_noise are the realistic model's; set robot_model realistic or leave them 0");
   validated([&] { t::validate(m); });
   return m;
 }

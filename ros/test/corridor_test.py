@@ -2,7 +2,8 @@
 """Integration test of tentacles_planner and tentacles_sim with a real ROS master (CTest: RosCorridor.<mode>).
 
 It starts roscore on a free port (rosharness.py), then
-  1. tentacles_planner alone with a bad parameter: it must exit with code 2 and a one-line error;
+  1. tentacles_planner alone with a bad parameter, and tentacles_sim with a parameter under its old name: each
+     must exit with code 2 and a one-line error;
   2. tentacles_planner alone without a map: zero cmd_vel at the control rate, and a goal rejected for it, and
      the same goal again rejected again (every goal hears its answer);
   3. roslaunch tentacles_ros corridor.launch mode:=<mode> (tentacles_sim on ros/maps/corridor.yaml, and the
@@ -34,7 +35,6 @@ BRAKING_BOUND = 5.0  # [s]: from 0.25 m/s on set 0's tightest turn (0.589 rad/s)
 def run(ctx):
     check = ctx.check
     planner_binary = ctx.binary("tentacles_planner")
-    ctx.binary("tentacles_sim")
     ctx.start_master()
 
     # --- 1: a bad parameter is one clear line and exit code 2 ----------------------------------------------
@@ -48,6 +48,20 @@ def run(ctx):
     check("error: ~speed_set = 16: must be in 0..15" in bad_log,
           f"tentacles_planner with ~speed_set 16 did not say why: {bad_log.strip()}")
     ctx.processes.stop(bad)
+    # A parameter under its old name (before the library's vocabulary) is refused, naming the new one.
+    sim_binary = ctx.binary("tentacles_sim")
+    old = ctx.processes.start("old_sim", [sim_binary, "__name:=old_sim",
+                                          f"_map_file:={ctx.args.package}/maps/corridor.yaml",
+                                          "_robot_model:=realistic", "_latency:=0.05"])
+    try:
+        code = old.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        code = None
+    old_log = ctx.processes.log("old_sim")
+    check(code == 2, f"tentacles_sim with ~latency exited with {code}, expected 2: {old_log.strip()}")
+    check("error: ~latency: renamed ~command_latency" in old_log,
+          f"tentacles_sim with ~latency did not name ~command_latency: {old_log.strip()}")
+    ctx.processes.stop(old)
 
     rospy = ctx.init_node("corridor_test")
     from geometry_msgs.msg import PoseStamped, Twist

@@ -37,6 +37,9 @@ class ParamReader {
   /// The raw value, for lists; false when the parameter is not set.
   bool raw(const std::string& name, XmlRpc::XmlRpcValue& value);
 
+  /// Throws ParamError when the parameter `old_name`, renamed `new_name`, is set.
+  void renamed(const std::string& old_name, const std::string& new_name) const;
+
   /// Throws ParamError naming the first private parameter that nothing asked for.
   void check_no_others() const;
 
@@ -61,9 +64,11 @@ tentacles::PlannerConfig read_planner_config(ParamReader& params);
 /// Validated.
 tentacles::Robot read_robot(ParamReader& params);
 
-/// The simulated robot's dynamics, with the CLI's names: ~robot_model (thesis | realistic), ~latency [s],
-/// ~motor_lag [s], ~wheel_accel [m/s^2], ~wheel_noise [m/s], ~noise_seed, ~rotational_acceleration [rad/s^2].
-/// Validated.
+/// The simulated robot's dynamics, with the library's names (RobotModelParams'; the CLI's options are the
+/// same with '-' for '_'): ~robot_model (thesis | realistic), ~command_latency [s], ~motor_time_constant [s],
+/// ~wheel_acceleration_limit [m/s^2, 0: none], ~wheel_speed_noise [m/s], ~noise_seed, and
+/// ~rotational_acceleration [rad/s^2]. The old names (~latency, ~motor_lag, ~wheel_accel, ~wheel_noise) are
+/// refused, naming the new one. Validated.
 tentacles::RobotModelParams read_model_params(ParamReader& params, double track_width);
 
 /// A number as the error messages print it (shortest form, like %g).
