@@ -38,30 +38,23 @@ def run(ctx):
     ctx.start_master()
 
     # --- 1: a bad parameter is one clear line and exit code 2 ----------------------------------------------
-    bad = ctx.processes.start("bad_planner", [planner_binary, "__name:=bad_planner", "_speed_set:=16"])
-    try:
-        code = bad.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        code = None
-    bad_log = ctx.processes.log("bad_planner")
-    check(code == 2, f"tentacles_planner with ~speed_set 16 exited with {code}, expected 2: {bad_log.strip()}")
-    check("error: ~speed_set = 16: must be in 0..15" in bad_log,
-          f"tentacles_planner with ~speed_set 16 did not say why: {bad_log.strip()}")
-    ctx.processes.stop(bad)
+    def refused(name, argv, what, message):
+        process = ctx.processes.start(name, argv + [f"__name:={name}"])
+        try:
+            code = process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            code = None
+        log = ctx.processes.log(name)
+        check(code == 2, f"{what} exited with {code}, expected 2: {log.strip()}")
+        check(message in log, f"{what} did not say \"{message}\": {log.strip()}")
+        ctx.processes.stop(process)
+
+    refused("bad_planner", [planner_binary, "_speed_set:=16"], "tentacles_planner with ~speed_set 16",
+            "error: ~speed_set = 16: must be in 0..15")
     # A parameter under its old name (before the library's vocabulary) is refused, naming the new one.
-    sim_binary = ctx.binary("tentacles_sim")
-    old = ctx.processes.start("old_sim", [sim_binary, "__name:=old_sim",
-                                          f"_map_file:={ctx.args.package}/maps/corridor.yaml",
-                                          "_robot_model:=realistic", "_latency:=0.05"])
-    try:
-        code = old.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        code = None
-    old_log = ctx.processes.log("old_sim")
-    check(code == 2, f"tentacles_sim with ~latency exited with {code}, expected 2: {old_log.strip()}")
-    check("error: ~latency: renamed ~command_latency" in old_log,
-          f"tentacles_sim with ~latency did not name ~command_latency: {old_log.strip()}")
-    ctx.processes.stop(old)
+    refused("old_sim", [ctx.binary("tentacles_sim"), f"_map_file:={ctx.args.package}/maps/corridor.yaml",
+                        "_robot_model:=realistic", "_latency:=0.05"], "tentacles_sim with ~latency",
+            "error: ~latency: renamed ~command_latency")
 
     rospy = ctx.init_node("corridor_test")
     from geometry_msgs.msg import PoseStamped, Twist

@@ -296,6 +296,17 @@ t::SessionParams corridor_session() {
   return s;
 }
 
+// What the node gives the session each cycle: the robot as measured (here, the simulator's state) at its
+// time.
+t::SessionInput measured(const t::RobotState& robot, bool plan) {
+  t::SessionInput input;
+  input.time = robot.time;
+  input.measured = {robot.pose, robot.yaw_rate};
+  input.measured_speed = robot.speed;
+  input.plan = plan;
+  return input;
+}
+
 struct SessionDrive {
   std::map<std::string, int> statuses;  // of the planning updates
   t::SessionStatus final_status = t::SessionStatus::blocked;
@@ -327,11 +338,7 @@ SessionDrive drive_session(const t::CollisionMap& map, const t::Planner& planner
   for (int tick = 0; tick < 30 * 200; ++tick) {  // no_progress ends a run long before 200 s
     const t::RobotState sim = robot.state();
     const bool plan = tick % 3 == 0;
-    t::SessionInput input;
-    input.time = sim.time;
-    input.measured = {sim.pose, sim.yaw_rate};
-    input.measured_speed = sim.speed;
-    input.plan = plan;
+    const t::SessionInput input = measured(sim, plan);
     const t::SessionUpdate u = session.update(input);
     if (reference) {
       const t::SessionUpdate r = reference->update(input);
@@ -468,13 +475,7 @@ TEST(RosSession, ANewMapChangesTheWorldAndNothingElse) {
   t::DifferentialDriveSimulator robot(t::RobotModelParams{});
   robot.reset(start, 0.0);
   const auto tick = [&](bool plan) {
-    const t::RobotState s = robot.state();
-    t::SessionInput input;
-    input.time = s.time;
-    input.measured = {s.pose, s.yaw_rate};
-    input.measured_speed = s.speed;
-    input.plan = plan;
-    const t::SessionUpdate u = session.update(input);
+    const t::SessionUpdate u = session.update(measured(robot.state(), plan));
     const bool drive = u.status == t::SessionStatus::driving || u.status == t::SessionStatus::committed;
     robot.command(drive ? u.command : t::VelocityCommand{});
     robot.advance(0.1);
