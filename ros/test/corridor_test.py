@@ -2,7 +2,8 @@
 """Integration test of tentacles_planner and tentacles_sim with a real ROS master (CTest: RosCorridor.<mode>).
 
 It starts roscore on a free port (rosharness.py), then
-  1. tentacles_planner alone with a bad parameter: it must exit with code 2 and a one-line error;
+  1. tentacles_planner alone with a bad parameter, and tentacles_sim with a parameter under its old name: each
+     must exit with code 2 and a one-line error;
   2. tentacles_planner alone without a map: zero cmd_vel at the control rate, and a goal rejected for it, and
      the same goal again rejected again (every goal hears its answer);
   3. roslaunch tentacles_ros corridor.launch mode:=<mode> (tentacles_sim on ros/maps/corridor.yaml, and the
@@ -34,20 +35,26 @@ BRAKING_BOUND = 5.0  # [s]: from 0.25 m/s on set 0's tightest turn (0.589 rad/s)
 def run(ctx):
     check = ctx.check
     planner_binary = ctx.binary("tentacles_planner")
-    ctx.binary("tentacles_sim")
     ctx.start_master()
 
     # --- 1: a bad parameter is one clear line and exit code 2 ----------------------------------------------
-    bad = ctx.processes.start("bad_planner", [planner_binary, "__name:=bad_planner", "_speed_set:=16"])
-    try:
-        code = bad.wait(timeout=20)
-    except subprocess.TimeoutExpired:
-        code = None
-    bad_log = ctx.processes.log("bad_planner")
-    check(code == 2, f"tentacles_planner with ~speed_set 16 exited with {code}, expected 2: {bad_log.strip()}")
-    check("error: ~speed_set = 16: must be in 0..15" in bad_log,
-          f"tentacles_planner with ~speed_set 16 did not say why: {bad_log.strip()}")
-    ctx.processes.stop(bad)
+    def refused(name, argv, what, message):
+        process = ctx.processes.start(name, argv + [f"__name:={name}"])
+        try:
+            code = process.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            code = None
+        log = ctx.processes.log(name)
+        check(code == 2, f"{what} exited with {code}, expected 2: {log.strip()}")
+        check(message in log, f"{what} did not say \"{message}\": {log.strip()}")
+        ctx.processes.stop(process)
+
+    refused("bad_planner", [planner_binary, "_speed_set:=16"], "tentacles_planner with ~speed_set 16",
+            "error: ~speed_set = 16: must be in 0..15")
+    # A parameter under its old name (before the library's vocabulary) is refused, naming the new one.
+    refused("old_sim", [ctx.binary("tentacles_sim"), f"_map_file:={ctx.args.package}/maps/corridor.yaml",
+                        "_robot_model:=realistic", "_latency:=0.05"], "tentacles_sim with ~latency",
+            "error: ~latency: renamed ~command_latency")
 
     rospy = ctx.init_node("corridor_test")
     from geometry_msgs.msg import PoseStamped, Twist
