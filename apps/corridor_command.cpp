@@ -26,19 +26,27 @@ namespace {
 constexpr double kThesisClassic[4] = {0.35, 0.40, 0.37, 0.42};
 constexpr double kThesisModified[4] = {0.20, 0.18, 0.22, 0.24};
 
+// The realistic model of the thesis's corridor runs: latency 0.05 s, motor lag 0.1 s, wheel speed noise 0.01
+// m/s.
+RobotModelParams corridor_model() {
+  RobotModelParams model;
+  model.kind = RobotModelKind::realistic;
+  model.command_latency = 0.05;
+  model.motor_time_constant = 0.1;
+  model.wheel_speed_noise = 0.01;
+  return model;
+}
+
 struct CorridorOptions {
   std::string scenario;
   int runs = 4;
-  double latency = 0.05;
-  double motor_lag = 0.1;
-  double wheel_noise = 0.01;
+  RobotModelParams model = corridor_model();  // its noise seed is each run's
   std::uint64_t seed = 1;
   std::string out;
   LoopOptions loop;
 };
 
 constexpr int kMaxRuns = 100;
-constexpr double kControlRate = 30.0;  // [Hz], as the thesis's chair
 
 std::vector<std::string> corridor_files(int runs) {
   std::vector<std::string> names;
@@ -66,7 +74,7 @@ void run_corridor_in_loop(const CorridorOptions& o, const LoopParams& loop, cons
     config.method = method;
     const Planner planner(map, scenario.robot, config);
     for (int test = 1; test <= o.runs; ++test) {
-      model.seed = o.seed + static_cast<std::uint64_t>(test) - 1;
+      model.noise_seed = o.seed + static_cast<std::uint64_t>(test) - 1;
       const LoopRun run =
           run_loop(planner, planner.checker(), scenario.start, scenario.destination, model, loop);
       collided += run.collision.has_value();
@@ -74,7 +82,7 @@ void run_corridor_in_loop(const CorridorOptions& o, const LoopParams& loop, cons
       plot::LoopPicture picture;
       picture.title =
           fmt::format("{}: {} tentacles, test {} (realistic model, seed {}), --loop {}", scenario.name,
-                      to_string(method), test, model.seed, loop_option_name(loop.mode));
+                      to_string(method), test, model.noise_seed, loop_option_name(loop.mode));
       picture.world = world.get();
       picture.run = &run;
       picture.start = scenario.start;
@@ -84,14 +92,14 @@ void run_corridor_in_loop(const CorridorOptions& o, const LoopParams& loop, cons
               plot::draw_loop_run(picture, plot::ImageFormat::png));
       runs.push_back({{"method", std::string(to_string(method))},
                       {"test", test},
-                      {"seed", model.seed},
+                      {"seed", model.noise_seed},
                       {"metrics", io::loop_metrics_to_json(run)},
                       {"replans", io::loop_run_to_json(run, planner, scenario.start, scenario.destination,
                                                        model, loop)["replans"]}});
       const std::string error =
           run.max_deviation ? fmt::format("{:.3f}", *run.max_deviation) : std::string("-");
-      table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", to_string(method), test, model.seed,
-                           to_string(run.outcome), run.replans.size(),
+      table += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} |\n", to_string(method), test,
+                           model.noise_seed, to_string(run.outcome), run.replans.size(),
                            run.replans_for(ReplanReason::deviation), error, run.collision ? "yes" : "no");
       context.err << fmt::format("corridor: {} test {}: {}, {} re-plans{}\n", to_string(method), test,
                                  to_string(run.outcome), run.replans.size(),
@@ -103,8 +111,9 @@ void run_corridor_in_loop(const CorridorOptions& o, const LoopParams& loop, cons
                       "by the realistic model (latency {} s, motor lag {} s, wheel speed noise {} m/s, seeds "
                       "{}..{}).\n\n{}",
                       loop_option_name(loop.mode), scenario.name, o.runs,
-                      SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(), o.latency,
-                      o.motor_lag, o.wheel_noise, o.seed, o.seed + o.runs - 1, table));
+                      SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
+                      model.command_latency, model.motor_time_constant, model.wheel_speed_noise, o.seed,
+                      o.seed + o.runs - 1, table));
   out.add("corridor.json",
           json_text(nlohmann::json{{"loop", io::loop_params_to_json(loop)}, {"runs", runs}}, 1) + "\n");
   out.commit();
@@ -122,24 +131,17 @@ void run_corridor(const CorridorOptions& o, Context& context) {
         "--seed = {}: must be <= {} for {} runs (run N uses seed + N - 1)", o.seed,
         std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.runs - 1), o.runs));
   io::Scenario scenario = io::read_scenario(o.scenario);
-  scenario.planner.control_period = 1.0 / kControlRate;
-  RobotModelParams model;
-  model.kind = RobotModelKind::realistic;
-  model.track_width = scenario.robot.track_width;
-  model.rotational_acceleration = scenario.planner.pattern.rotational_acceleration;
-  model.command_latency = o.latency;
-  model.motor_time_constant = o.motor_lag;
-  model.wheel_speed_noise = o.wheel_noise;
+  // The thesis's chair's controller.
+  scenario.planner.control_period = 1.0 / kDefaultControlRate;
+  RobotModelParams model = o.model;
   validate_model(model);
   io::OutputSet out = output_directory(o.out, corridor_files(o.runs));
   const auto world = io::build_world(scenario);
-  ExecutionParams execution;
-  execution.control_rate = kControlRate;
-  execution.substeps =
-      recorded_substeps(SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(), kControlRate,
-                        world->grid.resolution(), scenario.path.string() + ": map resolution");
+  const ExecutionParams execution = execution_params(
+      kDefaultControlRate, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
+      world->grid.resolution(), scenario.path.string() + ": map resolution");
   check_run_size(scenario.planner, execution);
-  const LoopParams loop = loop_params(o.loop, kControlRate);
+  const LoopParams loop = loop_params(o.loop, execution.control_rate);
   if (context.check_only()) return;
   if (loop.mode != LoopMode::open) return run_corridor_in_loop(o, loop, scenario, world, model, out, context);
 
@@ -154,7 +156,7 @@ void run_corridor(const CorridorOptions& o, Context& context) {
     config.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
     const Planner planner(map, scenario.robot, config);
     for (int test = 1; test <= o.runs; ++test) {
-      model.seed = o.seed + static_cast<std::uint64_t>(test) - 1;
+      model.noise_seed = o.seed + static_cast<std::uint64_t>(test) - 1;
       const Run run = plan_and_drive(planner, scenario.start, scenario.destination, model, execution);
       if (run.plan.status != PlanStatus::arrived)
         throw std::runtime_error(fmt::format("{}: the {} plan did not arrive: {}", scenario.path.string(),
@@ -164,7 +166,7 @@ void run_corridor(const CorridorOptions& o, Context& context) {
       plot::SimulationPicture picture;
       picture.title =
           fmt::format("{}: {} tentacles, test {} (realistic model, seed {}): X(t), Y(t) planned against true",
-                      scenario.name, to_string(method), test, model.seed);
+                      scenario.name, to_string(method), test, model.noise_seed);
       picture.world = world.get();
       picture.run = &run;
       picture.start = scenario.start;
@@ -174,7 +176,7 @@ void run_corridor(const CorridorOptions& o, Context& context) {
       out.add(stem + ".png", plot::draw_simulation(picture, plot::ImageFormat::png));
       runs.push_back({{"method", std::string(to_string(method))},
                       {"test", test},
-                      {"seed", model.seed},
+                      {"seed", model.noise_seed},
                       {"metrics", io::metrics_to_json(run)}});
       context.err << fmt::format("corridor: {} test {}: biggest deviation {:.3f} m{}\n", to_string(method),
                                  test, run.deviation.max_time_aligned,
@@ -203,7 +205,8 @@ void run_corridor(const CorridorOptions& o, Context& context) {
       "wheel "
       "speed noise {} m/s, seeds {}..{}).\n\n{}",
       scenario.name, o.runs, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
-      o.latency, o.motor_lag, o.wheel_noise, o.seed, o.seed + o.runs - 1, table);
+      model.command_latency, model.motor_time_constant, model.wheel_speed_noise, o.seed, o.seed + o.runs - 1,
+      table);
   out.add("corridor.md", markdown);
   out.add("corridor.json", json_text(nlohmann::json{{"runs", runs}}, 1) + "\n");
   out.commit();
@@ -225,15 +228,7 @@ void add_corridor_command(CLI::App& app, Context& context) {
   cmd->add_option("--runs", o->runs, "Runs per method")
       ->transform(whole_number_in("--runs", 1, kMaxRuns))
       ->capture_default_str();
-  cmd->add_option("--latency", o->latency, "Command latency [s]")
-      ->transform(number_in("--latency"))
-      ->capture_default_str();
-  cmd->add_option("--motor-lag", o->motor_lag, "Wheel time constant [s]")
-      ->transform(number_in("--motor-lag"))
-      ->capture_default_str();
-  cmd->add_option("--wheel-noise", o->wheel_noise, "Wheel speed noise [m/s]")
-      ->transform(number_in("--wheel-noise"))
-      ->capture_default_str();
+  add_model_effect_options(*cmd, o->model);
   add_seed_option(*cmd, o->seed, "Seed of the first run; run N uses seed + N - 1");
   add_loop_options(*cmd, o->loop);
   cmd->add_option("--out", o->out,

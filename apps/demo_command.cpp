@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "loop_options.hpp"
+#include "model_options.hpp"
 #include "tentacles/io/loop_io.hpp"
 #include "tentacles/io/run_io.hpp"
 #include "tentacles/plot/loop_plot.hpp"
@@ -27,6 +28,14 @@ const std::map<std::pair<int, Method>, std::string> kThesis = {
     {{0, Method::modified}, "~0.1"}, {{0, Method::classic}, "~0.9"}, {{4, Method::modified}, "~0.4"},
     {{4, Method::classic}, "~0.9"},  {{8, Method::modified}, "0.3"}, {{8, Method::classic}, "4"}};
 
+// The demo drives each chain by the thesis's model and by the realistic one at its documented figures,
+// seeded by the map's seed.
+struct DemoModels {
+  RobotModelParams thesis;
+  RobotModelParams realistic = documented_realistic_model();
+  explicit DemoModels(std::uint64_t seed) { realistic.noise_seed = seed; }
+};
+
 struct DemoOptions {
   std::string out = "demo-out";
   std::uint64_t seed = 22;
@@ -40,10 +49,8 @@ void run_demo_in_loop(const DemoOptions& o, const LoopParams& loop, const std::s
                       const MotionState& start, Vec2 destination, io::OutputSet& out, Context& context) {
   const auto map = std::make_shared<const CollisionMap>(world);
   const Robot robot = norma();
-  RobotModelParams thesis_model;
-  thesis_model.track_width = robot.track_width;
-  RobotModelParams realistic = documented_realistic_model(robot.track_width);
-  realistic.seed = o.seed;
+  const DemoModels models(o.seed);
+  const RobotModelParams &thesis_model = models.thesis, &realistic = models.realistic;
   nlohmann::json json_rows = nlohmann::json::array();
   std::string table =
       "| set | method | thesis model: outcome | re-plans | for deviation | biggest path error [m] | "
@@ -97,10 +104,11 @@ void run_demo_in_loop(const DemoOptions& o, const LoopParams& loop, const std::s
   out.add(
       "summary.md",
       fmt::format("# Modified against classic tentacles, --loop {}\n\nOne random map (seed {}), start (20, "
-                  "25), destination (65, 55), Norma, α = 0.2 rad/s², {} Hz; the thesis's robot model and the "
+                  "25), destination (65, 55), Norma, α = {} rad/s², {} Hz; the thesis's robot model and the "
                   "realistic one (seeded). The path error is the distance from the robot to the chain in "
                   "force at its progress along it.\n\n{}",
-                  loop_option_name(loop.mode), o.seed, loop.closed_loop.control_rate, table));
+                  loop_option_name(loop.mode), o.seed, robot.rotational_acceleration,
+                  loop.closed_loop.control_rate, table));
   out.add("summary.json", json_text(nlohmann::json{{"map_seed", o.seed},
                                                    {"loop", io::loop_params_to_json(loop)},
                                                    {"rows", json_rows}},
@@ -137,7 +145,8 @@ void run_demo(const DemoOptions& o, Context& context) {
   PlannerConfig base;
   base.candidate_checks = CandidateChecks::all;  // the pictures show every candidate
   check_speed_sets(base.pattern, o.speed_sets);
-  const LoopParams loop = loop_params(o.loop, 30.0);
+  // The thesis's chair's controller.
+  const LoopParams loop = loop_params(o.loop, kDefaultControlRate);
   io::OutputSet out = output_directory(o.out, demo_files(o.speed_sets));
   if (context.check_only()) return;
 
@@ -159,10 +168,8 @@ void run_demo(const DemoOptions& o, Context& context) {
       "destination (65, 55)\n",
       o.seed, world->obstacles.size());
 
-  RobotModelParams thesis_model;
-  thesis_model.track_width = robot.track_width;
-  RobotModelParams realistic = documented_realistic_model(robot.track_width);
-  realistic.seed = o.seed;
+  const DemoModels models(o.seed);
+  const RobotModelParams &thesis_model = models.thesis, &realistic = models.realistic;
 
   std::vector<DemoRow> rows;
   nlohmann::json json_rows = nlohmann::json::array();
@@ -171,12 +178,10 @@ void run_demo(const DemoOptions& o, Context& context) {
       PlannerConfig config = base;
       config.speed_set = k;
       config.method = method;
-      config.control_period = 1.0 / 30.0;
+      config.control_period = 1.0 / loop.closed_loop.control_rate;
       const Planner planner(map, robot, config);
-      ExecutionParams execution;
-      execution.control_rate = 30.0;
-      execution.substeps = recorded_substeps(planner.speed_set().speed(), execution.control_rate,
-                                             map_params.resolution, "demo map");
+      const ExecutionParams execution = execution_params(
+          loop.closed_loop.control_rate, planner.speed_set().speed(), map_params.resolution, "demo map");
       DemoRow row{k, method, plan_and_drive(planner, start, destination, thesis_model, execution),
                   plan_and_drive(planner, start, destination, realistic, execution)};
       const std::string stem = fmt::format("set{}-{}", k, to_string(method));
@@ -233,12 +238,12 @@ void run_demo(const DemoOptions& o, Context& context) {
         r["realistic_collided"].get<bool>() ? "yes" : "no", r["thesis_max_deviation"].get<std::string>());
   const std::string markdown = fmt::format(
       "# Modified against classic tentacles (thesis ch. 6)\n\nOne random map (seed {}), start (20, 25), "
-      "destination (65, 55), Norma, α = 0.2 rad/s², 30 Hz. Each chain is planned once and driven without "
+      "destination (65, 55), Norma, α = {} rad/s², {} Hz. Each chain is planned once and driven without "
       "re-planning; the biggest deviation is the largest distance between the planned and the true "
       "position at the same time. The thesis's robot model slews the yaw rate at α; the realistic one "
       "adds 0.05 s latency, a 0.1 s motor lag, a 1 m/s² wheel acceleration limit and 0.005 m/s wheel "
       "speed noise (seeded). Open loop, those errors are never corrected, so they grow with the path.\n\n{}",
-      o.seed, table);
+      o.seed, robot.rotational_acceleration, loop.closed_loop.control_rate, table);
   out.add("summary.md", markdown);
   nlohmann::json summary = {{"map_seed", o.seed}, {"rows", json_rows}};
   out.add("summary.json", json_text(summary, 1) + "\n");

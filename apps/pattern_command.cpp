@@ -10,6 +10,7 @@
 #include "tentacles/io/pattern_io.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/plot/pattern_plot.hpp"
+#include "tentacles/robot.hpp"
 #include "work_bounds.hpp"
 
 namespace tentacles::cli {
@@ -26,7 +27,7 @@ struct PatternOptions {
   std::optional<double> yaw_rate;
   std::optional<int> previous;
   double zoom = 1.0;
-  double rotational_acceleration = 0.2;
+  double rotational_acceleration = Robot{}.rotational_acceleration;  // the robot's α [rad/s²]
   double spacing = 0.02;
   double speed_scale = 1.0;
   double length_scale = 1.0;
@@ -37,13 +38,18 @@ struct PatternOptions {
 
 void run_pattern(const PatternOptions& o, Context& context) {
   PatternParams params;
-  params.rotational_acceleration = o.rotational_acceleration;
   params.speed_scale = o.speed_scale;
   params.length_scale = o.length_scale;
-  naming_options({{"rotational_acceleration", "--rotational-acceleration"},
+  Robot robot;  // α is the robot's
+  robot.rotational_acceleration = o.rotational_acceleration;
+  const double alpha = robot.rotational_acceleration;
+  naming_options({{"robot.rotational_acceleration", "--rotational-acceleration"},
                   {"speed_scale", "--speed-scale"},
                   {"length_scale", "--length-scale"}},
-                 [&] { validate(params); });
+                 [&] {
+                   validate(robot);
+                   validate(params);
+                 });
   naming_option("--speed-set", [&] { validate_speed_set(params, o.speed_set); });
   const SpeedSet set(params, o.speed_set);
   const Method method = parse_method(o.method);
@@ -79,8 +85,9 @@ void run_pattern(const PatternOptions& o, Context& context) {
   if (image) {
     plot::PatternPicture picture;
     const Method drawn = o.compare ? Method::modified : method;
-    picture.pattern = make_pattern(params, drawn, start, o.speed_set, o.zoom);
-    if (o.compare) picture.comparison = make_pattern(params, Method::classic, start, o.speed_set, o.zoom);
+    picture.pattern = make_pattern(params, alpha, drawn, start, o.speed_set, o.zoom);
+    if (o.compare)
+      picture.comparison = make_pattern(params, alpha, Method::classic, start, o.speed_set, o.zoom);
     picture.highlighted_index = o.previous;
     picture.spacing = o.spacing;
     const std::string what = o.compare
@@ -90,13 +97,13 @@ void run_pattern(const PatternOptions& o, Context& context) {
         o.previous ? fmt::format("previous tentacle {} (ω0 = {:.4f} rad/s)", *o.previous, start.yaw_rate)
                    : fmt::format("ω0 = {:.4f} rad/s", start.yaw_rate);
     picture.title = fmt::format("{}, speed set {} (v = {:.3f} m/s)", what, o.speed_set, set.speed());
-    picture.subtitle = fmt::format("start at the origin heading +x, {}, α = {} rad/s², zoom β = {}", from,
-                                   params.rotational_acceleration, o.zoom);
+    picture.subtitle =
+        fmt::format("start at the origin heading +x, {}, α = {} rad/s², zoom β = {}", from, alpha, o.zoom);
     content = plot::draw_pattern(picture, plot::parse_image_format(format));
   } else {
-    const io::PatternDescription description{
-        o.speed_set, set.speed(), method, start.yaw_rate, params.rotational_acceleration, o.zoom, o.spacing};
-    const auto pattern = make_pattern(params, method, start, o.speed_set, o.zoom);
+    const io::PatternDescription description{o.speed_set, set.speed(), method,   start.yaw_rate,
+                                             alpha,       o.zoom,      o.spacing};
+    const auto pattern = make_pattern(params, alpha, method, start, o.speed_set, o.zoom);
     content = format == "json" ? json_text(io::pattern_to_json(description, pattern)) + "\n"
                                : io::pattern_to_csv(pattern, o.spacing);
   }

@@ -93,25 +93,22 @@ void simulate_in_loop(const io::Scenario& scenario, const std::shared_ptr<const 
 void run_simulate(const SimulateOptions& o, Context& context) {
   io::Scenario scenario = io::read_scenario(o.scenario);
   apply_overrides(scenario, o.method, o.speed_set, o.seed);
-  const RobotModelParams model =
-      robot_model(o.model, scenario.robot.track_width, scenario.planner.pattern.rotational_acceleration);
+  const RobotModelParams model = robot_model(o.model);
   // Whole control periods per tentacle, so that the controller's ticks can drive each one exactly (spec §8);
   // the ticks at the rate that the lengths were rounded to.
   const Quantisation quantisation = choose_quantisation(
       scenario, o.no_quantize, o.control_rate_given ? std::optional(o.model.control_rate) : std::nullopt);
   apply_quantisation(quantisation, scenario.planner);
-  ModelOptions controller = o.model;
-  controller.control_rate = quantisation.control_rate;
   check_plan_points(scenario.planner, std::min(kRunPlanSpacing, kDrawnPathSpacing), "");
   const std::vector<std::string> names =
       output_names({"run.json"}, {"simulation.png", "simulation.svg"}, o.no_figures);
   io::OutputSet out = output_directory(o.out, names);
   const auto world = io::build_world(scenario);
-  const ExecutionParams execution =
-      execution_params(controller, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
-                       world->grid.resolution(), scenario.path.string() + ": map resolution");
+  const ExecutionParams execution = execution_params(
+      quantisation.control_rate, SpeedSet(scenario.planner.pattern, scenario.planner.speed_set).speed(),
+      world->grid.resolution(), scenario.path.string() + ": map resolution");
   check_run_size(scenario.planner, execution);
-  const LoopParams loop = loop_params(o.loop, controller.control_rate);
+  const LoopParams loop = loop_params(o.loop, execution.control_rate);
   if (context.check_only()) return;
   if (loop.mode != LoopMode::open)
     return simulate_in_loop(scenario, world, model, loop, quantisation, !o.no_figures, out, context);

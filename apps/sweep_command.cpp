@@ -57,7 +57,7 @@ nlohmann::json summary_header(const SweepOptions& o, const SweepParams& params, 
           {"speed_sets", o.speed_sets},
           {"robot", params.robot.name},
           {"resolution", o.resolution},
-          {"robot_model", io::robot_model_to_json(params.model)},
+          {"robot_model", io::robot_model_to_json(params.robot, params.model)},
           {"jobs", params.jobs},
           {"seconds", seconds}};
 }
@@ -129,12 +129,11 @@ void run_sweep_command(const SweepOptions& o, Context& context) {
   params.map.resolution = o.resolution;
   params.planner.control_period = 1.0 / o.model.control_rate;
   naming_options({{"control_period", "--control-rate"}}, [&] { validate(params.planner); });
-  params.model =
-      robot_model(o.model, params.robot.track_width, params.planner.pattern.rotational_acceleration);
+  params.model = robot_model(o.model);
   double fastest = 0.0;
   for (int k : o.speed_sets) fastest = std::max(fastest, SpeedSet(params.planner.pattern, k).speed());
   naming_options({{"resolution", "--resolution"}}, [&] { validate(params.map); });
-  params.execution = execution_params(o.model, fastest, o.resolution, "--resolution");
+  params.execution = execution_params(o.model.control_rate, fastest, o.resolution, "--resolution");
   for (int k : o.speed_sets) {
     PlannerConfig config = params.planner;
     config.speed_set = k;

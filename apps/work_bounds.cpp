@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "cli_common.hpp"
+#include "tentacles/experiment.hpp"
 #include "tentacles/speed_set.hpp"
 
 namespace tentacles::cli {
@@ -71,14 +72,14 @@ void check_plan_points(const PlannerConfig& config, double spacing, std::string_
 }
 
 int recorded_substeps(double max_speed, double control_rate, double resolution, std::string_view source) {
-  const double substeps = std::ceil(max_speed / control_rate / (0.5 * resolution));
+  const double substeps = cell_substeps(max_speed, control_rate, resolution);
   if (!(substeps <= kMaxSubsteps))
     throw UsageError(
         fmt::format("{} = {} m/cell: too fine for --control-rate {} Hz at {:.4g} m/s: checking the true path "
                     "cell by cell "
                     "would record {:.3g} poses per tick, more than {}",
                     source, resolution, control_rate, max_speed, substeps, kMaxSubsteps));
-  return std::max(1, static_cast<int>(substeps));
+  return static_cast<int>(substeps);
 }
 
 void check_run_size(const PlannerConfig& config, const ExecutionParams& execution) {

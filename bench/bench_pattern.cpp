@@ -1,6 +1,7 @@
 #include <benchmark/benchmark.h>
 
 #include "tentacles/pattern.hpp"
+#include "tentacles/robot.hpp"
 
 namespace {
 
@@ -14,7 +15,7 @@ void BM_ModifiedPattern(benchmark::State& state) {
   const MotionState start{{}, set.yaw_rate(10)};
   std::size_t points = 0;
   for (auto _ : state) {
-    const auto pattern = make_pattern(params, Method::modified, start, k);
+    const auto pattern = make_pattern(params, Robot{}.rotational_acceleration, Method::modified, start, k);
     points = 0;
     for (const auto& tentacle : pattern) {
       const auto samples = tentacle.sample(0.02);
@@ -35,7 +36,7 @@ void BM_ModifiedPatternEndStates(benchmark::State& state) {
   const SpeedSet set(params, k);
   const MotionState start{{}, set.yaw_rate(10)};
   for (auto _ : state) {
-    auto pattern = make_pattern(params, Method::modified, start, k);
+    auto pattern = make_pattern(params, Robot{}.rotational_acceleration, Method::modified, start, k);
     benchmark::DoNotOptimize(pattern.data());
   }
 }

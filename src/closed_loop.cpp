@@ -153,8 +153,9 @@ double footprint_clearance(const CollisionChecker& checker, const Pose& pose, do
   return std::min(limit, std::sqrt(best2) * resolution);
 }
 
-double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
-                       double footprint_radius) {
+double tracking_margin(const Robot& robot, const RobotModelParams& model, const ClosedLoopParams& params,
+                       double speed, double footprint_radius) {
+  validate(robot);
   validate(model);
   validate(params);
   detail::require_in("speed", speed, 0.0, kMaxSpeed, "m/s");
@@ -164,8 +165,8 @@ double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& pa
   const double horizon =
       model.command_latency + model.motor_time_constant + params.ticks_per_replan / params.control_rate;
   const double speed_error = kDeviations * model.wheel_speed_noise;
-  const double yaw_rate_error = 2.0 * kDeviations * model.wheel_speed_noise / model.track_width +
-                                2.0 * model.rotational_acceleration * model.motor_time_constant;
+  const double yaw_rate_error = 2.0 * kDeviations * model.wheel_speed_noise / robot.track_width +
+                                2.0 * robot.rotational_acceleration * model.motor_time_constant;
   return speed_error * horizon + (speed + speed_error) * yaw_rate_error * horizon * horizon / 2.0 +
          footprint_radius * yaw_rate_error * horizon;
 }
@@ -204,9 +205,10 @@ class Forecast {
   };
 
   // `at_rest`: the robot stands at the start; else it moves at `speed` with the start's yaw rate.
-  Forecast(const RobotModelParams& model, const MotionState& start, double speed, bool at_rest, double period,
-           double alpha, bool ramp)
-      : model_(model), period_(period), alpha_(alpha), ramp_(ramp) {
+  // `robot` (its α and track width) outlives the forecast.
+  Forecast(const Robot& robot, const RobotModelParams& model, const MotionState& start, double speed,
+           bool at_rest, double period, bool ramp)
+      : robot_(&robot), model_(model), period_(period), alpha_(robot.rotational_acceleration), ramp_(ramp) {
     const double v = at_rest ? 0.0 : speed, w = at_rest ? 0.0 : start.yaw_rate;
     start_ = {{v, w}, v, w};
     latency_ = model.kind == RobotModelKind::realistic ? model.command_latency : 0.0;
@@ -218,11 +220,11 @@ class Forecast {
     // if every command took effect at once.
     RobotModelParams noiseless = model;
     noiseless.wheel_speed_noise = 0.0;
-    reference_.emplace(noiseless);
+    reference_.emplace(robot, noiseless);
     RobotModelParams at_once = noiseless;
     at_once.command_latency = 0.0;
     at_once.motor_time_constant = 0.0;
-    asked_reference_.emplace(at_once);
+    asked_reference_.emplace(robot, at_once);
     for (DifferentialDriveSimulator* s : {&*reference_, &*asked_reference_}) {
       if (at_rest)
         s->reset_at_rest(start.pose);
@@ -297,9 +299,9 @@ class Forecast {
     known.time = 0.0;
     known.reference_speed = reference_->state().reference_speed;
     known.reference_yaw_rate = reference_->state().reference_yaw_rate;
-    known.left_wheel = measured.speed - measured.yaw_rate * model.track_width / 2.0;
-    known.right_wheel = measured.speed + measured.yaw_rate * model.track_width / 2.0;
-    DifferentialDriveSimulator robot(model);
+    known.left_wheel = measured.speed - measured.yaw_rate * robot_->track_width / 2.0;
+    known.right_wheel = measured.speed + measured.yaw_rate * robot_->track_width / 2.0;
+    DifferentialDriveSimulator robot(*robot_, model);
     robot.reset(known, at(first).sent);
     ClosedLoopResult scratch;
     FootprintMonitor monitor(checker, limit, reach, scratch);
@@ -331,6 +333,7 @@ class Forecast {
  private:
   Asked at(long tick) const { return tick < 0 ? start_ : asked_.at(static_cast<std::size_t>(tick)); }
 
+  const Robot* robot_;
   RobotModelParams model_;
   Asked start_;  // before the first tick: the start's own motion
   double period_, alpha_;
@@ -353,6 +356,9 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   detail::require_coordinate("destination.x", destination.x);
   detail::require_coordinate("destination.y", destination.y);
   const PlannerConfig& config = planner.config();
+  // The robot that the planner plans for is the one driven (its α and track width); `truth` is the footprint
+  // checked along the way.
+  const Robot& robot = planner.checker().robot();
   const double speed = planner.speed_set().speed();
   const double period = 1.0 / params.control_rate;
 
@@ -362,11 +368,11 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   const double noise = model.kind == RobotModelKind::realistic ? 6.0 * model.wheel_speed_noise : 0.0;
   const double max_yaw_rate =
       std::max(std::abs(start.yaw_rate), speed * std::abs(planner.speed_set().curvature(0)) / config.sigma) +
-      2.0 * noise / model.track_width;
+      2.0 * noise / robot.track_width;
   const double reach = speed + noise + truth.robot().footprint.circumscribed_radius() * max_yaw_rate;
   FootprintMonitor monitor(truth, params.clearance_limit, reach, result);
 
-  DifferentialDriveSimulator simulator(model);
+  DifferentialDriveSimulator simulator(robot, model);
   // The realistic model sets off from standing, as a chair does; the thesis model keeps the thesis's moving
   // start (spec §8), on which its consistency check (the chosen modified tentacle driven exactly) rests.
   const bool from_rest = starts_at_rest(model);
@@ -375,8 +381,7 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   else
     simulator.reset(start, speed);
   monitor.begin(simulator.state());
-  Forecast forecast(model, start, speed, from_rest, period, config.pattern.rotational_acceleration,
-                    params.ramp_yaw_rate);
+  Forecast forecast(robot, model, start, speed, from_rest, period, params.ramp_yaw_rate);
 
   // The decisions (arrival, progress, the commitment to the last chosen tentacle, the veto) are the
   // session's. Instead of the node's off-tentacle tolerance, the rest of the commitment is swept again from

@@ -10,11 +10,16 @@
 
 namespace tentacles {
 
+double cell_substeps(double max_speed, double control_rate, double resolution) {
+  const double substeps = std::ceil(max_speed / control_rate / (0.5 * resolution));
+  return substeps < 1.0 ? 1.0 : substeps;  // a NaN stays a NaN, for the caller's bound to refuse
+}
+
 Run plan_and_drive(const Planner& planner, const MotionState& start, Vec2 destination,
                    const RobotModelParams& model, const ExecutionParams& execution) {
   Run run;
   run.plan = planner.plan(start, destination);
-  DifferentialDriveSimulator simulator(model);
+  DifferentialDriveSimulator simulator(planner.checker().robot(), model);
   // The realistic model sets off from standing, as a chair does; the thesis model keeps the chapter-6 moving
   // start that its consistency check (the modified chain driven exactly) needs.
   ExecutionParams from = execution;
@@ -162,7 +167,7 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
     // The wheels' noise of this map's runs: its own per map (drawn from the sweep's seed, the map and the
     // model's seed), the same for every set and method on it, so that the methods meet the same wheels.
     RobotModelParams model = params.model;
-    model.seed = sweep_noise_seed(map_params.seed, params.model.seed);
+    model.noise_seed = sweep_noise_seed(map_params.seed, params.model.noise_seed);
     for (int k : params.speed_sets)
       for (Method method : {Method::modified, Method::classic}) {
         const Planner planner(map, params.robot, run_config(params, k, method));
@@ -175,7 +180,7 @@ std::vector<SweepRow> run_sweep(const SweepParams& params, const std::function<v
         SweepRow row;
         row.map = index;
         row.map_seed = map_params.seed;
-        row.noise_seed = model.seed;
+        row.noise_seed = model.noise_seed;
         row.speed_set = k;
         row.method = method;
         row.status = run.plan.status;

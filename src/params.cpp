@@ -28,8 +28,6 @@ void validate(const PatternParams& p) {
   require_above("base_length", p.base_length, 0.0, kMaxTentacleLength, "m");
   require_in("base_length_gain", p.base_length_gain, 0.0, kMaxTentacleLength, "m");
   require_in("length_spread", p.length_spread, 0.0, kMaxTentacleLength, "m");
-  require_in("rotational_acceleration", p.rotational_acceleration, kMinRotationalAcceleration,
-             kMaxRotationalAcceleration, "rad/s^2");
   require_above("speed_scale", p.speed_scale, 0.0, kMaxScale);
   require_above("length_scale", p.length_scale, 0.0, kMaxScale);
   // What the scales make of them: every set's speed, and the longest tentacle (the last set's straight one).

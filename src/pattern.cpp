@@ -7,25 +7,25 @@
 
 namespace tentacles {
 
-TentacleSpec tentacle_spec(const PatternParams& params, const SpeedSet& set, int index, double zoom) {
+TentacleSpec tentacle_spec(const SpeedSet& set, int index, double rotational_acceleration, double zoom) {
   validate_zoom(zoom);
   TentacleSpec spec;
   spec.index = index;
   spec.speed = set.speed();
   spec.curvature = set.curvature(index) / zoom;
   spec.length = set.length(index) * zoom;
-  spec.rotational_acceleration = params.rotational_acceleration;
+  spec.rotational_acceleration = rotational_acceleration;
   return spec;
 }
 
-std::vector<Tentacle> make_pattern(const PatternParams& params, Method method, const MotionState& start,
-                                   int speed_set, double zoom) {
+std::vector<Tentacle> make_pattern(const PatternParams& params, double rotational_acceleration, Method method,
+                                   const MotionState& start, int speed_set, double zoom) {
   const SpeedSet set(params, speed_set);
   validate_zoom(zoom);
   std::vector<Tentacle> pattern;
   pattern.reserve(set.tentacle_count());
   for (int j = 0; j < set.tentacle_count(); ++j)
-    pattern.emplace_back(method, start, tentacle_spec(params, set, j, zoom));
+    pattern.emplace_back(method, start, tentacle_spec(set, j, rotational_acceleration, zoom));
   return pattern;
 }
 

@@ -195,7 +195,7 @@ double Planner::worst_sweep_samples() const {
 }
 
 Tentacle Planner::make_tentacle(const MotionState& state, int index, double zoom) const {
-  TentacleSpec spec = tentacle_spec(config_.pattern, set_, index, zoom);
+  TentacleSpec spec = tentacle_spec(set_, index, checker_.robot().rotational_acceleration, zoom);
   // Whole control periods, so that a controller switching on its ticks drives exactly this length.
   spec.length = quantised_length(spec.length, spec.speed, config_.control_period);
   return Tentacle(config_.method, state, spec);

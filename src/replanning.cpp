@@ -80,10 +80,13 @@ using detail::FootprintMonitor;
 
 // How fast any footprint point can move under any command that the loops send [m/s]: the speed and the
 // largest yaw rate, each with six standard deviations of the wheels' noise.
-double footprint_reach(const CollisionChecker& truth, const RobotModelParams& model, double speed) {
+// The noise's yaw rate is the driven robot's (the planner's): its track width.
+double footprint_reach(const Planner& planner, const CollisionChecker& truth, const RobotModelParams& model,
+                       double speed) {
   const double noise = model.kind == RobotModelKind::realistic ? 6.0 * model.wheel_speed_noise : 0.0;
   return speed + noise +
-         truth.robot().footprint.circumscribed_radius() * (kMaxYawRate + 2.0 * noise / model.track_width);
+         truth.robot().footprint.circumscribed_radius() *
+             (kMaxYawRate + 2.0 * noise / planner.checker().robot().track_width);
 }
 
 double distance(const Pose& pose, Vec2 point) {
@@ -142,16 +145,16 @@ LoopRun run_open(const Planner& planner, const CollisionChecker& truth, const Mo
   run.message = plan.message;
   // The commands as execute_open_loop sends them, driven again through the gapless footprint check: the
   // same model and seed draw the same noise, command by command.
-  DifferentialDriveSimulator recorder(model);
+  DifferentialDriveSimulator recorder(planner.checker().robot(), model);
   ExecutionParams from = execution;
   from.start_at_rest =
       starts_at_rest(model);  // as plan_and_drive: the realistic chair sets off from standing
   const Execution recorded = execute_open_loop(plan, start, recorder, from);
   const double speed = plan.segments.empty() ? 0.0 : plan.segments.front().tentacle.speed();
   ClosedLoopResult monitored;
-  FootprintMonitor monitor(truth, params.closed_loop.clearance_limit, footprint_reach(truth, model, speed),
-                           monitored);
-  DifferentialDriveSimulator simulator(model);
+  FootprintMonitor monitor(truth, params.closed_loop.clearance_limit,
+                           footprint_reach(planner, truth, model, speed), monitored);
+  DifferentialDriveSimulator simulator(planner.checker().robot(), model);
   if (starts_at_rest(model))
     simulator.reset_at_rest(start.pose);
   else
@@ -244,8 +247,9 @@ LoopRun run_replanning(const Planner& planner, const CollisionChecker& truth, co
   const double speed = planner.speed_set().speed();
   const double period = 1.0 / loop.control_rate;
   ClosedLoopResult monitored;
-  FootprintMonitor monitor(truth, loop.clearance_limit, footprint_reach(truth, model, speed), monitored);
-  DifferentialDriveSimulator simulator(model);
+  FootprintMonitor monitor(truth, loop.clearance_limit, footprint_reach(planner, truth, model, speed),
+                           monitored);
+  DifferentialDriveSimulator simulator(planner.checker().robot(), model);
   if (starts_at_rest(model))
     simulator.reset_at_rest(start.pose);
   else

@@ -43,6 +43,8 @@ void validate_footprint(const Footprint& footprint, const std::string& name) {
 void validate(const Robot& robot) {
   detail::require_in("robot.track_width", robot.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
   detail::require_in("robot.top_speed", robot.top_speed, 0.0, kMaxTopSpeed, "m/s");
+  detail::require_in("robot.rotational_acceleration", robot.rotational_acceleration,
+                     kMinRotationalAcceleration, kMaxRotationalAcceleration, "rad/s^2");
   validate_footprint(robot.footprint, "robot.footprint");
 }
 
@@ -80,7 +82,12 @@ Footprint inflate(const Footprint& footprint, double margin) {
 
 Robot norma() {
   constexpr double kC300TopSpeed = 7.0 / 3.6;  // 7 km/h [m/s]
-  return {"norma", rectangle_footprint(0.915, 0.635), 0.54, kC300TopSpeed};
+  Robot robot;
+  robot.name = "norma";
+  robot.footprint = rectangle_footprint(0.915, 0.635);
+  robot.track_width = 0.54;
+  robot.top_speed = kC300TopSpeed;
+  return robot;
 }
 
 Robot simulated_norma() {
@@ -91,7 +98,10 @@ Robot simulated_norma() {
 }
 
 Robot point_robot() {
-  return {"point", {}, 0.54, 0.0};
+  Robot robot;
+  robot.name = "point";
+  robot.top_speed = 0.0;
+  return robot;
 }
 
 }  // namespace tentacles

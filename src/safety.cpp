@@ -11,10 +11,8 @@
 
 namespace tentacles {
 
-std::vector<SafetyModel> safety_models(double track_width) {
-  RobotModelParams thesis;
-  thesis.track_width = track_width;
-  return {{"thesis", thesis}, {"realistic", documented_realistic_model(track_width)}};
+std::vector<SafetyModel> safety_models() {
+  return {{"thesis", RobotModelParams{}}, {"realistic", documented_realistic_model()}};
 }
 
 PlannerConfig chair_planner_config() {
@@ -54,11 +52,12 @@ void validate(const SafetyMapParams& m) {
 
 namespace {
 
-// A run's planner configuration and robot model, and the robot as its planner checks it: the footprint grown
-// by what the robot may stray from the checked path.
+// A run's planner configuration and robot model, the robot at the case's α, and the robot as its planner
+// checks it: the footprint grown by what the robot may stray from the checked path.
 struct RunSetup {
   PlannerConfig config;
   RobotModelParams model;
+  Robot robot;
   Robot padded;
 };
 
@@ -68,14 +67,14 @@ RunSetup run_setup(const SafetyParams& p, Method method, int speed_set, double a
   run.config = p.planner;
   run.config.method = method;
   run.config.speed_set = speed_set;
-  run.config.pattern.rotational_acceleration = alpha;
   run.model = model.params;
-  run.model.track_width = robot.track_width;
-  run.model.rotational_acceleration = alpha;
-  run.padded = robot;
-  run.padded.footprint = inflate(
-      robot.footprint, tracking_margin(run.model, p.loop, SpeedSet(run.config.pattern, speed_set).speed(),
-                                       robot.footprint.circumscribed_radius()));
+  run.robot = robot;
+  run.robot.rotational_acceleration = alpha;
+  run.padded = run.robot;
+  run.padded.footprint =
+      inflate(robot.footprint,
+              tracking_margin(run.robot, run.model, p.loop, SpeedSet(run.config.pattern, speed_set).speed(),
+                              robot.footprint.circumscribed_radius()));
   return run;
 }
 
@@ -258,7 +257,7 @@ std::vector<SafetyRow> run_case(const SafetyParams& p, const SafetyCase& c) {
     for (std::size_t k = 0; k < p.models.size(); ++k)
       for (const Robot& robot : p.robots) {
         RunSetup run = run_setup(p, method, c.speed_set, c.alpha, p.models[k], robot);
-        run.model.seed = noise_seed(c, p.models[k].name);
+        run.model.noise_seed = noise_seed(c, p.models[k].name);
         const Planner planner(map, run.padded, run.config);
         const CollisionChecker truth(map, robot);
         SafetyRow row;

@@ -21,9 +21,6 @@ RobotModelKind parse_robot_model(std::string_view text) {
 }
 
 void validate(const RobotModelParams& p) {
-  detail::require_in("track_width", p.track_width, kMinTrackWidth, kMaxTrackWidth, "m");
-  detail::require_in("rotational_acceleration", p.rotational_acceleration, kMinRotationalAcceleration,
-                     kMaxRotationalAcceleration, "rad/s^2");
   detail::require_in("max_acceleration", p.max_acceleration, 0.0, kMaxLinearAcceleration, "m/s^2");
   detail::require_in("max_deceleration", p.max_deceleration, 0.0, kMaxLinearAcceleration, "m/s^2");
   detail::require_in("command_latency", p.command_latency, 0.0, kMaxDelay, "s");
@@ -33,10 +30,9 @@ void validate(const RobotModelParams& p) {
   detail::require_in("wheel_speed_noise", p.wheel_speed_noise, 0.0, kMaxWheelSpeedNoise, "m/s");
 }
 
-RobotModelParams documented_realistic_model(double track_width) {
+RobotModelParams documented_realistic_model() {
   RobotModelParams p;
   p.kind = RobotModelKind::realistic;
-  p.track_width = track_width;
   // docs/robot-models.md: where each figure comes from, and which are assumptions.
   p.max_acceleration = 0.5;
   p.max_deceleration = 1.0;
@@ -51,24 +47,26 @@ bool starts_at_rest(const RobotModelParams& model) {
   return model.kind == RobotModelKind::realistic;
 }
 
-double speed_change_limit(const RobotModelParams& p, double curvature, double linear_limit) {
+double speed_change_limit(const Robot& robot, const RobotModelParams& p, double curvature,
+                          double linear_limit) {
   double limit = linear_limit > 0.0 ? linear_limit : INFINITY;
   const double k = std::abs(curvature);
   if (p.kind == RobotModelKind::realistic && p.wheel_acceleration_limit > 0.0)
-    limit = std::min(limit, p.wheel_acceleration_limit / (1.0 + k * p.track_width / 2.0));
-  if (k > 0.0) limit = std::min(limit, p.rotational_acceleration / k);
+    limit = std::min(limit, p.wheel_acceleration_limit / (1.0 + k * robot.track_width / 2.0));
+  if (k > 0.0) limit = std::min(limit, robot.rotational_acceleration / k);
   return limit;
 }
 
-double braking_limit(const RobotModelParams& p, double curvature) {
+double braking_limit(const Robot& robot, const RobotModelParams& p, double curvature) {
   double limit = p.max_deceleration > 0.0 ? p.max_deceleration : INFINITY;
   if (p.kind == RobotModelKind::realistic && p.wheel_acceleration_limit > 0.0)
-    limit = std::min(limit, p.wheel_acceleration_limit / (1.0 + std::abs(curvature) * p.track_width / 2.0));
+    limit =
+        std::min(limit, p.wheel_acceleration_limit / (1.0 + std::abs(curvature) * robot.track_width / 2.0));
   return limit;
 }
 
-DifferentialDriveSimulator::DifferentialDriveSimulator(RobotModelParams params)
-    : params_((validate(params), params)), rng_(params.seed) {}
+DifferentialDriveSimulator::DifferentialDriveSimulator(const Robot& robot, RobotModelParams params)
+    : robot_((validate(robot), robot)), params_((validate(params), params)), rng_(params.noise_seed) {}
 
 void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   validate(state, "state");
@@ -78,8 +76,8 @@ void DifferentialDriveSimulator::reset(const MotionState& state, double speed) {
   state_.speed = state_.reference_speed = speed;
   state_.yaw_rate = state.yaw_rate;
   state_.reference_yaw_rate = state.yaw_rate;
-  state_.left_wheel = speed - state.yaw_rate * params_.track_width / 2.0;
-  state_.right_wheel = speed + state.yaw_rate * params_.track_width / 2.0;
+  state_.left_wheel = speed - state.yaw_rate * robot_.track_width / 2.0;
+  state_.right_wheel = speed + state.yaw_rate * robot_.track_width / 2.0;
   active_ = {speed, state.yaw_rate};
   cruising_ = speed != 0.0;
   pending_.clear();
@@ -132,7 +130,7 @@ void DifferentialDriveSimulator::apply_due_commands() {
       cruising_ = false;
       // Nothing limits the braking (the thesis model at its defaults): the robot stops at once, along its
       // curvature, so without turning.
-      if (state_.reference_speed != 0.0 && std::isinf(braking_limit(params_, 0.0))) {
+      if (state_.reference_speed != 0.0 && std::isinf(braking_limit(robot_, params_, 0.0))) {
         state_.speed = state_.reference_speed = 0.0;
         state_.yaw_rate = state_.reference_yaw_rate = 0.0;
         state_.left_wheel = state_.right_wheel = 0.0;
@@ -167,7 +165,7 @@ bool DifferentialDriveSimulator::holds_speed() const {
 
 void DifferentialDriveSimulator::step_reference(double h) {
   const double v = state_.reference_speed, w = state_.reference_yaw_rate;
-  const double command_speed = active_.speed, alpha = params_.rotational_acceleration;
+  const double command_speed = active_.speed, alpha = robot_.rotational_acceleration;
   double speed = command_speed, target_yaw_rate = active_.yaw_rate;
   auto toward = [](double from, double to, double most) { return from + std::clamp(to - from, -most, most); };
   if (params_.kind == RobotModelKind::thesis && cruising_) {
@@ -179,7 +177,7 @@ void DifferentialDriveSimulator::step_reference(double h) {
       // limits, and holding the yaw rate to α would either spin the chair or stretch its braking distance to
       // v ω / 2α (5.6 m from 1.12 m/s at 1 rad/s and α = 0.1).
       const double curvature = w / v;
-      speed = toward(v, 0.0, braking_limit(params_, curvature) * h);
+      speed = toward(v, 0.0, braking_limit(robot_, params_, curvature) * h);
       state_.reference_speed = speed;
       state_.reference_yaw_rate = curvature * speed;
       return;
@@ -189,7 +187,7 @@ void DifferentialDriveSimulator::step_reference(double h) {
     const double curvature = active_.yaw_rate / command_speed;
     const bool faster = std::abs(command_speed) > std::abs(v) && v * command_speed >= 0.0;
     const double limit = faster ? params_.max_acceleration : params_.max_deceleration;
-    speed = toward(v, command_speed, speed_change_limit(params_, curvature, limit) * h);
+    speed = toward(v, command_speed, speed_change_limit(robot_, params_, curvature, limit) * h);
     target_yaw_rate = curvature * speed;
     if (params_.kind == RobotModelKind::thesis && speed == command_speed) cruising_ = true;
   }
@@ -216,15 +214,15 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
       state_.time += h;
       state_.speed = v1;
       state_.yaw_rate = w1;
-      state_.left_wheel = v1 - w1 * params_.track_width / 2.0;
-      state_.right_wheel = v1 + w1 * params_.track_width / 2.0;
+      state_.left_wheel = v1 - w1 * robot_.track_width / 2.0;
+      state_.right_wheel = v1 + w1 * robot_.track_width / 2.0;
       duration -= h;
     }
     if (duration <= 0.0) return;
   }
   cruising_ = cruising_ || active_.speed != 0.0;
   const double v = active_.speed;
-  const double alpha = params_.rotational_acceleration;
+  const double alpha = robot_.rotational_acceleration;
   const double w0 = state_.yaw_rate, target = active_.yaw_rate;
   const double ramp_time = std::min(duration, std::abs(target - w0) / alpha);
   const double slope = target > w0 ? alpha : -alpha;
@@ -261,14 +259,14 @@ void DifferentialDriveSimulator::advance_thesis(double duration) {
   state_.time += duration;
   state_.speed = state_.reference_speed = v;
   state_.yaw_rate = state_.reference_yaw_rate = w_ramp_end;
-  state_.left_wheel = v - w_ramp_end * params_.track_width / 2.0;
-  state_.right_wheel = v + w_ramp_end * params_.track_width / 2.0;
+  state_.left_wheel = v - w_ramp_end * robot_.track_width / 2.0;
+  state_.right_wheel = v + w_ramp_end * robot_.track_width / 2.0;
 }
 
 void DifferentialDriveSimulator::advance_realistic(double duration) {
   if (duration <= 0.0) return;
   constexpr double kStep = 1e-3;  // [s]
-  const double half_track = params_.track_width / 2.0;
+  const double half_track = robot_.track_width / 2.0;
   const auto steps = std::max<long>(1, static_cast<long>(std::ceil(duration / kStep - 1e-9)));
   const double h = duration / static_cast<double>(steps);
   integration_steps_ += steps;
@@ -295,7 +293,7 @@ void DifferentialDriveSimulator::advance_realistic(double duration) {
     const double vl0 = left0 + left_noise_, vr0 = right0 + right_noise_;
     const double vl1 = left1 + left_noise_, vr1 = right1 + right_noise_;
     const double v0 = 0.5 * (vl0 + vr0), v1 = 0.5 * (vl1 + vr1);
-    const double w0 = (vr0 - vl0) / params_.track_width, w1 = (vr1 - vl1) / params_.track_width;
+    const double w0 = (vr0 - vl0) / robot_.track_width, w1 = (vr1 - vl1) / robot_.track_width;
     const double theta_mid = state_.pose.theta + 0.25 * h * (3.0 * w0 + w1) / 2.0;
     const double v_mid = 0.5 * (v0 + v1);
     state_.pose.x += h * v_mid * std::cos(theta_mid);

@@ -28,8 +28,8 @@ struct Stop {
   double time = 0.0;      // until the wheels are still [s]
 };
 
-Stop brake(const RobotModelParams& model, double speed, double curvature) {
-  DifferentialDriveSimulator sim(model);
+Stop brake(const Robot& robot, const RobotModelParams& model, double speed, double curvature) {
+  DifferentialDriveSimulator sim(robot, model);
   sim.reset({{0.0, 0.0, 0.0}, speed * curvature}, speed);
   sim.command({0.0, 0.0});
   Stop stop;
@@ -75,19 +75,19 @@ TEST(ChairStop, BrakingFromTheTightestTurnRotatesKappaTimesTheBrakingDistance) {
     const SpeedSet set(config.pattern, k);
     const double v = set.speed(), kappa = set.curvature(0);  // the tightest tentacle
     for (double alpha : {0.1, 0.2, 0.3}) {
-      RobotModelParams thesis;
-      thesis.rotational_acceleration = alpha;
-      RobotModelParams realistic = documented_realistic_model(norma().track_width);
-      realistic.rotational_acceleration = alpha;
+      Robot robot = norma();
+      robot.rotational_acceleration = alpha;
+      const RobotModelParams thesis;
+      RobotModelParams realistic = documented_realistic_model();
       realistic.wheel_speed_noise = 0.0;
       for (const RobotModelParams& model : {thesis, realistic}) {
         const bool real = model.kind == RobotModelKind::realistic;
-        const double b = braking_limit(model, kappa);
+        const double b = braking_limit(robot, model, kappa);
         const double latency = real ? model.command_latency : 0.0;
         const double lag = real ? model.motor_time_constant : 0.0;
         const double distance = v * latency + v * v / (2.0 * b) + v * lag;
         const double bound = std::abs(kappa) * distance;
-        const Stop stop = brake(model, v, kappa);
+        const Stop stop = brake(robot, model, v, kappa);
         const std::string where = "set " + std::to_string(k) + ", alpha " + std::to_string(alpha) + ", " +
                                   std::string(to_string(model.kind));
         EXPECT_LE(std::abs(stop.rotation), bound * (1.0 + 1e-4) + 1e-9) << where;
@@ -106,9 +106,9 @@ TEST(ChairStop, BrakingFromTheTightestTurnRotatesKappaTimesTheBrakingDistance) {
 // A start from rest reaches the commanded speed through the limits, not at t = 0, and then drives the
 // commanded arc.
 TEST(ChairStart, FromRestTheSpeedRisesWithinTheLimits) {
-  RobotModelParams model = documented_realistic_model(norma().track_width);
+  RobotModelParams model = documented_realistic_model();
   model.wheel_speed_noise = 0.0;
-  DifferentialDriveSimulator sim(model);
+  DifferentialDriveSimulator sim(norma(), model);
   sim.reset_at_rest({0.0, 0.0, 0.0});
   const double v = 1.0;
   sim.command({v, 0.0});
@@ -122,7 +122,7 @@ TEST(ChairStart, FromRestTheSpeedRisesWithinTheLimits) {
   EXPECT_NEAR(sim.state().speed, v, 1e-6);
 
   // The thesis model without limits starts a straight drive at once, and a turn at α / |κ|.
-  DifferentialDriveSimulator thesis(RobotModelParams{});
+  DifferentialDriveSimulator thesis(Robot{}, RobotModelParams{});
   thesis.reset_at_rest({0.0, 0.0, 0.0});
   thesis.command({0.5, 0.25});  // κ = 0.5: 0.2 / 0.5 = 0.4 m/s²
   thesis.advance(0.5);
@@ -138,12 +138,13 @@ TEST(ChairStart, FromRestTheSpeedRisesWithinTheLimits) {
 // the turn, the outer wheel's limit on the stop from a gentle curve (radius 7 m: the wheel limit, 1.02 m/s²
 // over 1 + κ ℓ / 2, is below the 1 m/s² braking limit and α / κ), the braking limit on a straight stop.
 TEST(ChairLimits, EveryDocumentedLimitBindsAndNoneIsExceeded) {
-  RobotModelParams model = documented_realistic_model(norma().track_width);
+  const Robot robot = norma();
+  RobotModelParams model = documented_realistic_model();
   model.wheel_speed_noise = 0.0;
   const double a = model.max_acceleration, b = model.max_deceleration, w = model.wheel_acceleration_limit;
-  const double alpha = model.rotational_acceleration, v = 1.0, kappa = 1.0 / 7.0;
-  ASSERT_LT(w / (1.0 + kappa * model.track_width / 2.0), std::min(b, alpha / kappa));
-  DifferentialDriveSimulator sim(model);
+  const double alpha = robot.rotational_acceleration, v = 1.0, kappa = 1.0 / 7.0;
+  ASSERT_LT(w / (1.0 + kappa * robot.track_width / 2.0), std::min(b, alpha / kappa));
+  DifferentialDriveSimulator sim(robot, model);
   sim.reset_at_rest({0.0, 0.0, 0.0});
   struct Peak {
     double most = 0.0;
@@ -177,7 +178,7 @@ TEST(ChairLimits, EveryDocumentedLimitBindsAndNoneIsExceeded) {
   drive({0.0, 0.0}, 3.0);  // a straight stop: the braking limit
   EXPECT_NEAR(accelerated, a, 1e-6);
   EXPECT_NEAR(slewed, alpha, 1e-6);
-  EXPECT_NEAR(curved_braking, w / (1.0 + kappa * model.track_width / 2.0), 1e-6);
+  EXPECT_NEAR(curved_braking, w / (1.0 + kappa * robot.track_width / 2.0), 1e-6);
   EXPECT_GT(outer_wheel, w * (1.0 - 1e-3));  // the lagged wheel reaches its limit's rate
   EXPECT_NEAR(reference_fall.most, b, 1e-6);
   // Never exceeded, by the reference or the lagging wheels.
@@ -201,16 +202,17 @@ TEST(ChairStart, TheNoiseDuringStartsAndStopsStaysWithinTheTrackingMargin) {
   const double period = 1.0 / loop.control_rate;
   double worst_share = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
-    RobotModelParams model = documented_realistic_model(robot.track_width);
-    model.rotational_acceleration = test::uniform(rng, 0.1, 0.3);
-    model.seed = rng();
+    Robot driven = robot;
+    driven.rotational_acceleration = test::uniform(rng, 0.1, 0.3);
+    RobotModelParams model = documented_realistic_model();
+    model.noise_seed = rng();
     RobotModelParams noiseless = model;
     noiseless.wheel_speed_noise = 0.0;
     const double v = SpeedSet(chair_planner_config().pattern, trial % 3).speed();
     const double curvature = test::uniform(rng, -2.0, 2.0);
     const bool start = trial % 2 == 0;
     const MotionState state{{0.0, 0.0, test::uniform(rng, -3.0, 3.0)}, start ? 0.0 : v * curvature};
-    DifferentialDriveSimulator real(model), ideal(noiseless);
+    DifferentialDriveSimulator real(driven, model), ideal(driven, noiseless);
     for (DifferentialDriveSimulator* s : {&real, &ideal}) {
       if (start)
         s->reset_at_rest(state.pose);
@@ -232,7 +234,7 @@ TEST(ChairStart, TheNoiseDuringStartsAndStopsStaysWithinTheTrackingMargin) {
                            norm(to_world(real.state().pose, corner) - to_world(ideal.state().pose, corner)));
       }
     }
-    const double margin = tracking_margin(model, loop, v, robot.footprint.circumscribed_radius());
+    const double margin = tracking_margin(driven, model, loop, v, robot.footprint.circumscribed_radius());
     EXPECT_LE(worst, margin) << "trial " << trial;
     worst_share = std::max(worst_share, worst / margin);
   }
@@ -292,22 +294,22 @@ TEST(SweepNoise, EveryMapDrawsItsOwnNoiseSeed) {
   params.map.obstacle_count = 4;
   params.planner.max_iterations = 8;
   params.planner.control_period = 1.0 / 30.0;
-  params.model = documented_realistic_model(params.robot.track_width);
+  params.model = documented_realistic_model();
   params.model.wheel_speed_noise = 0.02;
-  params.model.seed = 9;
+  params.model.noise_seed = 9;
   const std::vector<SweepRow> rows = run_sweep(params);
   ASSERT_EQ(rows.size(), 8u);
   std::set<std::uint64_t> seeds;
   for (const SweepRow& row : rows) {
     EXPECT_EQ(row.map_seed, sweep_map_seed(params.seed, row.map));
-    EXPECT_EQ(row.noise_seed, sweep_noise_seed(row.map_seed, params.model.seed));
+    EXPECT_EQ(row.noise_seed, sweep_noise_seed(row.map_seed, params.model.noise_seed));
     seeds.insert(row.noise_seed);
   }
   EXPECT_EQ(seeds.size(), 4u);  // one per map, shared by its two methods
   EXPECT_EQ(rows[0].noise_seed, rows[1].noise_seed);
   // Another model seed gives other noise, and so other deviations, on the same maps; the same one the same.
   EXPECT_EQ(run_sweep(params)[0].max_deviation, rows[0].max_deviation);
-  params.model.seed = 10;
+  params.model.noise_seed = 10;
   const std::vector<SweepRow> other = run_sweep(params);
   int differ = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {

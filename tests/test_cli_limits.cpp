@@ -131,11 +131,13 @@ INSTANTIATE_TEST_SUITE_P(
         // A core parameter's range, reported with the option that set it.
         Refused{{"pattern", "--zoom", "0"}, "--zoom: zoom = 0: must be in [0.01, 1]"},
         Refused{{"pattern", "--rotational-acceleration", "-1"},
-                "--rotational-acceleration: rotational_acceleration = -1"},
+                "--rotational-acceleration: robot.rotational_acceleration = -1"},
         Refused{{"pattern", "--length-scale", "0"}, "--length-scale: length_scale = 0"},
-        Refused{simulate({"--robot-model", "realistic", "--latency", "-1"}),
-                "--latency: command_latency = -1"},
-        Refused{corridor({"--motor-lag", "-0.5"}), "--motor-lag: motor_time_constant = -0.5"},
+        // The options are the library's field names; the old spellings (--motor-lag) still work.
+        Refused{simulate({"--robot-model", "realistic", "--command-latency", "-1"}),
+                "--command-latency: command_latency = -1"},
+        Refused{corridor({"--motor-lag", "-0.5"}), "--motor-time-constant: motor_time_constant = -0.5"},
+        Refused{corridor({"--wheel-speed-noise", "-2"}), "--wheel-speed-noise: wheel_speed_noise = -2"},
         // Sizes that options imply.
         Refused{{"pattern", "--spacing", "0.0004"},
                 "--spacing = 0.0004: must be >= 0.000429 m for speed set 0"},

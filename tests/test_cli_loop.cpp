@@ -19,8 +19,9 @@ using test::run_tentacles;
 
 const std::string kScenarios = TENTACLES_SOURCE_DIR "/scenarios/";
 const std::string kOut = "/nonexistent-tentacles-dir/out";  // never written: check-only stops before
-const std::vector<std::string> kRealistic = {"--robot-model", "realistic", "--latency",     "0.05",
-                                             "--motor-lag",   "0.1",       "--wheel-noise", "0.005"};
+const std::vector<std::string> kRealistic = {
+    "--robot-model",         "realistic", "--command-latency",   "0.05",
+    "--motor-time-constant", "0.1",       "--wheel-speed-noise", "0.005"};
 
 struct Refusal {
   std::vector<std::string> args;

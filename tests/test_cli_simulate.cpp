@@ -47,8 +47,8 @@ TEST(CliSimulate, RealisticNoiseIsSeeded) {
   auto run = [&](const std::string& seed, const std::string& name) {
     const auto out = dir / name;
     const auto r = run_tentacles({"simulate", "--scenario", kScenarios + "corridor.yaml", "--robot-model",
-                                  "realistic", "--wheel-noise", "0.01", "--motor-lag", "0.1", "--noise-seed",
-                                  seed, "--out", out.string()});
+                                  "realistic", "--wheel-speed-noise", "0.01", "--motor-time-constant", "0.1",
+                                  "--noise-seed", seed, "--out", out.string()});
     EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 6) << r.err;
     return read_json(out / "run.json")["true_path"].back();
   };
@@ -62,7 +62,8 @@ TEST(CliSimulate, RejectsRealisticOptionsWithoutTheRealisticModel) {
   const auto dir = std::filesystem::temp_directory_path() / "tentacles-simulate-never";
   std::filesystem::remove_all(dir);
   for (const std::vector<std::string>& extra :
-       {std::vector<std::string>{"--latency", "0.1"}, std::vector<std::string>{"--control-rate", "0"},
+       {std::vector<std::string>{"--latency", "0.1"}, std::vector<std::string>{"--max-deceleration", "1"},
+        std::vector<std::string>{"--control-rate", "0"},
         std::vector<std::string>{"--robot-model", "fancy"}}) {
     std::vector<std::string> args = {"simulate", "--scenario", kScenarios + "corridor.yaml", "--out",
                                      dir.string()};

@@ -21,10 +21,9 @@ struct Corridor {
   CollisionChecker truth{map, scenario.robot};  // the chair as it is, without the planner's padding
 };
 
-RobotModelParams realistic(const Corridor& c, std::uint64_t seed) {
-  RobotModelParams model = documented_realistic_model(c.scenario.robot.track_width);
-  model.rotational_acceleration = c.scenario.planner.pattern.rotational_acceleration;
-  model.seed = seed;
+RobotModelParams realistic(std::uint64_t seed) {
+  RobotModelParams model = documented_realistic_model();
+  model.noise_seed = seed;
   return model;
 }
 
@@ -37,8 +36,8 @@ Planner padded_planner(const Corridor& c, Method method, const RobotModelParams&
   config.clearance_weight = clearance_weight;
   Robot robot = c.scenario.robot;
   const double speed = SpeedSet(config.pattern, config.speed_set).speed();
-  robot.footprint =
-      inflate(robot.footprint, tracking_margin(model, loop, speed, robot.footprint.circumscribed_radius()));
+  robot.footprint = inflate(
+      robot.footprint, tracking_margin(robot, model, loop, speed, robot.footprint.circumscribed_radius()));
   return Planner(c.map, robot, config);
 }
 
@@ -54,7 +53,7 @@ TEST(CorridorClosedLoop, WithRoomToSpareTheChairArrivesOnEverySeed) {
   for (Method method : {Method::modified, Method::classic})
     for (std::uint64_t seed = 1; seed <= (method == Method::modified ? 8u : 4u); ++seed) {
       const std::string what = std::string(to_string(method)) + ", seed " + std::to_string(seed);
-      const RobotModelParams model = realistic(c, seed);
+      const RobotModelParams model = realistic(seed);
       const Planner planner = padded_planner(c, method, model, loop, 10.0);
       const ClosedLoopResult r =
           drive_closed_loop(planner, c.truth, c.scenario.start, c.scenario.destination, model, loop);
@@ -78,7 +77,7 @@ TEST(CorridorClosedLoop, TheChairNeverTouchesAWallAndEndsAtRest) {
   const ClosedLoopParams loop;
   int arrived = 0;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const RobotModelParams model = realistic(c, seed);
+    const RobotModelParams model = realistic(seed);
     const Planner planner = padded_planner(c, Method::modified, model, loop);
     const ClosedLoopResult r =
         drive_closed_loop(planner, c.truth, c.scenario.start, c.scenario.destination, model, loop);
@@ -109,7 +108,7 @@ TEST(CorridorClosedLoop, BothMethodsUnderTheRealisticModel) {
   for (Method method : {Method::modified, Method::classic}) {
     const int m = method == Method::classic;
     for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-      const RobotModelParams model = realistic(c, seed);
+      const RobotModelParams model = realistic(seed);
       const Planner padded = padded_planner(c, method, model, loop);
       const ClosedLoopResult r =
           drive_closed_loop(padded, c.truth, c.scenario.start, c.scenario.destination, model, loop);

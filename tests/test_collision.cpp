@@ -254,8 +254,8 @@ TEST(CollisionChecker, FastAndReferenceSweepsAgree) {
     for (int state_trial = 0; state_trial < 20; ++state_trial) {
       const MotionState start = test::random_state_in_40m_world(rng);
       const int k = std::uniform_int_distribution<int>(0, 6)(rng);
-      const std::vector<Tentacle> pattern =
-          make_pattern(params, Method::modified, start, k, uniform(rng, 0.4, 1.0));
+      const std::vector<Tentacle> pattern = make_pattern(params, Robot{}.rotational_acceleration,
+                                                         Method::modified, start, k, uniform(rng, 0.4, 1.0));
       for (int pick = 0; pick < 4; ++pick) {
         const Tentacle& t = pattern[std::uniform_int_distribution<std::size_t>(0, pattern.size() - 1)(rng)];
         const double up_to = uniform(rng, 0.5, 1.0) * t.length();
@@ -285,7 +285,8 @@ TEST(CollisionChecker, CheckSampleGivesTheSweepsVerdictAtThatSample) {
     for (int state_trial = 0; state_trial < 10; ++state_trial) {
       const MotionState start = test::random_state_in_40m_world(rng);
       const std::vector<Tentacle> pattern =
-          make_pattern(params, Method::modified, start, std::uniform_int_distribution<int>(0, 6)(rng), 0.5);
+          make_pattern(params, Robot{}.rotational_acceleration, Method::modified, start,
+                       std::uniform_int_distribution<int>(0, 6)(rng), 0.5);
       for (int pick = 0; pick < 4; ++pick) {
         const Tentacle& t = pattern[std::uniform_int_distribution<std::size_t>(0, pattern.size() - 1)(rng)];
         const double up_to = uniform(rng, 0.3, 1.0) * t.length();

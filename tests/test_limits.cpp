@@ -89,10 +89,10 @@ TEST(Limits, PlannerAndPatternRangesAcceptTheirEdgesAndRefuseBeyond) {
                      "min_progress = 1e+300: must be in [0, 1000] m"},
            RangeCase{"end_speed", field_of(&PatternParams::end_speed), 50.0, 50.5,
                      "end_speed = 50.5: must be in (0, 50] m/s"},
-           RangeCase{"rotational_acceleration", field_of(&PatternParams::rotational_acceleration), 0.01,
-                     0.005, "rotational_acceleration = 0.005: must be in [0.01, 100] rad/s^2"},
-           RangeCase{"rotational_acceleration high", field_of(&PatternParams::rotational_acceleration), 100.0,
-                     1e4, "rotational_acceleration = 10000: must be in [0.01, 100] rad/s^2"},
+           RangeCase{"rotational_acceleration", field_of(&Robot::rotational_acceleration), 0.01, 0.005,
+                     "robot.rotational_acceleration = 0.005: must be in [0.01, 100] rad/s^2"},
+           RangeCase{"rotational_acceleration high", field_of(&Robot::rotational_acceleration), 100.0, 1e4,
+                     "robot.rotational_acceleration = 10000: must be in [0.01, 100] rad/s^2"},
            RangeCase{"tentacles_per_set", field_of(&PatternParams::tentacles_per_set), 201, 203,
                      "tentacles_per_set = 203: must be odd and in 1..201"},
            RangeCase{"speed_set_count", field_of(&PatternParams::speed_set_count), 100, int_max,
@@ -162,8 +162,8 @@ TEST(Limits, MotionRobotAndModelRangesAcceptTheirEdgesAndRefuseBeyond) {
                        tentacle({}, {0, 1.0, 0.0, l, 0.2});
                      },
                      1000.0, 1000.5, "length = 1000.5: must be in (0, 1000] m"},
-           RangeCase{"track_width", field_of(&RobotModelParams::track_width), 10.0, 11.0,
-                     "track_width = 11: must be in [0.01, 10] m"},
+           RangeCase{"track_width", field_of(&Robot::track_width), 10.0, 11.0,
+                     "robot.track_width = 11: must be in [0.01, 10] m"},
            RangeCase{"command_latency", field_of(&RobotModelParams::command_latency), 10.0, 1e300,
                      "command_latency = 1e+300: must be in [0, 10] s"},
            RangeCase{"wheel_speed_noise", field_of(&RobotModelParams::wheel_speed_noise), 10.0, 11.0,
@@ -193,13 +193,13 @@ TEST(Limits, MotionRobotAndModelRangesAcceptTheirEdgesAndRefuseBeyond) {
                      64, 65, "robot.footprint vertices = 65: must be 0 (a point robot) or in 3..64"},
            RangeCase{"advance",
                      [](double duration) {
-                       DifferentialDriveSimulator simulator(RobotModelParams{});
+                       DifferentialDriveSimulator simulator(Robot{}, RobotModelParams{});
                        simulator.advance(duration);
                      },
                      10.0, 10.5, "duration = 10.5: must be in [0, 10] s"},
            RangeCase{"command yaw rate",
                      [](double w) {
-                       DifferentialDriveSimulator simulator(RobotModelParams{});
+                       DifferentialDriveSimulator simulator(Robot{}, RobotModelParams{});
                        simulator.command({1.0, w});
                      },
                      10.0, 1e4, "command.yaw_rate = 10000: must be in [-10, 10] rad/s"},
@@ -288,12 +288,16 @@ std::string shortest(double value) {
   return std::string(text, end);
 }
 
-// The safety experiment's realistic model at α = 0.1 rad/s² with another wheel noise.
+// The safety experiment's realistic model with another wheel noise, and Norma at α = 0.1 rad/s².
 RobotModelParams noisy(double wheel_speed_noise) {
-  RobotModelParams model = documented_realistic_model(norma().track_width);
-  model.rotational_acceleration = 0.1;
+  RobotModelParams model = documented_realistic_model();
   model.wheel_speed_noise = wheel_speed_noise;
   return model;
+}
+Robot slow_norma() {
+  Robot robot = norma();
+  robot.rotational_acceleration = 0.1;
+  return robot;
 }
 
 TEST(Limits, ClosedLoopAndSafetyRangesAcceptTheirEdgesAndRefuseBeyond) {
@@ -344,7 +348,7 @@ TEST(Limits, ClosedLoopAndSafetyRangesAcceptTheirEdgesAndRefuseBeyond) {
                      safety([](SafetyParams&p, double v) { p.models[1].params.wheel_speed_noise = v; }), 0.1,
                      9.0,
                      "speed set 0, modified, model realistic, robot norma, alpha 0.1: margin = " +
-                         shortest(tracking_margin(noisy(9.0), ClosedLoopParams{}, 0.25,
+                         shortest(tracking_margin(slow_norma(), noisy(9.0), ClosedLoopParams{}, 0.25,
                                                   norma().footprint.circumscribed_radius())) +
                          ": must be in [0, 50] m"},
        })
@@ -497,8 +501,9 @@ TEST(Limits, ThePlannerChecksItsWorstSweepUpFrontAndNoSweepExceedsIt) {
     const double w0 = trial < 20 ? (trial % 2 ? kMaxYawRate : -kMaxYawRate) : any_yaw_rate(rng);
     const double zoom = trial < 20 ? 1.0 : std::uniform_real_distribution<double>(config.sigma, 1.0)(rng);
     const int j = trial < 20 ? 40 : std::uniform_int_distribution<int>(0, 80)(rng);
-    const Tentacle t(config.method, {{20.0, 20.0, 0.5}, w0},
-                     tentacle_spec(config.pattern, planner.speed_set(), j, zoom));
+    const Tentacle t(
+        config.method, {{20.0, 20.0, 0.5}, w0},
+        tentacle_spec(planner.speed_set(), j, planner.checker().robot().rotational_acceleration, zoom));
     const SweepResult sweep = planner.checker().sweep(t, t.length());
     ASSERT_LE(sweep.samples, planner.worst_sweep_samples()) << trial;
     EXPECT_LE(sweep.visited, sweep.samples);
@@ -571,7 +576,7 @@ TEST(Limits, ExecutionCountsItsPosesBeforeDriving) {
   const MotionState start{{10.0, 10.0, 0.7}, 0.0};
   const PlanResult plan = planner.plan(start, {50.0, 45.0});
   ASSERT_EQ(plan.status, PlanStatus::arrived);
-  DifferentialDriveSimulator simulator(RobotModelParams{});
+  DifferentialDriveSimulator simulator(Robot{}, RobotModelParams{});
   const ExecutionParams params;
   const Execution execution = execute_open_loop(plan, start, simulator, params);
   long ticks = 0;
@@ -589,7 +594,7 @@ TEST(Limits, OneSimulatorAdvanceIsBounded) {
   RobotModelParams realistic;
   realistic.kind = RobotModelKind::realistic;
   realistic.command_latency = 0.5;
-  DifferentialDriveSimulator simulator(realistic);
+  DifferentialDriveSimulator simulator(Robot{}, realistic);
   simulator.reset({{}, kMaxYawRate}, kMaxSpeed);
   simulator.command({-kMaxSpeed, -kMaxYawRate});
   simulator.advance(kMaxAdvance);
@@ -598,9 +603,9 @@ TEST(Limits, OneSimulatorAdvanceIsBounded) {
 
   // The thesis model's hardest piece: from -10 to 10 rad/s at 1 rad/s^2, crawling at 1 cm/s, for 10 s: two
   // closed-form pieces at most, the clothoid on at most 400 panels, and exact against the reference.
-  RobotModelParams thesis;
-  thesis.rotational_acceleration = 1.0;
-  DifferentialDriveSimulator crawler(thesis);
+  Robot agile;
+  agile.rotational_acceleration = 1.0;
+  DifferentialDriveSimulator crawler(agile, RobotModelParams{});
   crawler.reset({{}, -kMaxYawRate}, kMinSpeed);
   crawler.command({kMinSpeed, kMaxYawRate});
   crawler.advance(kMaxAdvance);

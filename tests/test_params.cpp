@@ -7,6 +7,7 @@
 #include "tentacles/error.hpp"
 #include "tentacles/params.hpp"
 #include "tentacles/pattern.hpp"
+#include "tentacles/robot.hpp"
 #include "tentacles/speed_set.hpp"
 
 namespace tentacles {
@@ -54,10 +55,11 @@ TEST(Params, RejectsEvenTentacleCount) {
 }
 
 TEST(Params, RejectsNonPositiveRotationalAcceleration) {
-  for (double alpha : {0.0, -0.2}) {
-    PatternParams p;
-    p.rotational_acceleration = alpha;
-    expect_rejected([&] { validate(p); }, {"rotational_acceleration"});
+  for (const auto& [alpha, shown] : {std::pair{0.0, "= 0: must be in [0.01, 100] rad/s^2"},
+                                     std::pair{-0.2, "= -0.2: must be in [0.01, 100] rad/s^2"}}) {
+    Robot robot;  // α is the robot's
+    robot.rotational_acceleration = alpha;
+    expect_rejected([&] { validate(robot); }, {std::string("robot.rotational_acceleration ") + shown});
   }
 }
 
@@ -81,8 +83,13 @@ TEST(Params, RejectsTentacleIndexOutOfRange) {
 
 TEST(Params, RejectsZoomOutsideUnitInterval) {
   for (double zoom : {0.0, -0.5, 1.5, std::numeric_limits<double>::quiet_NaN()})
-    expect_rejected([&] { make_pattern(PatternParams{}, Method::modified, {}, 0, zoom); }, {"zoom"});
-  EXPECT_NO_THROW(make_pattern(PatternParams{}, Method::modified, {}, 0, 1.0));
+    expect_rejected(
+        [&] {
+          make_pattern(PatternParams{}, Robot{}.rotational_acceleration, Method::modified, {}, 0, zoom);
+        },
+        {"zoom"});
+  EXPECT_NO_THROW(
+      make_pattern(PatternParams{}, Robot{}.rotational_acceleration, Method::modified, {}, 0, 1.0));
 }
 
 TEST(Params, RejectsBadTentacleSpec) {

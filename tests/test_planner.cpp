@@ -172,9 +172,9 @@ TEST(Planner, ArrivalCutsTheTentacleWhereItFirstEntersTheCircle) {
   for (int trial = 0; trial < 200; ++trial) {
     const int k = std::uniform_int_distribution<int>(0, 12)(rng);
     const SpeedSet set(params, k);
-    const Tentacle t(Method::modified,
-                     {{0.0, 0.0, 0.0}, std::uniform_real_distribution<double>(-0.1, 0.1)(rng)},
-                     tentacle_spec(params, set, std::uniform_int_distribution<int>(0, 80)(rng)));
+    const Tentacle t(
+        Method::modified, {{0.0, 0.0, 0.0}, std::uniform_real_distribution<double>(-0.1, 0.1)(rng)},
+        tentacle_spec(set, std::uniform_int_distribution<int>(0, 80)(rng), Robot{}.rotational_acceleration));
     const MotionState probe = t.state_at(std::uniform_real_distribution<double>(0.3, 1.0)(rng) * t.length());
     const Vec2 destination{probe.pose.x + std::uniform_real_distribution<double>(-6, 6)(rng),
                            probe.pose.y + std::uniform_real_distribution<double>(-6, 6)(rng)};

@@ -32,22 +32,19 @@ Planner chair_planner(const Case& c, Method method) {
   PlannerConfig config = chair_planner_config();
   config.method = method;
   config.speed_set = 0;
-  config.pattern.rotational_acceleration = c.safety.alpha;
   config.control_period = 1.0 / 30.0;
-  return Planner(c.map, norma(), config);
+  Robot robot = norma();
+  robot.rotational_acceleration = c.safety.alpha;  // the planner's and the model's
+  return Planner(c.map, robot, config);
 }
 
-RobotModelParams thesis_model(double alpha) {
-  RobotModelParams model;
-  model.track_width = norma().track_width;
-  model.rotational_acceleration = alpha;
-  return model;
+RobotModelParams thesis_model() {
+  return RobotModelParams{};
 }
 
-RobotModelParams realistic_model(double alpha, std::uint64_t seed) {
-  RobotModelParams model = documented_realistic_model(norma().track_width);
-  model.rotational_acceleration = alpha;
-  model.seed = seed;
+RobotModelParams realistic_model(std::uint64_t seed) {
+  RobotModelParams model = documented_realistic_model();
+  model.noise_seed = seed;
   return model;
 }
 
@@ -91,7 +88,7 @@ TEST(ReplanOnDeviation, TheThesisModelOnAModifiedChainNeverReplansForDeviation) 
     const Case c = chair_case(index);
     const Planner planner = chair_planner(c, Method::modified);
     const LoopRun run = run_loop(planner, planner.checker(), c.safety.start, c.safety.destination,
-                                 thesis_model(c.safety.alpha), on_deviation(0.02));
+                                 thesis_model(), on_deviation(0.02));
     const std::string what = "case " + std::to_string(index);
     expect_consistent(run, 0.02, what);
     EXPECT_EQ(run.replans_for(ReplanReason::deviation), 0) << what;
@@ -110,7 +107,7 @@ TEST(ReplanOnDeviation, TheThesisModelStraysFromAClassicChain) {
     const Case c = chair_case(index);
     const Planner planner = chair_planner(c, Method::classic);
     const LoopRun run = run_loop(planner, planner.checker(), c.safety.start, c.safety.destination,
-                                 thesis_model(c.safety.alpha), on_deviation(0.02));
+                                 thesis_model(), on_deviation(0.02));
     expect_consistent(run, 0.02, "case " + std::to_string(index));
     replans += run.replans_for(ReplanReason::deviation);
   }
@@ -126,7 +123,7 @@ TEST(ReplanOnDeviation, TheRealisticModelReplansWhenDIsSmall) {
     const Planner planner = chair_planner(c, Method::modified);
     for (double d : {0.02, 0.5}) {
       const LoopRun run = run_loop(planner, planner.checker(), c.safety.start, c.safety.destination,
-                                   realistic_model(c.safety.alpha, 7 + index), on_deviation(d));
+                                   realistic_model(7 + index), on_deviation(d));
       expect_consistent(run, d, "case " + std::to_string(index) + ", D = " + std::to_string(d));
       (d < 0.1 ? small : large) += run.replans_for(ReplanReason::deviation);
     }
@@ -139,7 +136,7 @@ TEST(ReplanOnDeviation, TheRealisticModelReplansWhenDIsSmall) {
 TEST(LoopModes, OpenIsPlanAndDrive) {
   const Case c = chair_case(3);
   const Planner planner = chair_planner(c, Method::classic);
-  const RobotModelParams model = realistic_model(c.safety.alpha, 5);
+  const RobotModelParams model = realistic_model(5);
   LoopParams params;
   const LoopRun run =
       run_loop(planner, planner.checker(), c.safety.start, c.safety.destination, model, params);
@@ -168,7 +165,7 @@ TEST(LoopModes, RecedingRecordsEveryPlanningStep) {
   const Planner planner = chair_planner(c, Method::modified);
   LoopParams params;
   params.mode = LoopMode::receding;
-  const RobotModelParams model = realistic_model(c.safety.alpha, 3);
+  const RobotModelParams model = realistic_model(3);
   const LoopRun run =
       run_loop(planner, planner.checker(), c.safety.start, c.safety.destination, model, params);
   const ClosedLoopResult reference = drive_closed_loop(planner, planner.checker(), c.safety.start,

@@ -91,10 +91,10 @@ TEST(ClosedLoop, TheThesisModelDrivesTheChosenModifiedTentacleExactly) {
     const auto map = std::make_shared<const CollisionMap>(c.world);
     PlannerConfig config = params.planner;
     config.speed_set = c.speed_set;
-    config.pattern.rotational_acceleration = c.alpha;
-    const Planner planner(map, norma(), config);
-    RobotModelParams model;
-    model.rotational_acceleration = c.alpha;
+    Robot robot = norma();
+    robot.rotational_acceleration = c.alpha;
+    const Planner planner(map, robot, config);
+    const RobotModelParams model;
     std::vector<LoopTick> trace;
     const ClosedLoopResult result =
         drive_closed_loop(planner, planner.checker(), c.start, c.destination, model, params.loop, &trace);
@@ -142,24 +142,24 @@ TEST(ClosedLoop, TheRealisticModelStaysWithinTheTrackingMargin) {
   const double period = 1.0 / loop.control_rate;
   double worst_share = 0.0;
   for (int trial = 0; trial < 300; ++trial) {
-    RobotModelParams model = safety_models(robot.track_width)[1].params;
-    model.rotational_acceleration = test::uniform(rng, 0.1, 0.3);
-    model.seed = rng();
+    RobotModelParams model = safety_models()[1].params;
+    Robot driven = robot;
+    driven.rotational_acceleration = test::uniform(rng, 0.1, 0.3);
+    model.noise_seed = rng();
     const double v = SpeedSet(PatternParams{}, static_cast<int>(trial % 3)).speed();
     const double w0 = test::uniform(rng, -1.0, 1.0), target = test::uniform(rng, -1.5, 1.5);
     const double delay = model.command_latency + model.motor_time_constant;
     const double horizon = delay + loop.ticks_per_replan * period;
     const MotionState start{{0.0, 0.0, test::uniform(rng, -3.0, 3.0)}, w0};
-    DifferentialDriveSimulator real(model);
-    RobotModelParams exact;
-    exact.rotational_acceleration = model.rotational_acceleration;
-    DifferentialDriveSimulator ideal(exact);
+    DifferentialDriveSimulator real(driven, model);
+    const RobotModelParams exact;
+    DifferentialDriveSimulator ideal(driven, exact);
     real.reset(start, v);
     ideal.reset(start, v);
     // The ramped commands, and the ideal robot obeying each `delay` later.
     std::vector<VelocityCommand> commands;
     double asked = w0;
-    const double step = model.rotational_acceleration * period;
+    const double step = driven.rotational_acceleration * period;
     for (int m = 0; m * period < horizon + period; ++m) {
       asked = std::clamp(target, asked - step, asked + step);
       commands.push_back({v, asked});
@@ -184,7 +184,7 @@ TEST(ClosedLoop, TheRealisticModelStaysWithinTheTrackingMargin) {
                            norm(to_world(real.state().pose, corner) - to_world(ideal.state().pose, corner)));
       }
     }
-    const double margin = tracking_margin(model, loop, v, robot.footprint.circumscribed_radius());
+    const double margin = tracking_margin(driven, model, loop, v, robot.footprint.circumscribed_radius());
     EXPECT_LE(worst, margin) << "trial " << trial;
     worst_share = std::max(worst_share, worst / margin);
   }
@@ -195,7 +195,7 @@ TEST(ClosedLoop, ArrivesInTheOpenAndBrakesToRest) {
   const auto map = prepare(empty_world(20.0, 10.0, 0.05));
   PlannerConfig config = chair_planner_config();
   const Planner planner(map, norma(), config);
-  for (const SafetyModel& model : safety_models(norma().track_width)) {
+  for (const SafetyModel& model : safety_models()) {
     const ClosedLoopResult r =
         drive_closed_loop(planner, planner.checker(), {{2.0, 5.0, 0.0}, 0.0}, {14.0, 5.0}, model.params, {});
     EXPECT_EQ(r.outcome, LoopOutcome::arrived) << model.name;
@@ -220,7 +220,7 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
   }
   const auto map = prepare(world);
   const Planner planner(map, norma(), chair_planner_config());
-  for (const SafetyModel& model : safety_models(norma().track_width)) {
+  for (const SafetyModel& model : safety_models()) {
     const ClosedLoopResult r =
         drive_closed_loop(planner, planner.checker(), {{5.0, 5.0, 0.3}, 0.1}, {9.0, 9.0}, model.params, {});
     for (const auto& collision : r.collision) EXPECT_FALSE(collision) << model.name;
@@ -240,7 +240,7 @@ TEST(ClosedLoop, StopsFreeWhenWalledIn) {
 TEST(ClosedLoop, AMeasuredStateOutOfTheCoresRangeIsNotPlannedFrom) {
   const auto map = prepare(empty_world(30.0, 30.0, 0.05));
   const Planner planner(map, norma(), chair_planner_config());
-  RobotModelParams wild = documented_realistic_model(norma().track_width);
+  RobotModelParams wild = documented_realistic_model();
   wild.wheel_speed_noise = 10.0;  // [m/s]: the yaw rate's noise has a deviation of 26 rad/s
   ClosedLoopParams loop;
   loop.time_limit = 10.0;

@@ -118,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"text_number", "x: 18", "x: eighteen", "destination.x = \"eighteen\""},
         Malformed{"missing_start", "start: {x: 1, y: 5, theta: 0.1, yaw_rate: 0.02}", "", "start.x: missing"},
         // No silent heading of 0: a chair facing any other way would be planned as if it faced +x.
-        Malformed{"missing_theta", "theta: 0.1, ", "", "start.theta: missing: the start's heading must be given"},
+        Malformed{"missing_theta", "theta: 0.1, ", "",
+                  "start.theta: missing: the start's heading must be given"},
         Malformed{"null_theta", "theta: 0.1", "theta: ~", "start.theta: missing"},
         Malformed{"typo", "goal_weight: 2", "goal_wieght: 2", "unknown key 'goal_wieght'"},
         Malformed{"side", "drivable: left", "drivable: up", "drivable = \"up\""},
@@ -129,13 +130,45 @@ INSTANTIATE_TEST_SUITE_P(
             "robot: wheelchair", "robot = \"wheelchair\""},
         Malformed{"clockwise", "[[-0.3, -0.2], [0.3, -0.2], [0.3, 0.2], [-0.3, 0.2]]",
                   "[[-0.3, 0.2], [0.3, 0.2], [0.3, -0.2], [-0.3, -0.2]]", "convex"},
-        Malformed{"alpha", "goal_weight: 2", "rotational_acceleration: 0", "rotational_acceleration = 0"},
+        Malformed{"alpha", "track_width: 0.4}", "track_width: 0.4, rotational_acceleration: 0}",
+                  "robot.rotational_acceleration = 0: must be in [0.01, 100] rad/s^2"},
+        // α is the robot's (its one owner, which the planner and the model both take it from).
+        Malformed{"alpha_in_planner", "goal_weight: 2", "rotational_acceleration: 0.2",
+                  "planner.rotational_acceleration: is the robot's: set robot.rotational_acceleration"},
         Malformed{"tolerance", "arrival_tolerance: 1.5", "arrival_tolerance: -2", "arrival_tolerance = -2"},
         Malformed{"source", "source: geometry", "source: magic", "source = \"magic\""},
         Malformed{"yaml_syntax", "name: tiny", "name: [tiny", "not valid YAML"},
         Malformed{"missing_map_file", "source: geometry, width: 20, height: 10, resolution: 0.05,",
                   "source: file, file: nowhere.yaml, width: 20,", "unknown key 'width'"}),
     [](const ::testing::TestParamInfo<Malformed>& info) { return info.param.label; });
+
+// A named robot with its limits set keeps the named one's outline and top speed.
+TEST(Scenario, ANamedRobotTakesItsLimitsFromTheFile) {
+  std::string text = kValid;
+  const std::string custom =
+      "robot: {footprint: [[-0.3, -0.2], [0.3, -0.2], [0.3, 0.2], [-0.3, 0.2]], track_width: 0.4}";
+  text.replace(text.find(custom), custom.size(), "robot: {name: norma, rotational_acceleration: 0.3}");
+  const std::string speed_set = "speed_set: 3";
+  text.replace(text.find(speed_set), speed_set.size(), "speed_set: 2");  // within Norma's top speed
+  const io::Scenario s = io::read_scenario(write_scenario("named.yaml", text));
+  EXPECT_EQ(s.robot.name, "norma");
+  ASSERT_EQ(s.robot.footprint.vertices.size(), norma().footprint.vertices.size());
+  for (std::size_t i = 0; i < s.robot.footprint.vertices.size(); ++i) {
+    EXPECT_EQ(s.robot.footprint.vertices[i].x, norma().footprint.vertices[i].x);
+    EXPECT_EQ(s.robot.footprint.vertices[i].y, norma().footprint.vertices[i].y);
+  }
+  EXPECT_EQ(s.robot.top_speed, norma().top_speed);
+  EXPECT_EQ(s.robot.track_width, norma().track_width);
+  EXPECT_EQ(s.robot.rotational_acceleration, 0.3);
+  EXPECT_EQ(io::read_scenario(write_scenario("by_name.yaml", R"(
+map: {source: geometry, width: 20, height: 10, resolution: 0.05}
+start: {x: 1, y: 5, theta: 0}
+destination: {x: 18, y: 5}
+robot: point
+)"))
+                .robot.rotational_acceleration,
+            Robot{}.rotational_acceleration);
+}
 
 TEST(Scenario, MissingFileIsOneClearLine) {
   try {
@@ -358,10 +391,12 @@ TEST(ScenarioDuplicateKeys, AreErrorsNamingTheKeyAndBothLines) {
   const std::vector<Case> cases = {
       {"top level", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\nstart: {x: 3, y: 3}\n",
        "start: duplicate key at line 3, column 1 (first at line 1, column 1)"},
-      {"nested", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\nplanner:\n  speed_set: 1\n  speed_set: 2\n",
+      {"nested",
+       "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\nplanner:\n  speed_set: 1\n  speed_set: 2\n",
        "planner.speed_set: duplicate key at line 5, column 3 (first at line 4, column 3)"},
       {"in a list",
-       "map: {source: geometry, shapes: [{circle: {x: 1, y: 1, radius: 1, x: 2}}]}\nstart: {x: 1, y: 1, theta: 0}\n"
+       "map: {source: geometry, shapes: [{circle: {x: 1, y: 1, radius: 1, x: 2}}]}\nstart: {x: 1, y: 1, "
+       "theta: 0}\n"
        "destination: {x: 2, y: 2}\n",
        "map.shapes[0].circle.x: duplicate key at line 1, column 67 (first at line 1, column 44)"},
       {"quoted and plain", "start: {x: 1, \"x\": 2, y: 1}\ndestination: {x: 2, y: 2}\n",
@@ -373,7 +408,8 @@ TEST(ScenarioDuplicateKeys, AreErrorsNamingTheKeyAndBothLines) {
        "null: duplicate key at line 4, column 1 (first at line 3, column 1)"},
       {"a list as a key", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n? [a, b]\n: 1\n",
        "top level: the key at line 3, column 3 must be plain text, not a list or a mapping"},
-      {"two documents", "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n---\nstart: {x: 3, y: 3}\n",
+      {"two documents",
+       "start: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n---\nstart: {x: 3, y: 3}\n",
        "top level: holds more than one YAML document (---)"},
   };
   for (const Case& c : cases) {
@@ -514,7 +550,8 @@ TEST(ScenarioFiles, AFileAboveTheLimitIsRefusedAndOneAtItIsRead) {
 TEST(ScenarioFiles, AMapFileNameWithANulByteIsRefused) {
   // "map.yaml\0x" would open map.yaml.
   const io::Scenario s = io::parse_scenario(
-      "map: {source: file, file: \"map.yaml\\0x\"}\nstart: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: 2}\n",
+      "map: {source: file, file: \"map.yaml\\0x\"}\nstart: {x: 1, y: 1, theta: 0}\ndestination: {x: 2, y: "
+      "2}\n",
       kInMemory);
   EXPECT_EQ(world_error(s), "scenarios/map.yaml\\0...: cannot read: the file name holds a NUL byte");
 }

@@ -6,6 +6,7 @@
 
 #include "reference.hpp"
 #include "tentacles/execution.hpp"
+#include "tentacles/experiment.hpp"
 #include "tentacles/pattern.hpp"
 
 namespace tentacles {
@@ -25,7 +26,7 @@ TEST(Simulator, ConstantCommandsDriveExactArcs) {
     for (RobotModelKind kind : {RobotModelKind::thesis, RobotModelKind::realistic}) {
       RobotModelParams params;
       params.kind = kind;
-      DifferentialDriveSimulator sim(params);
+      DifferentialDriveSimulator sim(Robot{}, params);
       sim.reset({start, w}, v);
       for (int tick = 0; tick < 300; ++tick) {
         sim.command({v, w});
@@ -43,7 +44,7 @@ TEST(Simulator, ConstantCommandsDriveExactArcs) {
 
 TEST(Simulator, YawRateSlewsAtAlphaTowardTheCommand) {
   RobotModelParams params;
-  DifferentialDriveSimulator sim(params);
+  DifferentialDriveSimulator sim(Robot{}, params);
   sim.reset({{0.0, 0.0, 0.0}, 0.0}, 1.0);
   sim.command({1.0, 0.5});
   sim.advance(1.0);
@@ -63,8 +64,8 @@ TEST(Simulator, SeededNoiseReproducesExactly) {
   params.command_latency = 0.1;
   params.wheel_acceleration_limit = 0.5;
   auto run = [&](std::uint64_t seed) {
-    params.seed = seed;
-    DifferentialDriveSimulator sim(params);
+    params.noise_seed = seed;
+    DifferentialDriveSimulator sim(Robot{}, params);
     sim.reset({{1.0, 2.0, 0.3}, 0.0}, 0.25);
     for (int tick = 0; tick < 200; ++tick) {
       sim.command({0.25, tick < 100 ? 0.2 : -0.1});
@@ -84,7 +85,7 @@ TEST(Simulator, LatencyDelaysTheCommand) {
   RobotModelParams params;
   params.kind = RobotModelKind::realistic;
   params.command_latency = 0.5;
-  DifferentialDriveSimulator sim(params);
+  DifferentialDriveSimulator sim(Robot{}, params);
   sim.reset({{0.0, 0.0, 0.0}, 0.0}, 1.0);
   sim.command({1.0, 1.0});
   sim.advance(0.5);
@@ -161,7 +162,7 @@ TEST(Execution, ModifiedPlansAreDrivenExactlyUnderTheThesisModel) {
       const MotionState start{{20.0, 25.0, 0.6}, 0.0};
       const PlanResult plan = planner.plan(start, {65.0, 55.0});
       if (plan.segments.empty()) continue;
-      DifferentialDriveSimulator sim(RobotModelParams{});
+      DifferentialDriveSimulator sim(Robot{}, RobotModelParams{});
       const Execution execution = execute_open_loop(plan, start, sim, ExecutionParams{});
       const Deviation d = measure_deviation(plan, start, execution);
       ASSERT_FALSE(d.time_aligned.empty());
@@ -169,6 +170,50 @@ TEST(Execution, ModifiedPlansAreDrivenExactlyUnderTheThesisModel) {
       EXPECT_LT(d.max_cross_track, kBound + 0.02 * 0.02) << "the chord of a 2 cm polyline sags by < 0.4 mm";
     }
   }
+}
+
+// α has one owner, the Robot: the planner's tentacles and plan_and_drive's simulator both take it from the
+// planner's robot, so the thesis model drives a modified chain exactly at any α (the consistency check above,
+// now at α far from the default), while a model at another α (the old hand copy gone wrong) does not.
+TEST(Experiment, ThePlannerAndTheModelTakeAlphaFromTheRobot) {
+  for (double alpha : {0.05, 0.35}) {
+    Robot robot = point_robot();
+    robot.rotational_acceleration = alpha;
+    PlannerConfig config;
+    config.speed_set = 4;
+    config.control_period = 1.0 / 30.0;
+    const Planner planner(random_map(17, 0.25), robot, config);
+    const MotionState start{{20.0, 25.0, 0.6}, 0.3};
+    const tentacles::Run run =
+        plan_and_drive(planner, start, {65.0, 55.0}, RobotModelParams{}, ExecutionParams{});
+    ASSERT_GT(run.plan.segments.size(), 2u) << "alpha " << alpha;
+    for (const Segment& segment : run.plan.segments)
+      EXPECT_EQ(segment.tentacle.rotational_acceleration(), alpha);
+    EXPECT_LT(run.deviation.max_time_aligned, 1e-6) << "alpha " << alpha;
+    DifferentialDriveSimulator other(point_robot(), RobotModelParams{});  // α = 0.2
+    const Execution execution = execute_open_loop(run.plan, start, other, ExecutionParams{});
+    EXPECT_GT(measure_deviation(run.plan, start, execution).max_time_aligned, 1e-3) << "alpha " << alpha;
+  }
+}
+
+// The sub-step rule: the fewest poses per tick that keep each step of the recorded path within half a cell,
+// checked against its definition over random speeds, rates and cells.
+TEST(Experiment, CellSubstepsAreTheFewestThatKeepEveryStepWithinHalfACell) {
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 10000; ++trial) {
+    const double speed = std::uniform_real_distribution<double>(0.0, 50.0)(rng);
+    const double rate = std::uniform_real_distribution<double>(1.0, 1000.0)(rng);
+    const double cell = std::uniform_real_distribution<double>(0.001, 1.0)(rng);
+    const double n = cell_substeps(speed, rate, cell);
+    ASSERT_EQ(n, std::floor(n));
+    ASSERT_GE(n, 1.0);
+    const double step = speed / rate;  // driven in a tick [m]
+    EXPECT_LE(step / n, 0.5 * cell * (1.0 + 1e-12)) << trial;
+    if (n > 1.0) EXPECT_GT(step / (n - 1.0), 0.5 * cell) << trial;
+  }
+  EXPECT_EQ(cell_substeps(0.0, 30.0, 0.02), 1.0);
+  EXPECT_EQ(cell_substeps(4.9, 30.0, 0.02), 17.0);  // the demo's set 8 on its 2 cm map
+  EXPECT_TRUE(std::isnan(cell_substeps(NAN, 30.0, 0.02)));
 }
 
 // Thesis Fig. 2.2: classic tentacle 0, then 68, in set 0, driven by a robot whose yaw rate slews at α. The
@@ -181,12 +226,13 @@ TEST(Execution, ClassicDeviationOnTwoChainedTentaclesMatchesAnIndependentCalcula
   const double v = set.speed(), w0 = set.yaw_rate(0), w68 = set.yaw_rate(68);
   const MotionState start{{0.0, 0.0, 0.0}, w0};
   PlanResult plan;
-  const Tentacle first(Method::classic, start, tentacle_spec(params, set, 0));
-  const Tentacle second(Method::classic, first.end(), tentacle_spec(params, set, 68));
+  const Tentacle first(Method::classic, start, tentacle_spec(set, 0, Robot{}.rotational_acceleration));
+  const Tentacle second(Method::classic, first.end(),
+                        tentacle_spec(set, 68, Robot{}.rotational_acceleration));
   plan.segments.push_back({first, first.length(), 1.0, 0});
   plan.segments.push_back({second, second.length(), 1.0, 0});
 
-  DifferentialDriveSimulator sim(RobotModelParams{});
+  DifferentialDriveSimulator sim(Robot{}, RobotModelParams{});
   const Execution execution = execute_open_loop(plan, start, sim, ExecutionParams{});
   const Deviation d = measure_deviation(plan, start, execution);
 
@@ -233,7 +279,7 @@ TEST(Execution, ModifiedDeviatesLessThanClassicAtEverySpeedSet) {
         config.control_period = 1.0 / 30.0;
         const PlanResult plan = Planner(map, point_robot(), config).plan(start, {65.0, 55.0});
         if (plan.segments.empty()) both = false;
-        DifferentialDriveSimulator sim(RobotModelParams{});
+        DifferentialDriveSimulator sim(Robot{}, RobotModelParams{});
         const Execution execution = execute_open_loop(plan, start, sim, ExecutionParams{});
         deviation[method == Method::classic] = measure_deviation(plan, start, execution).max_time_aligned;
       }

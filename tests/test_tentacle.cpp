@@ -7,9 +7,13 @@
 #include "tentacles/angles.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/pattern.hpp"
+#include "tentacles/robot.hpp"
 
 namespace tentacles {
 namespace {
+
+// The robot's α, Robot::rotational_acceleration by default [rad/s^2].
+const double kAlpha = Robot{}.rotational_acceleration;
 
 using test::angle_difference;
 
@@ -51,7 +55,7 @@ TEST(Tentacle, ClassicEndPosesAreClosedFormArcs) {
     const double zoom = std::uniform_real_distribution<double>(0.4, 1.0)(rng);
     const MotionState start = random_start(rng, 0.5);
     const SpeedSet set(params, k);
-    const Tentacle t(Method::classic, start, tentacle_spec(params, set, j, zoom));
+    const Tentacle t(Method::classic, start, tentacle_spec(set, j, kAlpha, zoom));
     const Pose expected = test::circle_end(start.pose, set.curvature(j) / zoom, set.length(j) * zoom);
     EXPECT_LT(distance(t.end().pose, expected), 1e-9) << "k " << k << " j " << j;
     EXPECT_NEAR(angle_difference(t.end().pose.theta, expected.theta), 0.0, 1e-12);
@@ -64,21 +68,18 @@ TEST(Tentacle, ModifiedEndPosesMatchAConvergedNumericalReference) {
   std::mt19937_64 rng(11);
   const double max_error = 1e-6;
   for (int trial = 0; trial < 60; ++trial) {
-    PatternParams params;
-    params.rotational_acceleration = std::uniform_real_distribution<double>(0.05, 0.4)(rng);
+    const PatternParams params;
+    const double alpha = std::uniform_real_distribution<double>(0.05, 0.4)(rng);
     const int k = std::uniform_int_distribution<int>(0, 14)(rng);
     const int j = std::uniform_int_distribution<int>(0, 80)(rng);
     const double zoom = std::uniform_real_distribution<double>(0.4, 1.0)(rng);
     const MotionState start = random_start(rng, 0.3);
     const SpeedSet set(params, k);
-    const Tentacle t(Method::modified, start, tentacle_spec(params, set, j, zoom));
+    const Tentacle t(Method::modified, start, tentacle_spec(set, j, alpha, zoom));
 
-    const test::ReferenceCase c{start.pose,
-                                set.speed(),
-                                start.yaw_rate,
-                                set.yaw_rate(j) / zoom,
-                                params.rotational_acceleration,
-                                set.length(j) * zoom / set.speed()};
+    const test::ReferenceCase c{start.pose,     set.speed(),
+                                start.yaw_rate, set.yaw_rate(j) / zoom,
+                                alpha,          set.length(j) * zoom / set.speed()};
     const Pose coarse = test::integrate_reference(c, 200.0);
     const Pose fine = test::integrate_reference(c, 400.0);
     ASSERT_LT(distance(coarse, fine), 1e-8) << "reference not converged";
@@ -90,7 +91,7 @@ TEST(Tentacle, ModifiedEndPosesMatchAConvergedNumericalReference) {
 TEST(Tentacle, PatternIsMirrorSymmetricWhenStartingStraight) {
   for (Method method : {Method::modified, Method::classic}) {
     for (int k : {0, 4, 8, 15}) {
-      const auto pattern = make_pattern(PatternParams{}, method, {}, k);
+      const auto pattern = make_pattern(PatternParams{}, kAlpha, method, {}, k);
       for (int j = 0; j <= 80; ++j) {
         const Pose a = pattern[j].end().pose, b = pattern[80 - j].end().pose;
         EXPECT_NEAR(a.x, b.x, 1e-9);
@@ -107,7 +108,7 @@ TEST(Tentacle, ModifiedPatternIsAsymmetricWhenTurning) {
   for (int k : {0, 4, 8}) {
     const SpeedSet set(params, k);
     const MotionState start{{}, set.yaw_rate(0)};
-    const auto pattern = make_pattern(params, Method::modified, start, k);
+    const auto pattern = make_pattern(params, kAlpha, Method::modified, start, k);
     double largest_asymmetry = 0.0;
     for (int j = 0; j <= 80; ++j) {
       const Pose a = pattern[j].end().pose, b = pattern[80 - j].end().pose;
@@ -115,7 +116,7 @@ TEST(Tentacle, ModifiedPatternIsAsymmetricWhenTurning) {
     }
     EXPECT_GT(largest_asymmetry, 0.05) << "set " << k;
     // The classic pattern ignores the yaw rate and stays symmetric.
-    const auto classic = make_pattern(params, Method::classic, start, k);
+    const auto classic = make_pattern(params, kAlpha, Method::classic, start, k);
     EXPECT_NEAR(classic[10].end().pose.y, -classic[70].end().pose.y, 1e-9);
   }
 }
@@ -126,8 +127,8 @@ TEST(Tentacle, ModifiedEqualsClassicWhenAlreadyAtTheTargetYawRate) {
     const SpeedSet set(params, k);
     for (int j : {0, 13, 40, 68, 80}) {
       const MotionState start{{3.0, -2.0, 0.7}, set.yaw_rate(j)};
-      const Tentacle modified(Method::modified, start, tentacle_spec(params, set, j));
-      const Tentacle classic(Method::classic, start, tentacle_spec(params, set, j));
+      const Tentacle modified(Method::modified, start, tentacle_spec(set, j, kAlpha));
+      const Tentacle classic(Method::classic, start, tentacle_spec(set, j, kAlpha));
       EXPECT_EQ(modified.transient_length(), 0.0);
       const auto a = modified.sample(0.5), b = classic.sample(0.5);
       ASSERT_EQ(a.size(), b.size());
@@ -142,7 +143,7 @@ TEST(Tentacle, HeadingAndYawRateAreContinuousAtTheEndOfTheTransient) {
     const SpeedSet set(params, k);
     for (auto [from, to] : {std::pair{0, 80}, std::pair{40, 0}, std::pair{70, 20}}) {
       const MotionState start{{}, set.yaw_rate(from)};
-      const Tentacle t(Method::modified, start, tentacle_spec(params, set, to));
+      const Tentacle t(Method::modified, start, tentacle_spec(set, to, kAlpha));
       const double s = t.transient_length();
       if (t.ends_in_transient()) continue;
       ASSERT_GT(s, 0.0);
@@ -164,12 +165,12 @@ TEST(Tentacle, HeadingAndYawRateAreContinuousAtTheEndOfTheTransient) {
 }
 
 TEST(Tentacle, YawRateRampsAtAlphaWhenTheTentacleEndsInTheTransient) {
-  PatternParams params;
-  params.rotational_acceleration = 0.02;
+  const PatternParams params;
+  const double alpha = 0.02;
   const SpeedSet set(params, 8);
   // From the tightest left turn to the tightest right turn takes |Δω| / α = 16.6 s; tentacle 80 lasts 4.9 s.
   const double w0 = set.yaw_rate(0);
-  const Tentacle t(Method::modified, {{}, w0}, tentacle_spec(params, set, 80));
+  const Tentacle t(Method::modified, {{}, w0}, tentacle_spec(set, 80, alpha));
   ASSERT_TRUE(t.ends_in_transient());
   EXPECT_NEAR(t.transient_length(), t.length(), 1e-12);
   EXPECT_NEAR(t.end().yaw_rate, w0 - 0.02 * t.duration(), 1e-12);
@@ -179,7 +180,7 @@ TEST(Tentacle, YawRateRampsAtAlphaWhenTheTentacleEndsInTheTransient) {
 TEST(Tentacle, SamplesAreEvenlySpacedAndAgreeWithStateAt) {
   const PatternParams params;
   const SpeedSet set(params, 4);
-  const Tentacle t(Method::modified, {{1.0, 2.0, 0.3}, -0.1}, tentacle_spec(params, set, 25));
+  const Tentacle t(Method::modified, {{1.0, 2.0, 0.3}, -0.1}, tentacle_spec(set, 25, kAlpha));
   const auto samples = t.sample(0.02);
   ASSERT_EQ(samples.size(), static_cast<std::size_t>(std::ceil(t.length() / 0.02 - 1e-9)) + 1);
   EXPECT_DOUBLE_EQ(samples.back().arc_length, t.length());
@@ -201,9 +202,9 @@ TEST(Tentacle, ZoomScalesTheLengthAndTheClassicShape) {
   const PatternParams params;
   for (int k : {0, 6, 11}) {
     const SpeedSet set(params, k);
-    const auto full = make_pattern(params, Method::classic, {}, k, 1.0);
+    const auto full = make_pattern(params, kAlpha, Method::classic, {}, k, 1.0);
     for (double zoom : {0.4, 0.5, 0.75}) {
-      const auto zoomed = make_pattern(params, Method::classic, {}, k, zoom);
+      const auto zoomed = make_pattern(params, kAlpha, Method::classic, {}, k, zoom);
       for (int j = 0; j <= 80; ++j) {
         EXPECT_NEAR(zoomed[j].length(), zoom * set.length(j), 1e-12);
         EXPECT_NEAR(zoomed[j].curvature(), set.curvature(j) / zoom, 1e-12);
@@ -212,7 +213,7 @@ TEST(Tentacle, ZoomScalesTheLengthAndTheClassicShape) {
         EXPECT_NEAR(zoomed[j].end().pose.y, zoom * full[j].end().pose.y, 1e-9);
         EXPECT_NEAR(zoomed[j].end().pose.theta, full[j].end().pose.theta, 1e-12);
       }
-      const auto modified = make_pattern(params, Method::modified, {{}, 0.05}, k, zoom);
+      const auto modified = make_pattern(params, kAlpha, Method::modified, {{}, 0.05}, k, zoom);
       for (int j = 0; j <= 80; ++j) EXPECT_NEAR(modified[j].length(), zoom * set.length(j), 1e-12);
     }
   }
@@ -231,9 +232,9 @@ TEST(Tentacle, TopSpeedSetAndMiddleTentacleAreStraight) {
       EXPECT_EQ(s.state.pose.theta, 0.0);
     }
   };
-  for (const auto& t : make_pattern(params, Method::modified, {}, 15)) check_straight(t);
-  for (int k = 0; k < 16; ++k) check_straight(make_pattern(params, Method::classic, {}, k)[40]);
-  for (int k = 0; k < 16; ++k) check_straight(make_pattern(params, Method::modified, {}, k)[40]);
+  for (const auto& t : make_pattern(params, kAlpha, Method::modified, {}, 15)) check_straight(t);
+  for (int k = 0; k < 16; ++k) check_straight(make_pattern(params, kAlpha, Method::classic, {}, k)[40]);
+  for (int k = 0; k < 16; ++k) check_straight(make_pattern(params, kAlpha, Method::modified, {}, k)[40]);
 }
 
 TEST(Tentacle, StateAtRejectsArcLengthsOffTheTentacle) {

@@ -3,12 +3,14 @@
 #include <cstdio>
 
 #include "tentacles/pattern.hpp"
+#include "tentacles/robot.hpp"
 
 int main() {
   const tentacles::PatternParams params;
   const tentacles::SpeedSet set(params, 0);
   const tentacles::MotionState start{{0.0, 0.0, 0.0}, set.yaw_rate(0)};
-  const auto pattern = tentacles::make_pattern(params, tentacles::Method::modified, start, 0);
+  const auto pattern = tentacles::make_pattern(params, tentacles::Robot{}.rotational_acceleration,
+                                               tentacles::Method::modified, start, 0);
   const auto end = pattern[68].end();
   std::printf("tentacle 68 ends at x=%.4f y=%.4f theta=%.4f yaw_rate=%.4f\n", end.pose.x, end.pose.y,
               end.pose.theta, end.yaw_rate);

@@ -142,9 +142,9 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
 /// the model drives under it, its linear and wheel limits and lag included, from the measured state and the
 /// reference that the commands made, is proven free for the padded footprint (keep_stop_free), so the margin
 /// has only the noise to cover, and its noise terms hold for any speed up to `speed`.
-/// `speed` in [0, 50] m/s, `footprint_radius` in [0, 100] m.
-double tracking_margin(const RobotModelParams& model, const ClosedLoopParams& params, double speed,
-                       double footprint_radius);
+/// The robot's track width and α are `robot`'s; `speed` in [0, 50] m/s, `footprint_radius` in [0, 100] m.
+double tracking_margin(const Robot& robot, const RobotModelParams& model, const ClosedLoopParams& params,
+                       double speed, double footprint_radius);
 
 /// The distance from the checker's footprint at `pose` to the nearest thing that a sweep would fail on: an
 /// obstacle cell's square, a boundary, the map's edge [m]. 0 when it touches or overlaps one; `limit` when

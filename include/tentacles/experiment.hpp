@@ -13,6 +13,12 @@
 
 namespace tentacles {
 
+/// The sub-step rule of every experiment (demo, corridor, simulate, sweep): the poses recorded per control
+/// tick so that the collision check of the true path cannot step over a map cell, the distance driven in a
+/// tick at up to `max_speed` [m/s] over half a cell of `resolution` [m/cell], rounded up, at least 1. Not
+/// bounded here: ExecutionParams takes at most kMaxSubsteps, a tool may allow fewer.
+double cell_substeps(double max_speed, double control_rate, double resolution);
+
 /// One run of the thesis's chapter 6 experiment: plan the chain once, then drive it without re-planning.
 struct Run {
   PlanResult plan;
@@ -21,6 +27,7 @@ struct Run {
   std::optional<TruePathCollision> collision;  // of the true path, swept by the footprint
 };
 
+/// The robot driven is the planner's (its α and track width drive the model): plan and model share them.
 Run plan_and_drive(const Planner& planner, const MotionState& start, Vec2 destination,
                    const RobotModelParams& model, const ExecutionParams& execution);
 
@@ -44,7 +51,7 @@ struct SweepParams {
   Vec2 destination{65.0, 55.0};
   Robot robot = simulated_norma();  // the thesis's simulated chair: the default sets 4 and 8 are beyond Norma
   PlannerConfig planner;            // method and speed set are overwritten per run
-  RobotModelParams model;           // its seed and each map's give that map's noise seed (sweep_noise_seed)
+  RobotModelParams model;  // its noise_seed and each map's give that map's noise seed (sweep_noise_seed)
   ExecutionParams execution;
   // How each run is driven. open (the default): plan_and_drive, as the thesis's chapter 6; else run_loop()
   // in that mode, at execution.control_rate, the driven footprint checked against the map without gaps.

@@ -8,7 +8,8 @@ namespace tentacles {
 
 /// The tentacle pattern's constants (spec §2-§3). The defaults are von Hundelshausen's (2008), as the thesis
 /// uses them: a car-sized pattern up to 10 m/s. A robot profile scales speeds and lengths through the two
-/// scale factors, so the defaults reproduce the spec's numbers exactly.
+/// scale factors, so the defaults reproduce the spec's numbers exactly. α, the rotational acceleration of the
+/// transient, is the robot's (Robot::rotational_acceleration), not the pattern's.
 struct PatternParams {
   double start_speed = 0.25;             // v_s, speed of set 0 [m/s], in (0, 50]
   double end_speed = 10.0;               // v_e, speed of the last set [m/s], in [start_speed, 50]
@@ -21,11 +22,10 @@ struct PatternParams {
   double base_length = 8.0;              // l of set 0 [m], in (0, 1000]
   double base_length_gain = 33.5;        // l_k = base_length + gain * q^1.2 [m], in [0, 1000]
   double length_spread = 20.0;  // straight tentacle is this much longer than the tightest [m], in [0, 1000]
-  double rotational_acceleration = 0.2;  // α, yaw acceleration of the transient [rad/s^2], in [0.01, 100]
-  double speed_scale = 1.0;   // robot profile: multiplies v_s and v_e [-], in (0, 100]; the sets' speeds
-                              // then lie in [0.01, 50] m/s
-  double length_scale = 1.0;  // robot profile: multiplies every length and radius [-], in (0, 100]; the
-                              // longest tentacle, (base_length + gain + spread) x scale, at most 1000 m
+  double speed_scale = 1.0;     // robot profile: multiplies v_s and v_e [-], in (0, 100]; the sets' speeds
+                                // then lie in [0.01, 50] m/s
+  double length_scale = 1.0;    // robot profile: multiplies every length and radius [-], in (0, 100]; the
+                                // longest tentacle, (base_length + gain + spread) x scale, at most 1000 m
 };
 
 /// Throws InvalidArgument naming the first bad field and its value.

@@ -23,7 +23,7 @@ enum class CandidateChecks {
 struct PlannerConfig {
   Method method = Method::modified;
   int speed_set = 0;         // in 0..pattern.speed_set_count - 1
-  PatternParams pattern;     // includes α, the rotational acceleration
+  PatternParams pattern;     // its α is the robot's (Robot::rotational_acceleration)
   double sigma = 0.4;        // σ, the smallest zoom-in rate [-], in [0.01, 1]; the set's tightest tentacle
                              // at zoom σ turns at most at 10 rad/s
   double goal_weight = 4.0;  // α1, weight of d_g [1/m], in [0, 1e6]

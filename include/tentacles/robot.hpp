@@ -19,6 +19,10 @@ struct Footprint {
   std::vector<Vec2> at(const Pose& pose) const;
 };
 
+/// The robot: its outline and its kinematic limits, the one owner of each. The planner builds its tentacles
+/// with this α and the simulator drives with this α and track width (DifferentialDriveSimulator), so that
+/// the planner and the model it is driven by cannot disagree; RobotModelParams holds only the model's own
+/// figures.
 struct Robot {
   std::string name = "norma";
   Footprint footprint;
@@ -26,10 +30,13 @@ struct Robot {
   // The fastest the robot can drive, 0 = no limit [m/s], in [0, 50]. A Planner for a speed set faster than
   // it is refused when it is built (every command, experiment and node builds one before it drives).
   double top_speed = 0.0;
+  // α, the yaw acceleration of the robot's steering transient [rad/s^2], in [0.01, 100]: the modified
+  // tentacles ramp the yaw rate at it, the simulator slews the yaw rate at it.
+  double rotational_acceleration = 0.2;
 };
 
 /// Throws InvalidArgument naming the field: a footprint that is not convex and counter-clockwise, with a
-/// vertex count or a vertex out of range, a track width or top speed out of range.
+/// vertex count or a vertex out of range, a track width, top speed or rotational acceleration out of range.
 void validate(const Robot& robot);
 
 /// A rectangle of `length` x `width` metres, each in (0, 100]; the axle midpoint sits `axle_from_centre`

@@ -26,7 +26,7 @@ struct SafetyModel {
 
 /// The models every case is driven by: `thesis` (the yaw rate slews at α) and `realistic` at its documented
 /// figures (documented_realistic_model()).
-std::vector<SafetyModel> safety_models(double track_width);
+std::vector<SafetyModel> safety_models();
 
 /// The planner at wheelchair scale, as scenarios/corridor.yaml and the ROS node's config/norma_corridor.yaml
 /// set it: the pattern's lengths and radii at a tenth (set 0: 0.8-2.8 m tentacles, tightest radius 0.42 m),
@@ -59,10 +59,10 @@ struct SafetyParams {
   std::vector<int> speed_sets = {0, 1, 2};  // each case draws one (0.25, 0.63, 1.12 m/s); each valid
   double min_alpha = 0.1, max_alpha = 0.3;  // each case draws α (the thesis's comfortable range) [rad/s²],
                                             // in [0.01, 100], max >= min
-  std::vector<Method> methods = {Method::modified, Method::classic};     // each at most once
-  std::vector<SafetyModel> models = safety_models(norma().track_width);  // names each at most once
-  std::vector<Robot> robots = {norma()};                                 // names each at most once
-  PlannerConfig planner = chair_planner_config();  // method, speed set and α are set per run
+  std::vector<Method> methods = {Method::modified, Method::classic};  // each at most once
+  std::vector<SafetyModel> models = safety_models();                  // names each at most once
+  std::vector<Robot> robots = {norma()};                              // names each at most once
+  PlannerConfig planner = chair_planner_config();  // method and speed set are set per run, and each robot's α
   ClosedLoopParams loop;
   SafetyMapParams map;
 };

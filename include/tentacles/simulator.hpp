@@ -5,6 +5,7 @@
 #include <random>
 #include <string_view>
 
+#include "tentacles/robot.hpp"
 #include "tentacles/state.hpp"
 
 namespace tentacles {
@@ -24,7 +25,9 @@ enum class RobotModelKind {
 std::string_view to_string(RobotModelKind kind);
 RobotModelKind parse_robot_model(std::string_view text);
 
-/// The differential-drive robot's dynamics. Every realistic effect is off (0) by default.
+/// The differential-drive robot's dynamics: the model's own figures. The robot's kinematic limits (its track
+/// width ℓ and rotational acceleration α) are the Robot's (robot.hpp), which the simulator is built with.
+/// Every realistic effect is off (0) by default.
 ///
 /// How the speed changes. A stop (a command of speed 0) brakes both wheels along the current curvature κ =
 /// ω / v: the yaw rate follows v κ down to rest, at a deceleration of the lesser of max_deceleration and the
@@ -34,19 +37,18 @@ RobotModelKind parse_robot_model(std::string_view text);
 /// limits, with max_acceleration in place of max_deceleration; the realistic model lowers a speed toward a
 /// slower moving command the same way. The thesis model changes a moving speed to another at once (spec §8).
 /// A limit of 0 is none: the thesis model at its defaults stops at once, without turning, and starts a turn
-/// at α / |κ|.
+/// at α / |κ|. The linear limits are the model's, not the Robot's: one experiment drives the same robot by
+/// the thesis model (none) and the realistic one (documented_realistic_model()).
 struct RobotModelParams {
   RobotModelKind kind = RobotModelKind::thesis;
-  double track_width = 0.54;              // ℓ [m], in [0.01, 10]
-  double rotational_acceleration = 0.2;   // α, the yaw-rate slew limit [rad/s^2], in [0.01, 100]
   double max_acceleration = 0.0;          // of the speed v, 0 = none [m/s^2], in [0, 1000]
   double max_deceleration = 0.0;          // braking of the speed v, 0 = none [m/s^2], in [0, 1000]
   double command_latency = 0.0;           // a command takes effect this much later [s], in [0, 10]
   double motor_time_constant = 0.0;       // first-order lag of each wheel's speed [s], in [0, 10]
   double wheel_acceleration_limit = 0.0;  // largest |dV/dt| of a wheel, 0 = none [m/s^2], in [0, 1000]
   double wheel_speed_noise =
-      0.0;                 // standard deviation of Gaussian noise on each wheel's speed [m/s], [0, 10]
-  std::uint64_t seed = 1;  // of the noise, any
+      0.0;                       // standard deviation of Gaussian noise on each wheel's speed [m/s], [0, 10]
+  std::uint64_t noise_seed = 1;  // of the wheel speed noise, any
 };
 
 /// Throws InvalidArgument naming the field.
@@ -56,19 +58,20 @@ void validate(const RobotModelParams& params);
 /// the README use (docs/robot-models.md names the sources and says which figures are assumptions): 0.5 m/s²
 /// acceleration, 1 m/s² braking, a wheel acceleration limit of 1.02 m/s² (so that on a gentle curve the
 /// outer wheel limits the braking), 0.05 s latency, 0.1 s motor lag, 0.005 m/s wheel speed noise.
-RobotModelParams documented_realistic_model(double track_width);
+RobotModelParams documented_realistic_model();
 
 /// The deceleration (or acceleration, from `linear_limit`) of a speed change along curvature `curvature`
-/// that keeps both wheels within the model's limits: the least of `linear_limit` (0 = none), the wheel limit
-/// for the outer wheel (the realistic model's; 0 = none) and α / |κ| [m/s^2]; infinite when nothing limits
-/// it (a straight drive with neither limit set).
-double speed_change_limit(const RobotModelParams& params, double curvature, double linear_limit);
+/// that keeps both wheels of `robot` within the model's limits: the least of `linear_limit` (0 = none), the
+/// wheel limit for the outer wheel (the realistic model's; 0 = none) and α / |κ| [m/s^2]; infinite when
+/// nothing limits it (a straight drive with neither limit set).
+double speed_change_limit(const Robot& robot, const RobotModelParams& params, double curvature,
+                          double linear_limit);
 
 /// The deceleration of a stop along curvature `curvature` [m/s^2]: the least of the braking limit (0 = none)
-/// and the realistic model's wheel limit for the outer wheel (0 = none); infinite when neither is set (the
-/// thesis model at its defaults stops at once). α does not bind it: the yaw rate falls with the speed, κ
-/// times it.
-double braking_limit(const RobotModelParams& params, double curvature);
+/// and the realistic model's wheel limit for the outer wheel of `robot` (0 = none); infinite when neither is
+/// set (the thesis model at its defaults stops at once). α does not bind it: the yaw rate falls with the
+/// speed, κ times it.
+double braking_limit(const Robot& robot, const RobotModelParams& params, double curvature);
 
 /// Whether a run of this model starts from rest: the realistic model's do, as a chair sets off from standing
 /// and reaches its speed through its limits; the thesis model's keep the thesis's moving start (chapter 6:
@@ -101,7 +104,8 @@ struct RobotState {
 /// 10,000, plus one per command taking effect within it.
 class DifferentialDriveSimulator {
  public:
-  explicit DifferentialDriveSimulator(RobotModelParams params);
+  /// Validates the robot (its track width and α drive the model) and the model's parameters.
+  DifferentialDriveSimulator(const Robot& robot, RobotModelParams params);
 
   /// Puts the robot at a state (as validate(MotionState) takes it), moving at `speed` (in [-50, 50] m/s) with
   /// yaw rate state.yaw_rate, as if it had been for a while. reset_at_rest() puts it at rest at a pose.
@@ -120,6 +124,7 @@ class DifferentialDriveSimulator {
 
   const RobotState& state() const { return state_; }
   const RobotModelParams& params() const { return params_; }
+  const Robot& robot() const { return robot_; }
   /// The work done since the last reset: closed-form pieces (a clothoid or an arc each) for the thesis model,
   /// 1 ms integration steps for the realistic one (the wheels' lag exact over a step, the heading by the
   /// trapezoid rule, the position at the step's midpoint heading).
@@ -134,6 +139,7 @@ class DifferentialDriveSimulator {
   // The thesis model drives in closed form while its speed holds at a moving command's.
   bool holds_speed() const;
 
+  Robot robot_;
   RobotModelParams params_;
   RobotState state_;
   VelocityCommand active_;

@@ -23,7 +23,9 @@ Method parse_method(std::string_view text);
 /// (any, wrapped), |yaw rate| <= kMaxYawRate (10 rad/s). Throws InvalidArgument naming `name`.field.
 void validate(const MotionState& state, std::string_view name = "start");
 
-/// What a tentacle is asked to be, before it knows where it starts.
+/// What a tentacle is asked to be, before it knows where it starts. tentacle_spec() fills it from a speed set
+/// and the robot's α (Robot::rotational_acceleration, its one owner): the tentacle keeps its own copy so that
+/// it is whole on its own.
 struct TentacleSpec {
   int index = -1;                        // j in its pattern, or -1 when it belongs to none
   double speed = 0.0;                    // v [m/s], in [0.01, 50]

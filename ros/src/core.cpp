@@ -70,7 +70,6 @@ t::PlannerConfig to_library(const PlannerSettings& s) {
     throw Error("check = \"" + s.check + "\": must be fast or reference");
   c.speed_set = s.speed_set;
   c.candidate_checks = t::CandidateChecks::all;  // the candidate markers show every verdict
-  c.pattern.rotational_acceleration = s.rotational_acceleration;
   c.pattern.speed_scale = s.speed_scale;
   c.pattern.length_scale = s.length_scale;
   c.sigma = s.sigma;
@@ -99,6 +98,21 @@ t::Robot to_library(const Robot& r) {
   return robot;
 }
 
+// The library's robot owns α: the planner's is the settings'.
+t::Robot planned_robot(const Robot& r, const PlannerSettings& s) {
+  t::Robot robot = to_library(r);
+  robot.rotational_acceleration = s.rotational_acceleration;
+  return robot;
+}
+
+// The simulated robot's limits, which the library's simulator takes from a Robot.
+t::Robot model_robot(const ModelSettings& s) {
+  t::Robot robot;
+  robot.track_width = s.track_width;
+  robot.rotational_acceleration = s.rotational_acceleration;
+  return robot;
+}
+
 t::RobotModelParams to_library(const ModelSettings& s) {
   t::RobotModelParams p;
   try {
@@ -106,13 +120,11 @@ t::RobotModelParams to_library(const ModelSettings& s) {
   } catch (const t::InvalidArgument&) {
     throw Error("robot_model = \"" + s.kind + "\": must be thesis or realistic");
   }
-  p.track_width = s.track_width;
-  p.rotational_acceleration = s.rotational_acceleration;
   p.command_latency = s.latency;
   p.motor_time_constant = s.motor_lag;
   p.wheel_acceleration_limit = s.wheel_accel;
   p.wheel_speed_noise = s.wheel_noise;
-  p.seed = s.seed;
+  p.noise_seed = s.seed;
   if (p.kind == t::RobotModelKind::thesis &&
       (s.latency != 0.0 || s.motor_lag != 0.0 || s.wheel_accel != 0.0 || s.wheel_noise != 0.0))
     throw Error(
@@ -217,7 +229,7 @@ PlannerSettings default_planner_settings() {
   PlannerSettings s;
   s.method = std::string(t::to_string(c.method));
   s.speed_set = c.speed_set;
-  s.rotational_acceleration = c.pattern.rotational_acceleration;
+  s.rotational_acceleration = t::Robot{}.rotational_acceleration;  // the robot's α
   s.speed_scale = c.pattern.speed_scale;
   s.length_scale = c.pattern.length_scale;
   s.sigma = c.sigma;
@@ -237,6 +249,10 @@ PlannerSettings default_planner_settings() {
 
 void validate(const PlannerSettings& settings) {
   to_library(settings);
+  translated([&] {
+    t::validate(planned_robot(Robot{"", {}, t::Robot{}.track_width}, settings));  // its α
+    return 0;
+  });
 }
 
 double set_speed(const PlannerSettings& settings) {
@@ -310,18 +326,22 @@ ModelSettings default_model_settings() {
   const t::RobotModelParams p;
   ModelSettings s;
   s.kind = std::string(t::to_string(p.kind));
-  s.track_width = p.track_width;
-  s.rotational_acceleration = p.rotational_acceleration;
+  s.track_width = t::Robot{}.track_width;
+  s.rotational_acceleration = t::Robot{}.rotational_acceleration;
   s.latency = p.command_latency;
   s.motor_lag = p.motor_time_constant;
   s.wheel_accel = p.wheel_acceleration_limit;
   s.wheel_noise = p.wheel_speed_noise;
-  s.seed = p.seed;
+  s.seed = p.noise_seed;
   return s;
 }
 
 void validate(const ModelSettings& settings) {
   to_library(settings);
+  translated([&] {
+    t::validate(model_robot(settings));
+    return 0;
+  });
 }
 
 // --- maps
@@ -496,8 +516,9 @@ struct Planner::Impl {
 
 Planner::Planner(const Map& map, const Robot& robot, const PlannerSettings& settings) {
   const t::PlannerConfig config = to_library(settings);
-  impl_ = translated(
-      [&] { return std::make_unique<Impl>(Impl{t::Planner(map.impl().map, to_library(robot), config)}); });
+  impl_ = translated([&] {
+    return std::make_unique<Impl>(Impl{t::Planner(map.impl().map, planned_robot(robot, settings), config)});
+  });
 }
 
 Planner::~Planner() = default;
@@ -695,7 +716,8 @@ struct Simulator::Impl {
 
 Simulator::Simulator(const ModelSettings& settings) {
   const t::RobotModelParams p = to_library(settings);
-  impl_ = translated([&] { return std::make_unique<Impl>(Impl{t::DifferentialDriveSimulator(p)}); });
+  impl_ = translated(
+      [&] { return std::make_unique<Impl>(Impl{t::DifferentialDriveSimulator(model_robot(settings), p)}); });
 }
 
 Simulator::~Simulator() = default;

@@ -78,7 +78,7 @@ TEST(RosCore, DefaultsAreTheLibrarys) {
   const core::PlannerSettings s = core::default_planner_settings();
   EXPECT_EQ(s.method, "modified");
   EXPECT_EQ(s.speed_set, c.speed_set);
-  EXPECT_EQ(s.rotational_acceleration, c.pattern.rotational_acceleration);
+  EXPECT_EQ(s.rotational_acceleration, tentacles::Robot{}.rotational_acceleration);
   EXPECT_EQ(s.arrival_tolerance, c.arrival_tolerance);
   EXPECT_EQ(s.time_weight, c.time_weight);
   EXPECT_EQ(s.clearance_weight, c.clearance_weight);
@@ -238,10 +238,10 @@ TEST(RosCore, NoStepCommandsMoreThanMaxStepYawRate) {
   const double bound = core::max_step_yaw_rate(settings);
   tentacles::PatternParams params;
   params.length_scale = settings.length_scale;
-  params.rotational_acceleration = settings.rotational_acceleration;
   double fastest = 0.0;
   for (const auto& t :
-       tentacles::make_pattern(params, tentacles::Method::modified, {}, settings.speed_set, settings.sigma))
+       tentacles::make_pattern(params, settings.rotational_acceleration, tentacles::Method::modified, {},
+                               settings.speed_set, settings.sigma))
     fastest = std::max(fastest, std::abs(t.yaw_rate()));
   EXPECT_NEAR(bound, fastest, 1e-12 * fastest);
   EXPECT_NEAR(bound, 0.25 / 0.42 / 0.4, 0.02);  // the README's tightest radius, 0.42 m, at sigma 0.4
@@ -271,17 +271,16 @@ TEST(RosCore, AfterAStopTheRampStartsFromTheMeasuredYawRate) {
   const core::PlannerSettings settings = corridor_settings();
   tentacles::PatternParams params;
   params.length_scale = settings.length_scale;
-  params.rotational_acceleration = settings.rotational_acceleration;
   const tentacles::MotionState start{{2.0, 2.0, 0.3}, 0.4};  // turning left at 0.4 rad/s
-  const auto pattern =
-      tentacles::make_pattern(params, tentacles::Method::modified, start, settings.speed_set, 1.0);
+  const auto pattern = tentacles::make_pattern(params, settings.rotational_acceleration,
+                                               tentacles::Method::modified, start, settings.speed_set, 1.0);
   const tentacles::Tentacle& tightest = pattern.front();
   ASSERT_GT(std::abs(tightest.yaw_rate()), 0.5);
   const double rate = 30.0, step = settings.rotational_acceleration / rate, length = 0.8;
   const auto drive = [&](bool from_measured) {
-    tentacles::RobotModelParams model;
-    model.rotational_acceleration = settings.rotational_acceleration;
-    tentacles::DifferentialDriveSimulator robot(model);
+    tentacles::Robot chair;
+    chair.rotational_acceleration = settings.rotational_acceleration;
+    tentacles::DifferentialDriveSimulator robot(chair, tentacles::RobotModelParams{});
     // Already at the tentacle's speed, as the modified tentacle assumes: from rest the thesis model now sets
     // off through its limits (issue 11), which no tentacle plans for.
     robot.reset(start, tightest.speed());

@@ -65,7 +65,7 @@ nlohmann::json loop_run_to_json(const LoopRun& run, const Planner& planner, cons
           {"speed_set", planner.config().speed_set},
           {"speed", planner.speed_set().speed()},
           {"start", to_json(start)},
-          {"robot_model", robot_model_to_json(model)},
+          {"robot_model", robot_model_to_json(planner.checker().robot(), model)},
           {"control_rate", params.closed_loop.control_rate},
           {"metrics", loop_metrics_to_json(run)},
           {"replans", std::move(replans)},

@@ -47,7 +47,7 @@ nlohmann::json plan_to_json(const PlanResult& plan, const Planner& planner, cons
       {"start", to_json(start)},
       {"destination", {{"x", destination.x}, {"y", destination.y}}},
       {"arrival_tolerance", planner.config().arrival_tolerance},
-      {"rotational_acceleration", planner.config().pattern.rotational_acceleration},
+      {"rotational_acceleration", planner.checker().robot().rotational_acceleration},
       {"robot", planner.checker().robot().name},
       {"length", plan.length()},
       {"duration", plan.duration()},

@@ -9,15 +9,20 @@ namespace tentacles::io {
 
 nlohmann::json robot_model_to_json(const RobotModelParams& m) {
   return {{"kind", std::string(to_string(m.kind))},
-          {"track_width", m.track_width},
-          {"rotational_acceleration", m.rotational_acceleration},
           {"max_acceleration", m.max_acceleration},
           {"max_deceleration", m.max_deceleration},
           {"command_latency", m.command_latency},
           {"motor_time_constant", m.motor_time_constant},
           {"wheel_acceleration_limit", m.wheel_acceleration_limit},
           {"wheel_speed_noise", m.wheel_speed_noise},
-          {"seed", m.seed}};
+          {"noise_seed", m.noise_seed}};
+}
+
+nlohmann::json robot_model_to_json(const Robot& robot, const RobotModelParams& model) {
+  nlohmann::json json = robot_model_to_json(model);
+  json["track_width"] = robot.track_width;
+  json["rotational_acceleration"] = robot.rotational_acceleration;
+  return json;
 }
 
 nlohmann::json metrics_to_json(const Run& run) {
@@ -49,7 +54,7 @@ nlohmann::json run_to_json(const Run& run, const Planner& planner, const MotionS
           {"method", std::string(to_string(planner.config().method))},
           {"speed_set", planner.config().speed_set},
           {"speed", planner.speed_set().speed()},
-          {"robot_model", robot_model_to_json(model)},
+          {"robot_model", robot_model_to_json(planner.checker().robot(), model)},
           {"control_rate", execution.control_rate},
           {"metrics", metrics_to_json(run)},
           {"plan", plan_to_json(run.plan, planner, start, destination, 0.1)},

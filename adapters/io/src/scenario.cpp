@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <concepts>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -251,30 +252,49 @@ MapSpec read_map(Section map, const std::filesystem::path& folder) {
   return spec;
 }
 
+// The robots that a scenario names, as `robot: NAME` or `robot: {name: NAME, ...}`.
+std::optional<Robot> named_robot(const std::string& name) {
+  if (name == "norma") return norma();
+  if (name == "simulated-norma") return simulated_norma();
+  if (name == "point") return point_robot();
+  return std::nullopt;
+}
+
 Robot read_robot(Section& top) {
   const YAML::Node node = top.node("robot");
   if (!node || node.IsNull()) return norma();
   if (node.IsScalar()) {
     const std::string name = node.Scalar();
-    if (name == "norma") return norma();
-    if (name == "simulated-norma") return simulated_norma();
-    if (name == "point") return point_robot();
+    if (const auto robot = named_robot(name)) return *robot;
     top.fail("robot",
              "= " + quoted(name) +
-                 ": must be norma, simulated-norma, point, or {footprint: [[x, y], ...], track_width: "
-                 "...}");
+                 ": must be norma, simulated-norma, point, {name: norma, rotational_acceleration: ...}, or "
+                 "{footprint: [[x, y], ...], track_width: ...}");
   }
   Section section = top.section("robot");
   Robot robot;
   robot.name = section.text("name", "custom");
+  const bool rectangle = section.has("length") || section.has("width");
+  const bool polygon = section.has("footprint");
+  // A named robot whose limits the file sets: its outline is the named one's.
+  const std::optional<Robot> named = rectangle || polygon ? std::nullopt : named_robot(robot.name);
+  if (named) robot = *named;
   robot.track_width = section.finite("track_width", robot.track_width);
-  robot.top_speed = section.finite("top_speed", 0.0);
+  robot.top_speed = section.finite("top_speed", robot.top_speed);
+  robot.rotational_acceleration = section.finite("rotational_acceleration", robot.rotational_acceleration);
+  if (named) {
+    section.no_other_keys();
+    try {
+      validate(robot);
+    } catch (const InvalidArgument& e) {
+      section.fail_validation(e.what());
+    }
+    return robot;
+  }
   // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
   // whose outline went missing is never planned as a point.
   constexpr const char* kOutline =
       "footprint: [[x, y], ...] or length and width (a point robot is robot: point)";
-  const bool rectangle = section.has("length") || section.has("width");
-  const bool polygon = section.has("footprint");
   if (rectangle && polygon)
     section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
   if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
@@ -311,7 +331,10 @@ PlannerConfig read_planner(Section p) {
     p.fail("method", "= " + quoted(method) + ": must be modified or classic");
   }
   c.speed_set = p.whole_number("speed_set", c.speed_set);
-  c.pattern.rotational_acceleration = p.finite("rotational_acceleration", c.pattern.rotational_acceleration);
+  if (p.has("rotational_acceleration"))
+    p.fail("rotational_acceleration",
+           "is the robot's: set robot.rotational_acceleration (e.g. robot: {name: norma, "
+           "rotational_acceleration: 0.2})");
   c.pattern.speed_scale = p.finite("speed_scale", c.pattern.speed_scale);
   c.pattern.length_scale = p.finite("length_scale", c.pattern.length_scale);
   c.sigma = p.finite("sigma", c.sigma);

@@ -14,11 +14,10 @@ map:
     - rectangle: {x: 9, y: 9.5, length: 2, width: 1}       # the hallway's far end
 start: {x: 1.0, y: 2.0, theta: 0, yaw_rate: 0}
 destination: {x: 9.0, y: 7.0}
-robot: norma
+robot: {name: norma, rotational_acceleration: 0.2}   # α [rad/s^2], the robot's
 planner:
   method: modified
   speed_set: 0
-  rotational_acceleration: 0.2
   length_scale: 0.1
   goal_weight: 4
   time_weight: 0.25   # at 0.25 m/s the thesis's 1 would cost as much per metre as d_g gains

@@ -13,11 +13,10 @@ boundaries:
     drivable: right  # below the upper line
 start: {x: 10, y: 30, theta: 0, yaw_rate: 0}
 destination: {x: 90, y: 30}
-robot: point
+robot: {name: point, rotational_acceleration: 0.2}   # α [rad/s^2], the robot's
 planner:
   method: modified
   speed_set: 0
-  rotational_acceleration: 0.2
   goal_weight: 4
   time_weight: 1
   arrival_tolerance: 5

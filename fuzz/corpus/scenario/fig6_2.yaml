@@ -11,11 +11,10 @@ map:
   seed: 62
 start: {x: 20, y: 25, theta: 0.6, yaw_rate: 0}
 destination: {x: 65, y: 55}
-robot: norma
+robot: {name: norma, rotational_acceleration: 0.2}   # α [rad/s^2], the robot's
 planner:
   method: modified
   speed_set: 0
-  rotational_acceleration: 0.2
   sigma: 0.4
   goal_weight: 4
   time_weight: 1

@@ -15,10 +15,10 @@ destination: {x: 11, y: 3}
 robot:
   footprint: [[-0.4, -0.3], [0.5, -0.3], [0.6, 0], [0.5, 0.3], [-0.4, 0.3]]
   track_width: 0.54
+  rotational_acceleration: 0.3
 planner:
   speed_scale: 0.5
   length_scale: 0.2
-  rotational_acceleration: 0.3
   goal_weight: 3
   time_weight: 0.5
   arrival_tolerance: 0.4

@@ -8,7 +8,10 @@
 
 namespace tentacles::io {
 
+/// The model's own figures (RobotModelParams' fields, by name).
 nlohmann::json robot_model_to_json(const RobotModelParams& model);
+/// The model's figures and the robot's limits that drive it: track_width, rotational_acceleration.
+nlohmann::json robot_model_to_json(const Robot& robot, const RobotModelParams& model);
 
 /// The metrics of a run: max_deviation and rms_deviation (time-aligned), max_cross_track, rms_cross_track,
 /// collided, and where the true path first collided.
