@@ -29,12 +29,10 @@ constexpr double kThesisModified[4] = {0.20, 0.18, 0.22, 0.24};
 // The realistic model of the thesis's corridor runs: latency 0.05 s, motor lag 0.1 s, wheel speed noise 0.01
 // m/s.
 RobotModelParams corridor_model() {
-  RobotModelParams model;
-  model.kind = RobotModelKind::realistic;
-  model.command_latency = 0.05;
-  model.motor_time_constant = 0.1;
-  model.wheel_speed_noise = 0.01;
-  return model;
+  return {.kind = RobotModelKind::realistic,
+          .command_latency = 0.05,
+          .motor_time_constant = 0.1,
+          .wheel_speed_noise = 0.01};
 }
 
 struct CorridorOptions {

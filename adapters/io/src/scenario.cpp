@@ -282,36 +282,29 @@ Robot read_robot(Section& top) {
   robot.track_width = section.finite("track_width", robot.track_width);
   robot.top_speed = section.finite("top_speed", robot.top_speed);
   robot.rotational_acceleration = section.finite("rotational_acceleration", robot.rotational_acceleration);
-  if (named) {
-    section.no_other_keys();
-    try {
-      validate(robot);
-    } catch (const InvalidArgument& e) {
-      section.fail_validation(e.what());
+  if (!named) {
+    // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
+    // whose outline went missing is never planned as a point.
+    constexpr const char* kOutline =
+        "footprint: [[x, y], ...] or length and width (a point robot is robot: point)";
+    if (rectangle && polygon)
+      section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
+    if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
+    if (rectangle) {
+      const double length = section.positive("length"), width = section.positive("width");
+      const double axle_from_centre = section.finite("axle_from_centre", 0.0);
+      section.check_fields([&] { robot.footprint = rectangle_footprint(length, width, axle_from_centre); });
+    } else {
+      const YAML::Node vertices = section.node("footprint");
+      if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
+      if (vertices.size() == 0)
+        section.fail("footprint",
+                     "= []: must list the vertices [[x, y], ...] of a convex polygon (a point robot "
+                     "is robot: point)");
+      for (std::size_t i = 0; i < vertices.size(); ++i)
+        robot.footprint.vertices.push_back(
+            read_point(section, vertices[i], "footprint[" + std::to_string(i) + "]"));
     }
-    return robot;
-  }
-  // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
-  // whose outline went missing is never planned as a point.
-  constexpr const char* kOutline =
-      "footprint: [[x, y], ...] or length and width (a point robot is robot: point)";
-  if (rectangle && polygon)
-    section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
-  if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
-  if (rectangle) {
-    const double length = section.positive("length"), width = section.positive("width");
-    const double axle_from_centre = section.finite("axle_from_centre", 0.0);
-    section.check_fields([&] { robot.footprint = rectangle_footprint(length, width, axle_from_centre); });
-  } else {
-    const YAML::Node vertices = section.node("footprint");
-    if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
-    if (vertices.size() == 0)
-      section.fail("footprint",
-                   "= []: must list the vertices [[x, y], ...] of a convex polygon (a point robot "
-                   "is robot: point)");
-    for (std::size_t i = 0; i < vertices.size(); ++i)
-      robot.footprint.vertices.push_back(
-          read_point(section, vertices[i], "footprint[" + std::to_string(i) + "]"));
   }
   section.no_other_keys();
   try {
