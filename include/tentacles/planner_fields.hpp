@@ -15,7 +15,6 @@ template <class Config, class Visit>
 void visit_planner_fields(Config& config, Visit&& visit) {
   visit("method", config.method);
   visit("speed_set", config.speed_set);
-  visit("rotational_acceleration", config.pattern.rotational_acceleration);
   visit("speed_scale", config.pattern.speed_scale);
   visit("length_scale", config.pattern.length_scale);
   visit("sigma", config.sigma);

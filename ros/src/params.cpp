@@ -212,16 +212,15 @@ tentacles::Robot read_robot(ParamReader& p) {
     }
   }
   robot.track_width = p.real("track_width", robot.track_width);
+  robot.rotational_acceleration = p.real("rotational_acceleration", robot.rotational_acceleration);
   validated([&] { tentacles::validate(robot); });
   return robot;
 }
 
-tentacles::RobotModelParams read_model_params(ParamReader& p, double track_width) {
+tentacles::RobotModelParams read_model_params(ParamReader& p) {
   namespace t = tentacles;
   t::RobotModelParams m;
   const std::string kind = p.text("robot_model", std::string(t::to_string(m.kind)));
-  m.track_width = track_width;
-  m.rotational_acceleration = p.real("rotational_acceleration", m.rotational_acceleration);
   p.renamed("latency", "command_latency");
   p.renamed("motor_lag", "motor_time_constant");
   p.renamed("wheel_accel", "wheel_acceleration_limit");

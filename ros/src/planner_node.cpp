@@ -255,7 +255,7 @@ class PlannerNode {
         "padded by %g m, control at %g Hz%s; odometry accepted up to %g m/s and %g rad/s",
         s_.mode == Mode::thesis ? "thesis" : "receding_horizon",
         std::string(tentacles::to_string(s_.planner.method)).c_str(), s_.planner.speed_set,
-        s_.commands.max_speed, s_.planner.pattern.rotational_acceleration, s_.robot.name.c_str(), s_.padding,
+        s_.commands.max_speed, s_.robot.rotational_acceleration, s_.robot.name.c_str(), s_.padding,
         s_.control_rate, replanning.c_str(), s_.limits.max_speed, s_.limits.max_yaw_rate);
   }
 
@@ -957,7 +957,7 @@ class PlannerNode {
   void drive(tentacles::VelocityCommand command, double measured_yaw_rate) {
     if (s_.ramp_yaw_rate)
       command.yaw_rate = ramp_yaw_rate(command.yaw_rate, last_yaw_rate_, measured_yaw_rate,
-                                       s_.planner.pattern.rotational_acceleration / s_.control_rate);
+                                       s_.robot.rotational_acceleration / s_.control_rate);
     if (const std::string bad = check_command(command, s_.commands); !bad.empty()) {
       ++stats_.bad_commands;
       stats_.last_error = "command refused: " + bad;

@@ -55,7 +55,7 @@ SimSettings read_sim_settings(ParamReader& p) {
   if (s.map_file.empty()) p.fail("map_file", "is required: the map_server YAML to serve on map");
   s.unknown_is_free = p.boolean("unknown_is_free", s.unknown_is_free);
   s.robot = read_robot(p);
-  s.model = read_model_params(p, s.robot.track_width);
+  s.model = read_model_params(p);
   s.start.pose.x = p.real("start_x", 0.0);
   s.start.pose.y = p.real("start_y", 0.0);
   s.start.pose.theta = p.real("start_theta", 0.0);
@@ -90,7 +90,7 @@ class SimNode {
  public:
   SimNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, SimSettings settings)
       : s_(std::move(settings)),
-        simulator_(s_.model),
+        simulator_(s_.robot, s_.model),
         map_(load(s_.map_file, s_.unknown_is_free)),
         checker_(map_, s_.robot) {
     reach_ = s_.robot.footprint.circumscribed_radius();

@@ -214,7 +214,8 @@ TEST(RosCore, NoStepCommandsMoreThanMaxStepYawRate) {
   const double bound = max_step_yaw_rate(settings);
   double fastest = 0.0;
   for (const auto& tentacle :
-       t::make_pattern(settings.pattern, t::Method::modified, {}, settings.speed_set, settings.sigma))
+       t::make_pattern(settings.pattern, t::norma().rotational_acceleration, t::Method::modified, {},
+                       settings.speed_set, settings.sigma))
     fastest = std::max(fastest, std::abs(tentacle.yaw_rate()));
   EXPECT_NEAR(bound, fastest, 1e-12 * fastest);
   EXPECT_NEAR(bound, 0.25 / 0.42 / 0.4, 0.02);  // the README's tightest radius, 0.42 m, at sigma 0.4
@@ -242,14 +243,14 @@ TEST(RosCore, NoStepCommandsMoreThanMaxStepYawRate) {
 TEST(RosCore, AfterAStopTheRampStartsFromTheMeasuredYawRate) {
   const t::PlannerConfig settings = corridor_settings();
   const t::MotionState start{{2.0, 2.0, 0.3}, 0.4};  // turning left at 0.4 rad/s
-  const auto pattern = t::make_pattern(settings.pattern, t::Method::modified, start, settings.speed_set, 1.0);
+  const auto pattern = t::make_pattern(settings.pattern, t::norma().rotational_acceleration, t::Method::modified,
+                                       start, settings.speed_set, 1.0);
   const tentacles::Tentacle& tightest = pattern.front();
   ASSERT_GT(std::abs(tightest.yaw_rate()), 0.5);
-  const double rate = 30.0, step = settings.pattern.rotational_acceleration / rate, length = 0.8;
+  const double rate = 30.0, step = t::norma().rotational_acceleration / rate, length = 0.8;
   const auto drive = [&](bool from_measured) {
     tentacles::RobotModelParams model;
-    model.rotational_acceleration = settings.pattern.rotational_acceleration;
-    tentacles::DifferentialDriveSimulator robot(model);
+    tentacles::DifferentialDriveSimulator robot(t::norma(), model);
     // Already at the tentacle's speed, as the modified tentacle assumes: from rest the thesis model now sets
     // off through its limits (issue 11), which no tentacle plans for.
     robot.reset(start, tightest.speed());
@@ -329,7 +330,7 @@ SessionDrive drive_session(const t::CollisionMap& map, const t::Planner& planner
   GoalSession goal_session(planner, goal, start, session_settings);
   t::PlanningSession& session = goal_session.session;
   EXPECT_NEAR(session.total_distance(), std::hypot(8.0, 5.0), 1e-12);
-  t::DifferentialDriveSimulator robot(model);
+  t::DifferentialDriveSimulator robot(norma, model);
   robot.reset(start, 0.0);
   const double rate = 30.0, dt = 1.0 / rate;
   std::optional<double> last_yaw_rate;
@@ -371,7 +372,7 @@ SessionDrive drive_session(const t::CollisionMap& map, const t::Planner& planner
     if (u.status == t::SessionStatus::driving || u.status == t::SessionStatus::committed) {
       command = u.command;
       command.yaw_rate = ramp_yaw_rate(command.yaw_rate, last_yaw_rate, sim.yaw_rate,
-                                       settings.pattern.rotational_acceleration / rate);
+                                       norma.rotational_acceleration / rate);
       last_yaw_rate = command.yaw_rate;
     } else {
       last_yaw_rate.reset();
@@ -471,7 +472,7 @@ TEST(RosSession, ANewMapChangesTheWorldAndNothingElse) {
   const t::MotionState start{{1.0, 2.0, 0.0}, 0.0};
   GoalSession goal(planner, {9.0, 7.0}, start, settings);
   t::PlanningSession& session = goal.session;
-  t::DifferentialDriveSimulator robot(t::RobotModelParams{});
+  t::DifferentialDriveSimulator robot(t::norma(), t::RobotModelParams{});
   robot.reset(start, 0.0);
   const auto tick = [&](bool plan) {
     const t::SessionUpdate u = session.update(measured(robot.state(), plan));
@@ -562,7 +563,7 @@ Drive drive_corridor(const t::RobotModelParams& model, double pause_at, double p
   EXPECT_GE(points, 1.0 + plan.length() / 0.05);
   EXPECT_LE(points, 1.0 + plan.length() / 0.05 + static_cast<double>(plan.segments.size()));
   t::PlanFollower follower(plan, start, t::FollowerGains{});
-  t::DifferentialDriveSimulator robot(model);
+  t::DifferentialDriveSimulator robot(t::norma(), model);
   robot.reset(start, 0.0);
   Drive d;
   d.planned_duration = plan.duration();
@@ -638,7 +639,7 @@ TEST(RosFollower, WithoutCorrectionTheRealisticRobotDriftsMore) {
     if (gains == 0) g.lateral = g.heading = 0.0;
     g.max_path_error = 10.0;
     t::PlanFollower follower(plan, start, g);
-    t::DifferentialDriveSimulator robot(realistic(0.0, 0.01, 3));
+    t::DifferentialDriveSimulator robot(t::norma(), realistic(0.0, 0.01, 3));
     robot.reset(start, 0.0);
     for (int tick = 0; tick < 30 * 60; ++tick) {
       const t::PlanFollower::Output out = follower.update(robot.state().pose, 1.0 / 30.0);

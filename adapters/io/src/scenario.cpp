@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <concepts>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <type_traits>
@@ -253,47 +254,59 @@ MapSpec read_map(Section map, const std::filesystem::path& folder) {
   return spec;
 }
 
+// The robots that a scenario names, as `robot: NAME` or `robot: {name: NAME, ...}`.
+std::optional<Robot> named_robot(const std::string& name) {
+  if (name == "norma") return norma();
+  if (name == "simulated-norma") return simulated_norma();
+  if (name == "point") return point_robot();
+  return std::nullopt;
+}
+
 Robot read_robot(Section& top) {
   const YAML::Node node = top.node("robot");
   if (!node || node.IsNull()) return norma();
   if (node.IsScalar()) {
     const std::string name = node.Scalar();
-    if (name == "norma") return norma();
-    if (name == "simulated-norma") return simulated_norma();
-    if (name == "point") return point_robot();
+    if (const auto robot = named_robot(name)) return *robot;
     top.fail("robot",
              "= " + quoted(name) +
-                 ": must be norma, simulated-norma, point, or {footprint: [[x, y], ...], track_width: "
-                 "...}");
+                 ": must be norma, simulated-norma, point, {name: norma, rotational_acceleration: ...}, or "
+                 "{footprint: [[x, y], ...], track_width: ...}");
   }
   Section section = top.section("robot");
   Robot robot;
   robot.name = section.text("name", "custom");
-  robot.track_width = section.finite("track_width", robot.track_width);
-  robot.top_speed = section.finite("top_speed", 0.0);
-  // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
-  // whose outline went missing is never planned as a point.
-  constexpr const char* kOutline =
-      "footprint: [[x, y], ...] or length and width (a point robot is robot: point)";
   const bool rectangle = section.has("length") || section.has("width");
   const bool polygon = section.has("footprint");
-  if (rectangle && polygon)
-    section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
-  if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
-  if (rectangle) {
-    const double length = section.positive("length"), width = section.positive("width");
-    const double axle_from_centre = section.finite("axle_from_centre", 0.0);
-    section.check_fields([&] { robot.footprint = rectangle_footprint(length, width, axle_from_centre); });
-  } else {
-    const YAML::Node vertices = section.node("footprint");
-    if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
-    if (vertices.size() == 0)
-      section.fail("footprint",
-                   "= []: must list the vertices [[x, y], ...] of a convex polygon (a point robot "
-                   "is robot: point)");
-    for (std::size_t i = 0; i < vertices.size(); ++i)
-      robot.footprint.vertices.push_back(
-          read_point(section, vertices[i], "footprint[" + std::to_string(i) + "]"));
+  // A named robot whose limits the file sets: its outline is the named one's.
+  const std::optional<Robot> named = rectangle || polygon ? std::nullopt : named_robot(robot.name);
+  if (named) robot = *named;
+  robot.track_width = section.finite("track_width", robot.track_width);
+  robot.top_speed = section.finite("top_speed", robot.top_speed);
+  robot.rotational_acceleration = section.finite("rotational_acceleration", robot.rotational_acceleration);
+  if (!named) {
+    // An empty footprint is a point robot to the core; a file asks for one only by name, so that a robot
+    // whose outline went missing is never planned as a point.
+    constexpr const char* kOutline =
+        "footprint: [[x, y], ...] or length and width (a point robot is robot: point)";
+    if (rectangle && polygon)
+      section.fail_here(std::string("must give one outline: ") + kOutline + ", not both");
+    if (!rectangle && !polygon) section.fail_here(std::string("must give its outline: ") + kOutline);
+    if (rectangle) {
+      const double length = section.positive("length"), width = section.positive("width");
+      const double axle_from_centre = section.finite("axle_from_centre", 0.0);
+      section.check_fields([&] { robot.footprint = rectangle_footprint(length, width, axle_from_centre); });
+    } else {
+      const YAML::Node vertices = section.node("footprint");
+      if (!vertices.IsSequence()) section.fail("footprint", "must be a list of [x, y] vertices");
+      if (vertices.size() == 0)
+        section.fail("footprint",
+                     "= []: must list the vertices [[x, y], ...] of a convex polygon (a point robot "
+                     "is robot: point)");
+      for (std::size_t i = 0; i < vertices.size(); ++i)
+        robot.footprint.vertices.push_back(
+            read_point(section, vertices[i], "footprint[" + std::to_string(i) + "]"));
+    }
   }
   section.no_other_keys();
   try {
@@ -306,6 +319,10 @@ Robot read_robot(Section& top) {
 
 PlannerConfig read_planner(Section p) {
   PlannerConfig c;
+  if (p.has("rotational_acceleration"))
+    p.fail("rotational_acceleration",
+           "is the robot's: set robot.rotational_acceleration (e.g. robot: {name: norma, "
+           "rotational_acceleration: 0.2})");
   visit_planner_fields(c, [&](const char* name, auto& field) {
     using Field = std::decay_t<decltype(field)>;
     if constexpr (std::is_same_v<Field, Method>) {

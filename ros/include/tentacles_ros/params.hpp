@@ -53,23 +53,24 @@ class ParamReader {
 };
 
 /// PlannerConfig's settings as private parameters with the names that tentacles::visit_planner_fields gives
-/// them (a scenario's `planner:` keys: ~method, ~speed_set, ~rotational_acceleration, ..., ~dead_end_check),
+/// them (a scenario's `planner:` keys: ~method, ~speed_set, ~speed_scale, ..., ~dead_end_check),
 /// defaulting to the library's PlannerConfig, and ~check (fast | reference). Not ~control_period: the node
 /// sets it (thesis mode: 1 / ~control_rate). Every candidate is checked (CandidateChecks::all), for the
 /// markers. Validated.
 tentacles::PlannerConfig read_planner_config(ParamReader& params);
 
 /// ~robot (norma | point, default norma as in a scenario file), then ~footprint ([[x, y], ...] about the
-/// drive-axle midpoint, convex, counter-clockwise) and ~track_width [m] override its outline and track.
-/// Validated.
+/// drive-axle midpoint, convex, counter-clockwise), ~track_width [m] and ~rotational_acceleration (α, the
+/// robot's yaw-rate slew [rad/s^2], which the planner's tentacles and the simulated robot both take) override
+/// its outline, track and α. Validated.
 tentacles::Robot read_robot(ParamReader& params);
 
 /// The simulated robot's dynamics, with the library's names (RobotModelParams'; the CLI's options are the
 /// same with '-' for '_'): ~robot_model (thesis | realistic), ~command_latency [s], ~motor_time_constant [s],
-/// ~wheel_acceleration_limit [m/s^2, 0: none], ~wheel_speed_noise [m/s], ~noise_seed, and
-/// ~rotational_acceleration [rad/s^2]. The old names (~latency, ~motor_lag, ~wheel_accel, ~wheel_noise) are
+/// ~wheel_acceleration_limit [m/s^2, 0: none], ~wheel_speed_noise [m/s] and ~noise_seed; the track width
+/// and α are the robot's (read_robot). The old names (~latency, ~motor_lag, ~wheel_accel, ~wheel_noise) are
 /// refused, naming the new one. Validated.
-tentacles::RobotModelParams read_model_params(ParamReader& params, double track_width);
+tentacles::RobotModelParams read_model_params(ParamReader& params);
 
 /// A number as the error messages print it (shortest form, like %g).
 std::string number(double value);
