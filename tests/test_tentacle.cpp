@@ -209,7 +209,7 @@ TEST(Tentacle, SamplesUpToALengthExactlyOrEvenlySpacedOverSeededCases) {
   for (int c = 0; c < 200; ++c) {
     const SpeedSet set(params, static_cast<int>(unit(rng) * 16.0) % 16);
     const Tentacle t(Method::modified, {{0.0, 0.0, 0.0}, 0.4 * unit(rng) - 0.2},
-                     tentacle_spec(params, set, static_cast<int>(unit(rng) * 81.0) % 81));
+                     tentacle_spec(set, static_cast<int>(unit(rng) * 81.0) % 81, 0.2));
     const double spacing = 0.01 + 2.0 * unit(rng);
     // Now and then a whole number of spacings, or nothing at all.
     const double up_to = c % 10 == 0   ? 0.0

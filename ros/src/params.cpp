@@ -229,9 +229,9 @@ tentacles::RobotModelParams read_model_params(ParamReader& p) {
   m.motor_time_constant = p.real("motor_time_constant", m.motor_time_constant);
   m.wheel_acceleration_limit = p.real("wheel_acceleration_limit", m.wheel_acceleration_limit);
   m.wheel_speed_noise = p.real("wheel_speed_noise", m.wheel_speed_noise);
-  const int seed = p.integer("noise_seed", static_cast<int>(m.seed));
+  const int seed = p.integer("noise_seed", static_cast<int>(m.noise_seed));
   if (seed < 0) p.fail("noise_seed", "= " + std::to_string(seed) + ": must be >= 0");
-  m.seed = static_cast<std::uint64_t>(seed);
+  m.noise_seed = static_cast<std::uint64_t>(seed);
   try {
     m.kind = t::parse_robot_model(kind);
   } catch (const t::InvalidArgument&) {

@@ -428,7 +428,7 @@ TEST(RosSession, NeverTouchesAWallOnTheRealisticModel) {
     m.command_latency = 0.05;
     m.motor_time_constant = 0.1;
     m.wheel_speed_noise = 0.005;
-    m.seed = seed;
+    m.noise_seed = seed;
     SessionDrive d = drive_session(*map, planner, m, nullptr, settings);
     const std::string status(t::to_string(d.final_status));
     EXPECT_TRUE(t::is_final(d.final_status)) << "seed " << seed << ": " << status;
@@ -615,7 +615,7 @@ t::RobotModelParams realistic(double wheel_accel, double wheel_noise, std::uint6
   m.motor_time_constant = 0.1;
   m.wheel_acceleration_limit = wheel_accel;
   m.wheel_speed_noise = wheel_noise;
-  m.seed = seed;
+  m.noise_seed = seed;
   return m;
 }
 

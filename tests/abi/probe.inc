@@ -173,7 +173,7 @@ Probe TENTACLES_PROBE() {
   t::SessionParams params;
   params.progress_timeout = 30.0;
   t::PlanningSession session(planner, goal, start, params);
-  t::DifferentialDriveSimulator simulator(t::RobotModelParams{});
+  t::DifferentialDriveSimulator simulator(t::norma(), t::RobotModelParams{});
   simulator.reset(start, 0.0);
   for (int tick = 0; tick < 40; ++tick) {
     t::SessionInput in;
