@@ -7,116 +7,14 @@
 
 #include "tentacles/collision.hpp"
 #include "tentacles/critics.hpp"
-#include "tentacles/params.hpp"
+#include "tentacles/plan_result.hpp"
+#include "tentacles/planner_config.hpp"
 #include "tentacles/prerequisites.hpp"
-#include "tentacles/selection_tally.hpp"
 #include "tentacles/speed_set.hpp"
+#include "tentacles/step_result.hpp"
 #include "tentacles/tentacle.hpp"
 
 namespace tentacles {
-
-/// Which candidates a step sweeps for collisions. Both choose the same tentacle.
-enum class CandidateChecks {
-  until_chosen,  // in order of cost, stopping at the chosen one: what a control loop needs
-  all,           // every candidate, for pictures, markers and the per-reason counts of every step
-};
-
-/// The planner's settings (spec §5-§7), with the thesis's defaults.
-struct PlannerConfig {
-  Method method = Method::modified;
-  int speed_set = 0;         // in 0..pattern.speed_set_count - 1
-  PatternParams pattern;     // its α is the robot's (Robot::rotational_acceleration)
-  double sigma = 0.4;        // σ, the smallest zoom-in rate [-], in [0.01, 1]; the set's tightest tentacle
-                             // at zoom σ turns at most at 10 rad/s
-  double goal_weight = 4.0;  // α1, weight of d_g [1/m], in [0, 1e6]
-  double time_weight = 1.0;  // α2, weight of t_path [1/s], in [0, 1e6]
-  double clearance_weight = 0.0;  // beyond the thesis: weight of ClearanceCritic's shortfall [1/m], in [0,
-                                  // 1e6]; 0 (the thesis's heuristic) leaves it out
-  double wanted_clearance = 0.3;  // the clearance below which ClearanceCritic scores a shortfall [m], (0, 10]
-  double arrival_tolerance = 5.0;  // arrived within this distance of the destination [m], in (0, 100]
-  int max_iterations = 500;        // the loop always ends after this many tentacles, in 1..10000
-  int progress_window = 30;        // stop with no_progress when this many tentacles in a row (1..10000) ...
-  double min_progress = 0.25;   // ... bring the robot no nearer than this to the destination [m], [0, 1000]
-  double control_period = 0.0;  // > 0: lengths rounded to whole control periods, L = v n Δt (spec §8) [s]; 0
-                                // or in [0.001, 1], and the set's longest tentacle so rounded at most 1000 m
-  bool dead_end_check = true;  // beyond the thesis: never choose a tentacle from whose end every tentacle is
-                               // blocked, when another candidate has a way on
-  CheckMode check_mode = CheckMode::fast;
-  CandidateChecks candidate_checks = CandidateChecks::until_chosen;
-};
-
-/// Throws InvalidArgument naming the field and the value.
-void validate(const PlannerConfig& config);
-
-/// What the prerequisite and final selection made of one candidate.
-struct CandidateVerdict {
-  int index = 0;
-  bool checked = true;    // by the prerequisite selection; false only when candidate_checks stopped before it
-  bool feasible = false;  // checked, and passed every prerequisite of the prerequisite selection
-  std::string eliminated_by;  // the name of the reason it was eliminated for, as the tally counts it: at
-                              // the prerequisite selection ("obstacle", ...; then not feasible), or by a
-                              // look-ahead at final selection ("dead_end"; feasible, passed over); empty
-                              // when neither eliminated it
-  double checked_length =
-      0.0;  // how much of it counts: its length, or less where it enters the arrival circle [m]
-  double blocked_at = 0.0;     // where the prerequisite that eliminated it failed: the sweep's first failing
-                               // sample, the end of one that leads into a dead end [m]
-  bool arrives = false;        // enters the arrival circle
-  double cost = 0.0;           // h, whether feasible or not
-  double goal_distance = 0.0;  // d_g at checked_length [m]
-};
-
-/// How a step ended.
-enum class StepStatus {
-  chosen,           // a candidate is chosen
-  all_eliminated,   // the prerequisite selection eliminated every candidate (spec §7, step 3)
-  all_passed_over,  // some are feasible, but a look-ahead passed over each one (they lead into dead ends)
-};
-std::string_view to_string(StepStatus status);
-
-/// One planning step: state -> candidates -> verdicts -> choice (or why nothing survived).
-struct StepResult {
-  MotionState state;
-  double zoom = 1.0;
-  std::vector<Tentacle> tentacles;
-  std::vector<CandidateVerdict> verdicts;
-  StepStatus status = StepStatus::all_eliminated;
-  std::optional<int> chosen;  // index into tentacles, when status is chosen
-  SelectionTally tally;       // per reason over the checked candidates; every candidate is checked when
-                              // nothing is chosen
-  int unchecked = 0;          // candidates left unchecked (candidate_checks = until_chosen)
-  // The work it took: at most n + n² sweeps and n² look-ahead tentacles for n tentacles per set, and at most
-  // Planner::worst_sweep_samples() samples visited per sweep.
-  StepWork work;
-};
-
-enum class PlanStatus { arrived, destination_invalid, all_blocked, iteration_limit, no_progress };
-std::string_view to_string(PlanStatus status);
-
-/// A chosen tentacle as it was driven: from its start state for `length` metres.
-struct Segment {
-  Tentacle tentacle;
-  double length = 0.0;  // [m], at most the tentacle's length
-  double zoom = 1.0;
-  int step = 0;  // index into PlanResult::steps
-};
-
-struct PlanResult {
-  PlanStatus status = PlanStatus::iteration_limit;
-  std::string message;
-  std::vector<Segment> segments;
-  std::vector<StepResult> steps;  // every step's candidates, for pictures and markers
-  double length() const;          // [m]
-  double duration() const;        // [s]
-  MotionState end_state() const;
-};
-
-/// The planned path as rows (x, y, theta, t), every `spacing` metres along each segment and at each segment's
-/// end. Throws InvalidArgument when that is more than kMaxPathPoints (1e7), naming the least spacing.
-struct PathPoint {
-  double x, y, theta, t;
-};
-std::vector<PathPoint> path_points(const PlanResult& plan, const MotionState& start, double spacing = 0.1);
 
 /// Whether the destination can be reached at all (spec §7 step 1), or the robot can start from its start.
 struct EndpointCheck {

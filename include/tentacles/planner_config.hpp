@@ -1,0 +1,42 @@
+#pragma once
+
+#include "tentacles/collision.hpp"
+#include "tentacles/params.hpp"
+#include "tentacles/tentacle.hpp"
+
+namespace tentacles {
+
+/// Which candidates a step sweeps for collisions. Both choose the same tentacle.
+enum class CandidateChecks {
+  until_chosen,  // in order of cost, stopping at the chosen one: what a control loop needs
+  all,           // every candidate, for pictures, markers and the per-reason counts of every step
+};
+
+/// The planner's settings (spec §5-§7), with the thesis's defaults.
+struct PlannerConfig {
+  Method method = Method::modified;
+  int speed_set = 0;         // in 0..pattern.speed_set_count - 1
+  PatternParams pattern;     // its α is the robot's (Robot::rotational_acceleration)
+  double sigma = 0.4;        // σ, the smallest zoom-in rate [-], in [0.01, 1]; the set's tightest tentacle
+                             // at zoom σ turns at most at 10 rad/s
+  double goal_weight = 4.0;  // α1, weight of d_g [1/m], in [0, 1e6]
+  double time_weight = 1.0;  // α2, weight of t_path [1/s], in [0, 1e6]
+  double clearance_weight = 0.0;  // beyond the thesis: weight of ClearanceCritic's shortfall [1/m], in [0,
+                                  // 1e6]; 0 (the thesis's heuristic) leaves it out
+  double wanted_clearance = 0.3;  // the clearance below which ClearanceCritic scores a shortfall [m], (0, 10]
+  double arrival_tolerance = 5.0;  // arrived within this distance of the destination [m], in (0, 100]
+  int max_iterations = 500;        // the loop always ends after this many tentacles, in 1..10000
+  int progress_window = 30;        // stop with no_progress when this many tentacles in a row (1..10000) ...
+  double min_progress = 0.25;   // ... bring the robot no nearer than this to the destination [m], [0, 1000]
+  double control_period = 0.0;  // > 0: lengths rounded to whole control periods, L = v n Δt (spec §8) [s]; 0
+                                // or in [0.001, 1], and the set's longest tentacle so rounded at most 1000 m
+  bool dead_end_check = true;  // beyond the thesis: never choose a tentacle from whose end every tentacle is
+                               // blocked, when another candidate has a way on
+  CheckMode check_mode = CheckMode::fast;
+  CandidateChecks candidate_checks = CandidateChecks::until_chosen;
+};
+
+/// Throws InvalidArgument naming the field and the value.
+void validate(const PlannerConfig& config);
+
+}  // namespace tentacles
