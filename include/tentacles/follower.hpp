@@ -2,7 +2,7 @@
 
 // The thesis mode's executor, beside execute_open_loop() (execution.hpp): drives a chain of tentacles that
 // Planner::plan produced once, correcting toward it from the measured pose. The ROS node's thesis mode
-// reaches it through core.hpp's PlanRun; ros/test/test_core.cpp drives it with the library's simulator.
+// uses it directly; ros/test/test_core.cpp drives it with the library's simulator.
 
 #include <vector>
 
