@@ -34,7 +34,9 @@ done
 
 scripts/install-deps.sh --fuzz
 build_dir=${BUILD_DIR:-build-fuzz}
+# -O1 -g1: libFuzzer's documented build (-g -O1), with line tables only, which is all a report needs.
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
   -DTENTACLES_BUILD_FUZZERS=ON -DTENTACLES_BUILD_BENCHMARKS=OFF >"$build_dir.configure.log" 2>&1 ||
   { cat "$build_dir.configure.log"; exit 1; }
 cmake --build "$build_dir" -j "${JOBS:-2}" --target fuzzers
