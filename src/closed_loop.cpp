@@ -242,7 +242,8 @@ class Forecast {
   /// decision, until the last of them has been in effect for a period; and, with `then_stop`, on through a
   /// stop sent after them until the robot is at rest.
   bool drives_free(const RobotState& measured, long tick, const VelocityCommand& decision, int ticks,
-                   bool then_stop, const CollisionChecker& checker, double limit, double reach) const {
+                   bool then_stop, const CollisionChecker& checker, double limit, double reach,
+                   const Tentacle* profile = nullptr) const {
     RobotModelParams model = model_;
     model.wheel_speed_noise = 0.0;
     model.command_latency = 0.0;  // the commands go in when they take effect
@@ -269,7 +270,9 @@ class Forecast {
     for (long m = first + 1; m < tick; ++m) go(effect(m), at(m).sent);
     Forecast ahead = *this;
     for (long m = tick; m < tick + ticks; ++m) {
-      const Asked asked = ahead.next(m, decision);
+      // Issue 13 point 4 (a): along a speed transient, each tick's command is its profile's.
+      const Asked asked = ahead.next(
+          m, profile ? tentacle_command(*profile, static_cast<double>(m - tick + 1) * period_) : decision);
       ahead.record(asked);
       go(effect(m), asked.sent);
     }
@@ -360,13 +363,17 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   session_params.commitment_tolerance = INFINITY;
   session_params.min_commitment_length = fastest * period * params.ticks_per_replan;
   session_params.goal_yaw = params.goal_yaw;
+  // Issue 13 point 4 (a): a command sent at a tick is the profile where the robot should be a tick later.
+  session_params.command_lead = period;
   PlanningSession session(planner, destination, start, session_params);
   std::optional<VelocityCommand> command;  // what the session decided, while it drives
   Claim command_claim = Claim::chosen;
   bool finished = false;
-  auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision) {
+  auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision,
+                         const Tentacle* profile = nullptr) {
     return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free,
-                                planner.checker(), params.clearance_limit, reach);
+                                planner.checker(), params.clearance_limit, reach,
+                                profile && profile->speed_transient() ? profile : nullptr);
   };
 
   // One session update a tick (PlannerNode::on_control(), and replan() every ticks_per_replan ticks), a
@@ -387,7 +394,9 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     const auto started = std::chrono::steady_clock::now();
     const SessionUpdate update = session.update(
         input,
-        [&](const VelocityCommand& decision, const Tentacle&) { return drives_free(state, tick, decision); },
+        [&](const VelocityCommand& decision, const Tentacle& tentacle) {
+          return drives_free(state, tick, decision, &tentacle);
+        },
         [&](const VelocityCommand& turn) { return drives_free(state, tick, turn); });
     if (planning) {
       const double seconds =

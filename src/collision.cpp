@@ -358,10 +358,9 @@ double CollisionChecker::clearance(const Pose& pose) const {
 namespace {
 
 // Curvature is piecewise linear along a tentacle, so its largest magnitude is at the start, the end or on the
-// arc.
+// arc; with a speed transient (issue 13 point 4 (a)) also at its pieces' ends (Tentacle::max_curvature()).
 double largest_curvature(const Tentacle& tentacle) {
-  return std::max({std::abs(tentacle.curvature_at(0.0)), std::abs(tentacle.curvature()),
-                   std::abs(tentacle.curvature_at(tentacle.length()))});
+  return tentacle.max_curvature();
 }
 
 }  // namespace

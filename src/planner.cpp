@@ -66,6 +66,14 @@ void validate(const PlannerConfig& c) {
         (c.control_period >= kMinControlPeriod && c.control_period <= kMaxControlPeriod)))
     detail::fail("control_period", c.control_period,
                  "0 (off) or in " + detail::interval(kMinControlPeriod, kMaxControlPeriod, "s"));
+  // Issue 13 point 4 (a).
+  if (c.speed_transient && c.method != Method::modified)
+    throw InvalidArgument("speed_transient = true: must be false for the " + std::string(to_string(c.method)) +
+                          " method (a speed transient is a modified tentacle's)");
+  detail::require_in("linear_acceleration", c.linear_acceleration, kMinLinearAcceleration,
+                     kMaxLinearAcceleration, "m/s^2");
+  detail::require_in("linear_deceleration", c.linear_deceleration, kMinLinearAcceleration,
+                     kMaxLinearAcceleration, "m/s^2");
   // What the chosen set implies: its tightest tentacle at the smallest zoom turns within the model's yaw
   // rate, and its longest one, rounded to whole control periods, stays within the longest tentacle.
   // Issue 13 points 2 and 5.
@@ -257,6 +265,13 @@ double Planner::worst_sweep_samples() const {
   return worst;
 }
 
+bool Planner::plans_speed_transient(const MotionState& state, std::optional<double> speed) const {
+  if (!config_.speed_transient || config_.method != Method::modified || !speed) return false;
+  const double start_speed = std::max(0.0, *speed);
+  return start_speed != set_.speed() &&
+         std::abs(state.yaw_rate) <= start_speed * std::abs(set_.curvature(0)) / config_.sigma;
+}
+
 Tentacle Planner::tentacle(const MotionState& state, int index, double zoom) const {
   if (config_.method == Method::dwa) {
     detail::require_count("index", index, 0, candidate_count() - 1);
@@ -283,7 +298,22 @@ std::vector<Tentacle> Planner::generate(const MotionState& state, double zoom,
     return tentacles;
   }
   tentacles.reserve(set_.tentacle_count());
-  for (int j = 0; j < set_.tentacle_count(); ++j) tentacles.push_back(tentacle(state, j, zoom));
+  // Issue 13 point 4 (a): from the robot's speed, when it is not the set's; not from a turn on the spot,
+  // whose curvature at v0 no tentacle of the set has.
+  const double start_speed = speed ? std::max(0.0, *speed) : set_.speed();
+  const bool transient = plans_speed_transient(state, speed);
+  for (int j = 0; j < set_.tentacle_count(); ++j) {
+    if (!transient) {
+      tentacles.push_back(tentacle(state, j, zoom));
+      continue;
+    }
+    TentacleSpec spec = tentacle_spec(set_, j, checker_.robot().rotational_acceleration, zoom);
+    spec.speed_transient = true;
+    spec.start_speed = start_speed;
+    spec.linear_acceleration = config_.linear_acceleration;
+    spec.linear_deceleration = config_.linear_deceleration;
+    tentacles.emplace_back(config_.method, state, spec);
+  }
   return tentacles;
 }
 

@@ -49,6 +49,13 @@ void validate(const SessionParams& p) {
     detail::require_in("commitment_tolerance", p.commitment_tolerance, 0.0, kMaxCommitmentTolerance, "m");
   detail::require_non_negative("min_commitment_length", p.min_commitment_length);
   if (p.goal_yaw) detail::require_finite("goal_yaw", *p.goal_yaw);
+  detail::require_in("command_lead", p.command_lead, 0.0, kMaxDelay, "s");
+}
+
+VelocityCommand tentacle_command(const Tentacle& tentacle, double time) {
+  detail::require_non_negative("time", time);
+  if (!tentacle.speed_transient()) return {tentacle.speed(), tentacle.yaw_rate()};
+  return {tentacle.speed_at_time(time), tentacle.yaw_rate_at_time(time)};
 }
 
 namespace {
@@ -218,6 +225,10 @@ SessionUpdate PlanningSession::advance(const SessionInput& input, const Admissib
   if (!input.plan) {
     if (distance <= config.arrival_tolerance) return arrive();
     SessionUpdate again = last_;
+    // Issue 13 point 4 (a): along a speed transient, the profile's command now.
+    if (again.tentacle && again.tentacle->speed_transient() &&
+        (again.status == SessionStatus::driving || again.status == SessionStatus::committed))
+      again.command = tentacle_command(*again.tentacle, input.time - decided_time_ + params_.command_lead);
     return again;
   }
 
@@ -282,7 +293,7 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
   if (step.chosen) {
     const Tentacle& t = step.tentacles[*step.chosen];
     const CandidateVerdict& verdict = step.verdicts[*step.chosen];
-    const VelocityCommand command{t.speed(), t.yaw_rate()};
+    const VelocityCommand command = tentacle_command(t, params_.command_lead);
     // Issue 13 point 5: the final approach. Near the destination, a chosen tentacle that does not arrive
     // while the destination lies well off the heading would circle it: face it first.
     const double to_goal = distance_between(destination_, input.measured.pose);
@@ -307,6 +318,7 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
       committed_ = Commitment{t, verdict.checked_length, travelled_ahead + verdict.checked_length};
       arriving_ = verdict.arrives;
       ++chosen_steps_;
+      decided_time_ = input.time;
       return decided(SessionStatus::driving, command, t, verdict.checked_length,
                      fmt::format("tentacle {}, zoom {:.2f}, {:.2f} m to go", t.index(), zoom,
                                  distance_between(destination_, input.measured.pose)));
@@ -325,9 +337,15 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
   if (committed_) {
     const Tentacle& chosen = committed_->tentacle;
     const double left = committed_->until - travelled_ahead;
-    const TentacleSpec rest{chosen.index(), chosen.speed(), chosen.curvature(), left,
-                            chosen.rotational_acceleration()};
-    const VelocityCommand command{rest.speed, rest.speed * rest.curvature};
+    TentacleSpec rest{chosen.index(), chosen.speed(), chosen.curvature(), left,
+                      chosen.rotational_acceleration()};
+    // Issue 13 point 4 (a): the rest of a speed transient from the speed the robot will have.
+    if (chosen.speed_transient() && planner_->plans_speed_transient(from, speed)) {
+      rest.speed_transient = true;
+      rest.start_speed = std::max(0.0, speed);
+      rest.linear_acceleration = config.linear_acceleration;
+      rest.linear_deceleration = config.linear_deceleration;
+    }
     double off = 0.0;
     // Issue 13 point 4 (d): with the braking check, what is left must still hold a stop after it.
     const double needed = params_.min_commitment_length +
@@ -342,12 +360,14 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
                          params_.commitment_tolerance);
     } else {
       const Tentacle rest_tentacle(config.method, from, rest);
+      const VelocityCommand command = tentacle_command(rest_tentacle, params_.command_lead);
       if (planner_->checker().sweep(rest_tentacle, left).reason != Elimination::none) {
         why += "; the rest of the last feasible tentacle is blocked from where the robot will be";
       } else if (admissible && !admissible(command, rest_tentacle)) {
         why += "; driving on along the last feasible tentacle is vetoed";
       } else {
         ++committed_steps_;
+        decided_time_ = input.time;
         return decided(
             SessionStatus::committed, command, rest_tentacle, left,
             fmt::format("{}; driving on along the last feasible tentacle, {:.2f} m of it left", why, left));

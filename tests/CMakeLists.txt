@@ -22,6 +22,8 @@ add_executable(tentacles_tests
   test_dwa.cpp
   test_motion.cpp
   test_nav_metrics.cpp
+  # Issue 13 point 4 (a): the speed transient.
+  test_speed_transient.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

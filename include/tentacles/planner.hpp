@@ -61,6 +61,10 @@ class Planner {
   /// any zoom.
   std::vector<Tentacle> generate(const MotionState& state, double zoom,
                                  std::optional<double> speed = std::nullopt) const;
+  /// Issue 13 point 4 (a): whether generate(state, zoom, speed) builds the tentacles with a speed transient:
+  /// config().speed_transient on, `speed` (clamped at 0) not the set's v_k, and the state's |yaw rate| at
+  /// most speed x the set's tightest curvature at zoom σ (else a turn on the spot: the thesis's tentacles).
+  bool plans_speed_transient(const MotionState& state, std::optional<double> speed) const;
   /// Tentacle `index` (in 0..candidate_count() - 1) of generate(state, zoom), alone.
   Tentacle tentacle(const MotionState& state, int index, double zoom) const;
   /// Candidates per step: the set's tentacle count, or Method::dwa's vx_samples x vth_samples.
@@ -68,7 +72,8 @@ class Planner {
   /// One step: generate, score (the critics), prerequisite selection, final selection (with the
   /// look-aheads). The state as validate(MotionState) takes it, the destination in range (|x|, |y| <= 1e8 m),
   /// zoom in [sigma, 1], travelled_length finite and >= 0. `speed`, the robot's (|v| <= 50 m/s), is where
-  /// Method::dwa's window is centred (empty: v_k); the tentacle methods do not use it.
+  /// Method::dwa's window is centred (empty: v_k); the classic and modified methods do not use it, except
+  /// with config().speed_transient (issue 13 point 4 (a)), whose tentacles start at it.
   StepResult step(const MotionState& state, Vec2 destination, double zoom, double travelled_length,
                   std::optional<double> speed = std::nullopt) const;
   DestinationCheck check_destination(Vec2 destination) const;

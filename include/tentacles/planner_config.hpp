@@ -82,6 +82,17 @@ struct PlannerConfig {
   // places. Every set's tentacle is driven at its own v_k.
   int slower_speed_set = -1;  // -1, or in 0..speed_set - 1
   int faster_speed_set = -1;  // -1, or in speed_set + 1..speed_set_count - 1, within the robot's top speed
+  // Issue 13 point 4 (a), beyond the thesis (its first item of future work): modified tentacles with a
+  // speed transient (TentacleSpec::speed_transient). When the step is given the robot's speed v0 (the
+  // session's plan_from_speed or measured speed) and it differs from the set's v_k, each tentacle starts at
+  // v0 and reaches v_k at linear_acceleration (or linear_deceleration), its yaw rate chasing κ_j v(t) at α:
+  // the path that the robot drives when it starts from rest, or changes speed set, under the session's
+  // command, which follows the profile. From a yaw rate that is a tighter curvature at v0 than the set's
+  // tightest tentacle at zoom σ (a turn on the spot, v0 ~ 0), the thesis's modified tentacle at v_k instead.
+  // Off (the default): the thesis's tentacles, at v_k from the start. Modified method only.
+  bool speed_transient = false;
+  double linear_acceleration = 0.5;  // [m/s^2], in [0.01, 1000]: no more than the chair accelerates at
+  double linear_deceleration = 1.0;  // [m/s^2], in [0.01, 1000]: no more than the chair brakes at
   CheckMode check_mode = CheckMode::fast;
   CandidateChecks candidate_checks = CandidateChecks::until_chosen;
 };

@@ -61,6 +61,10 @@ void visit_planner_fields(Config& config, Visit&& visit) {
   // Issue 13 point 4 (b): a change of speed set.
   visit("slower_speed_set", config.slower_speed_set);
   visit("faster_speed_set", config.faster_speed_set);
+  // Issue 13 point 4 (a): the speed transient.
+  visit("speed_transient", config.speed_transient);
+  visit("linear_acceleration", config.linear_acceleration);
+  visit("linear_deceleration", config.linear_deceleration);
 }
 
 }  // namespace tentacles

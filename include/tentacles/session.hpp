@@ -59,9 +59,19 @@ struct SessionParams {
   // Online only: after arrival the session turns on the spot to it (status turning) and arrives within
   // PlannerConfig::yaw_tolerance; when that turn is not free it arrives without it and says so.
   std::optional<double> goal_yaw;
+  // Issue 13 point 4 (a): a tentacle with a speed transient (PlannerConfig::speed_transient) is commanded by
+  // its own profile, (v(t), ω(t)) at t = the time since the planning update that chose it plus this lead
+  // [s], in [0, 10]: the command sent at an update is the profile where it should be once that command has
+  // been in force until the next (drive_closed_loop: one control period). Every update, planning or not,
+  // sends the profile's command then.
+  double command_lead = 0.0;
 };
 /// Throws InvalidArgument naming the field and the value.
 void validate(const SessionParams& params);
+
+/// Issue 13 point 4 (a): what a session commands at `time` [s] (>= 0) after the planning update that chose
+/// `tentacle`: its profile's speed and yaw rate there with a speed transient, else (v_k, ω_j).
+VelocityCommand tentacle_command(const Tentacle& tentacle, double time);
 
 /// Issue 13 point 5: a turn on the spot starts only below this measured speed [m/s].
 inline constexpr double kTurnAtRestSpeed = 0.02;
@@ -230,6 +240,9 @@ class PlanningSession {
   // Issue 13 point 5.
   std::optional<Turn> turn_;  // the turn on the spot in progress
   int approach_turns_ = 0;    // final-approach turns so far, at most kMaxApproachTurns
+
+  // Issue 13 point 4 (a): when the tentacle in force was decided (its profile's time 0) [s].
+  double decided_time_ = 0.0;
 };
 
 }  // namespace tentacles
