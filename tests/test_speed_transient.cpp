@@ -192,6 +192,7 @@ TEST(BrakingTentacle, TheRealisticModelDrivenByItsCommandsStopsWithinItsDistance
   // braking_latency = latency + lag, and not much sooner than the tentacle's length.
   const double period = 1.0 / 30.0;
   std::mt19937_64 rng(8);
+  double most_beyond = 0.0, least_slack = INFINITY;  // [m]
   for (int k = 0; k < 24; ++k) {
     RobotModelParams model = documented_realistic_model();
     model.noise_seed = k + 1;
@@ -219,7 +220,13 @@ TEST(BrakingTentacle, TheRealisticModelDrivenByItsCommandsStopsWithinItsDistance
     config.stop_margin = 0.01;  // the wheel noise, 6 sigma over the stop
     EXPECT_LE(driven, stopping_distance(config, v0)) << "case " << k << " v0 " << v0 << " d " << d;
     EXPECT_GE(driven, t.length() - 0.01) << "case " << k;
+    most_beyond = std::max(most_beyond, driven - t.length());
+    least_slack = std::min(least_slack, stopping_distance(config, v0) - driven);
   }
+  // The delay is real: without its term the chair would overrun the tentacle's own length.
+  EXPECT_GT(most_beyond, 0.05);
+  RecordProperty("most_beyond_length_m", std::to_string(most_beyond));
+  RecordProperty("least_slack_m", std::to_string(least_slack));
 }
 
 // An open room for the planner and the session.
