@@ -68,7 +68,8 @@ void validate(const PlannerConfig& c) {
                  "0 (off) or in " + detail::interval(kMinControlPeriod, kMaxControlPeriod, "s"));
   // Issue 13 point 4 (a).
   if (c.speed_transient && c.method != Method::modified)
-    throw InvalidArgument("speed_transient = true: must be false for the " + std::string(to_string(c.method)) +
+    throw InvalidArgument("speed_transient = true: must be false for the " +
+                          std::string(to_string(c.method)) +
                           " method (a speed transient is a modified tentacle's)");
   detail::require_in("linear_acceleration", c.linear_acceleration, kMinLinearAcceleration,
                      kMaxLinearAcceleration, "m/s^2");

@@ -142,7 +142,8 @@ Tentacle::Tentacle(Method method, const MotionState& start, const TentacleSpec& 
   if (!braking) detail::require_in("speed", spec.speed, kMinSpeed, kMaxSpeed, "m/s");
   if (spec.speed_transient) {
     if (method != Method::modified)
-      throw InvalidArgument("speed_transient = true: must be false for the " + std::string(to_string(method)) +
+      throw InvalidArgument("speed_transient = true: must be false for the " +
+                            std::string(to_string(method)) +
                             " method (a speed transient is a modified tentacle's)");
     detail::require_in("start_speed", spec.start_speed, braking ? kMinSpeed : 0.0, kMaxSpeed, "m/s");
     detail::require_in("linear_acceleration", spec.linear_acceleration, kMinLinearAcceleration,
@@ -330,11 +331,12 @@ double Tentacle::yaw_rate_at_time(double time) const {
 }
 
 double Tentacle::max_curvature() const {
-  double most = std::max({std::abs(curvature_at(0.0)), std::abs(spec_.curvature),
-                          std::abs(curvature_at(spec_.length))});
+  double most = std::max(
+      {std::abs(curvature_at(0.0)), std::abs(spec_.curvature), std::abs(curvature_at(spec_.length))});
   // ω / v with both linear in time is monotone on each piece: its extremes are at the pieces' ends.
   for (int p = 1; p < pieces_; ++p)
-    if (profile_[p].arc_length < spec_.length) most = std::max(most, std::abs(curvature_at(profile_[p].arc_length)));
+    if (profile_[p].arc_length < spec_.length)
+      most = std::max(most, std::abs(curvature_at(profile_[p].arc_length)));
   return most;
 }
 

@@ -73,8 +73,8 @@ Pose brute_force(const MotionState& start, const TentacleSpec& spec, double leng
 
 TEST(SpeedTransient, AStraightRampCoversTheClosedFormArcLength) {
   // s(t) = v0 t + a t^2 / 2 until v_k, then v_k a second: accelerating and braking toward a slower set.
-  for (const auto& [v0, vk, a] : {std::tuple{0.0, 1.0, 0.5}, std::tuple{0.2, 1.12, 0.8},
-                                  std::tuple{1.6, 0.25, 1.0}}) {
+  for (const auto& [v0, vk, a] :
+       {std::tuple{0.0, 1.0, 0.5}, std::tuple{0.2, 1.12, 0.8}, std::tuple{1.6, 0.25, 1.0}}) {
     const TentacleSpec spec = transient_spec(v0, vk, 0.0, 3.0, 0.2, a, a);
     const Tentacle t(Method::modified, {{1.0, 2.0, 0.5}, 0.0}, spec);
     ASSERT_TRUE(t.speed_transient());
@@ -271,8 +271,9 @@ TEST(SpeedTransient, ThePlannerBuildsItOnlyWhenAskedAndTheSpeedDiffers) {
   bad.method = Method::classic;
   EXPECT_THROW(Planner(test::prepare(empty_world(30.0, 30.0, 0.05)), norma(), bad), InvalidArgument);
   EXPECT_THROW(braking_tentacle({{0, 0, 0}, 0.0}, 0.0, 1.0, 0.2), InvalidArgument);
-  EXPECT_THROW(Tentacle(Method::modified, {{0, 0, 0}, 0.3}, transient_spec(0.0, 1.0, 0.0, 1.0, 0.2, 0.5, 1.0)),
-               InvalidArgument);
+  EXPECT_THROW(
+      Tentacle(Method::modified, {{0, 0, 0}, 0.3}, transient_spec(0.0, 1.0, 0.0, 1.0, 0.2, 0.5, 1.0)),
+      InvalidArgument);
 }
 
 TEST(SpeedTransient, TheSessionsCommandsFollowTheProfile) {
@@ -315,8 +316,9 @@ double driven_off_tentacle(const Tentacle& t, bool profile_commands, const Robot
   const std::vector<TentacleSample> samples = t.sample(0.005);
   double worst = 0.0;
   for (int m = 0; (m + 1) * period <= t.duration(); ++m) {
-    const VelocityCommand command = profile_commands ? tentacle_command(t, (m + 1) * period)
-                                                     : VelocityCommand{t.speed(), t.yaw_rate_at_time(m * period)};
+    const VelocityCommand command = profile_commands
+                                        ? tentacle_command(t, (m + 1) * period)
+                                        : VelocityCommand{t.speed(), t.yaw_rate_at_time(m * period)};
     chair.command(command);
     chair.advance(period);
     const Pose p = chair.state().pose;
@@ -337,7 +339,8 @@ TEST(SpeedTransient, FromRestTheRealisticModelDrivesThePlannedTentacle) {
   model.wheel_speed_noise = 0.0;
   const Planner on = open_planner(true), off = open_planner(false);
   const MotionState start{{5.0, 5.0, 0.0}, 0.0};
-  const std::vector<Tentacle> transient = on.generate(start, 1.0, 0.0), thesis = off.generate(start, 1.0, 0.0);
+  const std::vector<Tentacle> transient = on.generate(start, 1.0, 0.0),
+                              thesis = off.generate(start, 1.0, 0.0);
   double worst_transient = 0.0, worst_thesis = 0.0;
   for (const int j : {0, 10, 25, 40, 60, 80}) {
     worst_transient = std::max(worst_transient, driven_off_tentacle(transient[j], true, model));

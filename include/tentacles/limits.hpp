@@ -94,9 +94,11 @@ inline constexpr double kMaxDwaForwardPoint = 10.0;  // forward_point_distance [
 
 // Work bounds: what one call may cost at most; a request beyond them is an InvalidArgument.
 inline constexpr int kMaxQuadraturePanels = 65536;  // of one clothoid advance (8 nodes each)
+
 // Issue 13 point 4 (a): the speed transient of a modified tentacle.
 inline constexpr double kMinLinearAcceleration = 0.01;  // its linear acceleration and deceleration [m/s^2]
 inline constexpr double kMaxStartCurvature = 1000.0;    // |ω0| / v0 at its start, a radius of 1 mm [1/m]
+
 inline constexpr double kMaxSweepSamples = 1e6;     // lattice samples of one collision sweep
 inline constexpr double kMaxTentacleSamples = 1e6;  // points of one Tentacle::sample
 inline constexpr double kMaxPathPoints = 1e7;       // points of one path_points

@@ -140,11 +140,11 @@ class Tentacle {
 
  private:
   struct Piece {
-    double time = 0.0;        // where it starts [s]
-    double arc_length = 0.0;  // [m]
-    double speed = 0.0;       // [m/s]
-    double acceleration = 0.0;  // dv/dt [m/s^2]
-    double yaw_rate = 0.0;      // [rad/s]
+    double time = 0.0;              // where it starts [s]
+    double arc_length = 0.0;        // [m]
+    double speed = 0.0;             // [m/s]
+    double acceleration = 0.0;      // dv/dt [m/s^2]
+    double yaw_rate = 0.0;          // [rad/s]
     double yaw_acceleration = 0.0;  // dω/dt [rad/s^2]
     Pose pose;
   };
@@ -155,7 +155,7 @@ class Tentacle {
   void build_speed_transient();
 
   std::array<Piece, 3> profile_{};
-  int pieces_ = 0;           // 0: no speed transient
+  int pieces_ = 0;             // 0: no speed transient
   double acceleration_ = 0.0;  // [m/s^2]
 
   Method method_;
