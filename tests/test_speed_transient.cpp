@@ -16,6 +16,7 @@
 #include <random>
 
 #include "random_worlds.hpp"
+#include "tentacles/closed_loop.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/pattern.hpp"
 #include "tentacles/planner.hpp"
@@ -350,6 +351,55 @@ TEST(SpeedTransient, FromRestTheRealisticModelDrivesThePlannedTentacle) {
   EXPECT_GT(worst_thesis, 2.0 * worst_transient);
   RecordProperty("worst_transient_m", std::to_string(worst_transient));
   RecordProperty("worst_thesis_m", std::to_string(worst_thesis));
+}
+
+TEST(SpeedTransient, InClosedLoopTheCommandsRampAtTheLinearAccelerationAndTheChairArrivesUnharmed) {
+  // Evidence, closed loop on the realistic model (noise on, 3 seeds): from rest, through obstacles, the
+  // commands of the chosen and committed tentacles never rise faster than linear_acceleration, the chair
+  // arrives and its footprint touches nothing; the thesis's tentacles command v_k at once.
+  World world = empty_world(16.0, 10.0, 0.05);
+  const auto map = test::prepare(test::with_shapes(
+      world, {Circle{{6.0, 3.8}, 0.6}, Rectangle{{9.0, 8.0}, 1.0, 3.0, 0.3}, Circle{{11.5, 3.0}, 0.7}}));
+  const CollisionChecker truth(map, norma());
+  ClosedLoopParams loop;
+  loop.time_limit = 80.0;
+  const double period = 1.0 / loop.control_rate;
+  for (const bool transient : {false, true}) {
+    PlannerConfig config;
+    config.speed_set = 1;
+    config.pattern.length_scale = 0.2;
+    config.arrival_tolerance = 0.5;
+    config.heuristic = Heuristic::route;
+    config.pivot_recovery = true;
+    config.speed_transient = transient;
+    config.linear_acceleration = 0.4;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      RobotModelParams model = documented_realistic_model();
+      model.noise_seed = seed;
+      config.footprint_margin = tracking_margin(norma(), model, loop, SpeedSet(config.pattern, 1).speed(),
+                                                norma().footprint.circumscribed_radius());
+      const Planner planner(map, norma(), config);
+      std::vector<LoopTick> trace;
+      const ClosedLoopResult r =
+          drive_closed_loop(planner, truth, {{1.5, 5.0, 0.0}, 0.0}, {14.5, 5.0}, model, loop, &trace);
+      EXPECT_EQ(r.outcome, LoopOutcome::arrived) << "seed " << seed << " transient " << transient;
+      for (const auto& c : r.collision) EXPECT_FALSE(c) << "seed " << seed << " transient " << transient;
+      double steepest = 0.0;  // the largest rise of the commanded speed in a tick [m/s^2]
+      for (std::size_t n = 0; n < trace.size(); ++n)
+        if (claims_safety(trace[n].sent)) {
+          // Above both the last command and the speed that the robot's reference has (after a stop it may
+          // still be moving).
+          const double rise = (trace[n].command.speed - std::max(n > 0 ? trace[n - 1].command.speed : 0.0,
+                                                                 trace[n].state.reference_speed)) /
+                              period;
+          steepest = std::max(steepest, rise);
+        }
+      if (transient)
+        EXPECT_LE(steepest, config.linear_acceleration + 1e-9) << "seed " << seed;
+      else
+        EXPECT_GT(steepest, 5.0) << "seed " << seed;  // v_k = 0.63 m/s at the first tick
+    }
+  }
 }
 
 }  // namespace
