@@ -55,7 +55,8 @@ enum class SampleSpacing {
 /// One tentacle: a curve of piecewise-linear curvature in arc length. The modified kind is a clothoid (the
 /// yaw rate ramps at α from ω0 to ω_j) followed by the circle of curvature κ_j; the classic kind is the
 /// circle alone. The description is analytic, so any state along it is exact (to quadrature round-off), not
-/// interpolated.
+/// interpolated. With a speed transient (issue 13 point 4 (a), below) the curvature ω(t) / v(t) is not
+/// piecewise linear in arc length; the pose is still exact to quadrature round-off, integrated in time.
 ///
 /// Cost: the model's range bounds the transient to |ω_j − ω0| / α <= 2 kMaxYawRate /
 /// kMinRotationalAcceleration = 2000 s and its phase to (kMaxYawRate + √α) times that, 20,200 rad, so one
