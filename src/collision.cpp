@@ -121,13 +121,29 @@ double room_in_cells(const CollisionMap& map, const Pose& pose, const GridFrame&
 
 }  // namespace
 
-CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode)
+void validate_sweep_margin(double sweep_margin) {
+  if (!(sweep_margin == 0.0 || (sweep_margin >= kMinSweepMargin && sweep_margin <= kMaxSweepMargin)))
+    detail::fail("sweep_margin", sweep_margin,
+                 "0 (0.45 cells) or in " + detail::interval(kMinSweepMargin, kMaxSweepMargin, "m"));
+}
+
+CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode,
+                                   double sweep_margin)
     : map_(std::move(map)), robot_(std::move(robot)), mode_(mode) {
   if (!map_) throw InvalidArgument("collision map: must not be null");
   validate(robot_);
+  validate_sweep_margin(sweep_margin);
   // Samples at most 0.9 cells apart (see sample_spacing), so every point of the footprint is, between two
   // samples, within 0.45 cells of where it is at one of them.
   sweep_margin_ = 0.45 * map_->grid().resolution();
+  step_movement_ = 0.9 * map_->grid().resolution();
+  // Issue 13 point 7 (MRPB): on a coarse map (0.1 m cells) 0.45 cells is 4.5 cm on every side, more than
+  // the room that a 0.635 m wide chair has in a 0.7 m doorway; samples twice as close as the margin keep
+  // the same guarantee with a thinner one.
+  if (sweep_margin > 0.0 && sweep_margin < sweep_margin_) {
+    sweep_margin_ = sweep_margin;
+    step_movement_ = 2.0 * sweep_margin;
+  }
   swept_ = inflate(robot_.footprint, sweep_margin_);
   // A corner far sharper than any robot's would mitre out of all proportion, and with it the work per sample.
   for (const Vec2& v : swept_.vertices)
@@ -371,9 +387,9 @@ double CollisionChecker::sample_spacing(const Tentacle& tentacle) const {
 }
 
 double CollisionChecker::sample_spacing(double max_curvature) const {
-  // Between samples a footprint point moves at most Δs (1 + r_c |κ|max); keep that under 0.9 cells, and never
-  // coarser than 2 cm.
-  const double spacing = 0.9 * map_->grid().resolution() / (1.0 + circumscribed_radius_ * max_curvature);
+  // Between samples a footprint point moves at most Δs (1 + r_c |κ|max); keep that under step_movement_ (0.9
+  // cells, or twice a thinner sweep margin), and never coarser than 2 cm.
+  const double spacing = step_movement_ / (1.0 + circumscribed_radius_ * max_curvature);
   return std::min(spacing, 0.02);
 }
 
@@ -467,10 +483,10 @@ RotationSweepResult CollisionChecker::sweep_rotation(const Pose& pose, double tu
   detail::require_coordinate("pose.y", pose.y);
   detail::require_finite("pose.theta", pose.theta);
   detail::require_in("turn", turn, -4.0 * std::numbers::pi, 4.0 * std::numbers::pi, "rad");
-  // A footprint point at radius r moves r Δφ between samples: at most 0.9 cells (and 2 cm), so that every
-  // pose between two samples lies inside swept_ at one of them, as along a tentacle.
+  // A footprint point at radius r moves r Δφ between samples: at most step_movement_ (and 2 cm), so that
+  // every pose between two samples lies inside swept_ at one of them, as along a tentacle.
   const double radius = robot_.footprint.circumscribed_radius();
-  const double most = std::min(0.9 * map_->grid().resolution(), 0.02);
+  const double most = std::min(step_movement_, 0.02);
   const long steps = radius > 0.0 ? static_cast<long>(std::ceil(std::abs(turn) * radius / most - 1e-9)) : 0;
   RotationSweepResult result;
   for (long n = 0; n <= steps; ++n) {

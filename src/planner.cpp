@@ -74,6 +74,8 @@ void validate(const PlannerConfig& c) {
   detail::require_in("final_approach_distance", c.final_approach_distance, 0.0, kMaxFinalApproachDistance,
                      "m");
   detail::require_above("yaw_tolerance", c.yaw_tolerance, 0.0, kMaxYawTolerance, "rad");
+  // Issue 13 point 7 (MRPB).
+  validate_sweep_margin(c.sweep_margin);
   const SpeedSet set(c.pattern, c.speed_set);
   const double tightest = set.speed() * std::abs(set.curvature(0)) / c.sigma;
   if (!(tightest <= kMaxYawRate))
@@ -134,7 +136,7 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
                  std::vector<std::shared_ptr<const Prerequisite>> prerequisites)
     : config_((validate(config), config)),
       set_(config.pattern, config.speed_set),
-      checker_(map, padded_robot(robot, config.footprint_margin), config.check_mode),
+      checker_(map, padded_robot(robot, config.footprint_margin), config.check_mode, config.sweep_margin),
       critics_(critics) {
   // Issue 13 point 4 (b): the other sets' planners, with what this one is given, sharing its routes. Their
   // robot is this one's, already padded by footprint_margin.

@@ -22,6 +22,7 @@ add_executable(tentacles_tests
   test_dwa.cpp
   test_motion.cpp
   test_nav_metrics.cpp
+  test_mrpb.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

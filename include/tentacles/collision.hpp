@@ -68,6 +68,10 @@ struct RotationSweepResult {
   int samples = 0;      // samples checked
 };
 
+/// Issue 13 point 7 (MRPB): throws InvalidArgument unless `sweep_margin` is 0 or in [0.001, 1] m
+/// (kMinSweepMargin, kMaxSweepMargin).
+void validate_sweep_margin(double sweep_margin);
+
 /// The footprint swept along tentacles, against one prepared world (spec §6 prerequisite selection).
 ///
 /// A pose fails, in this order, when the footprint leaves the map (off_map), touches or crosses a boundary
@@ -81,8 +85,12 @@ struct RotationSweepResult {
 /// box (reference).
 class CollisionChecker {
  public:
-  /// Validates the robot (see validate(Robot)).
-  CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode = CheckMode::fast);
+  /// Validates the robot (see validate(Robot)). `sweep_margin` (issue 13 point 7, MRPB; see
+  /// PlannerConfig::sweep_margin): 0, the default, grows the footprint that sweeps check by 0.45 cells and
+  /// spaces samples so that no footprint point moves more than 0.9 cells between two; else in [0.001, 1] m,
+  /// by the smaller of it and 0.45 cells, with samples so close that no point moves more than twice that.
+  CollisionChecker(std::shared_ptr<const CollisionMap> map, Robot robot, CheckMode mode = CheckMode::fast,
+                   double sweep_margin = 0.0);
 
   const Robot& robot() const { return robot_; }
   const CollisionMap& map() const { return *map_; }
@@ -153,6 +161,7 @@ class CollisionChecker {
   // between samples, so that every pose between two samples lies inside the grown footprints at its two ends.
   Footprint swept_;
   double sweep_margin_ = 0.0;    // by which swept_ is grown [m]
+  double step_movement_ = 0.0;   // the most a footprint point moves between two samples, 2 sweep_margin_ [m]
   double circumscribed_radius_;  // of swept_
   std::vector<Disc> discs_;
   std::vector<Vec2> outline_points_;  // along the footprint's edges, body frame

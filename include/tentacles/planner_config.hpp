@@ -82,6 +82,13 @@ struct PlannerConfig {
   // places. Every set's tentacle is driven at its own v_k.
   int slower_speed_set = -1;  // -1, or in 0..speed_set - 1
   int faster_speed_set = -1;  // -1, or in speed_set + 1..speed_set_count - 1, within the robot's top speed
+  // Issue 13 point 7 (MRPB), beyond the thesis: how much a sweep grows the footprint between its samples
+  // [m], 0 or in [0.001, 1]. 0 (the default) grows it by 0.45 cells (4.5 cm on a 0.1 m map: a 0.635 m chair
+  // then needs 0.725 m, padding aside, to pass between walls); else by the smaller of this and 0.45 cells,
+  // with samples close enough that no footprint point moves more than twice it between two (more samples:
+  // a 1 cm margin costs up to 4.5 times the samples on a 0.1 m map). The same proof that nothing between
+  // samples collides (CollisionChecker).
+  double sweep_margin = 0.0;
   CheckMode check_mode = CheckMode::fast;
   CandidateChecks candidate_checks = CandidateChecks::until_chosen;
 };

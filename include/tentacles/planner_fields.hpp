@@ -61,6 +61,8 @@ void visit_planner_fields(Config& config, Visit&& visit) {
   // Issue 13 point 4 (b): a change of speed set.
   visit("slower_speed_set", config.slower_speed_set);
   visit("faster_speed_set", config.faster_speed_set);
+  // Issue 13 point 7 (MRPB): the sweep's margin.
+  visit("sweep_margin", config.sweep_margin);
 }
 
 }  // namespace tentacles
