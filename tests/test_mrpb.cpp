@@ -23,10 +23,6 @@
 namespace tentacles {
 namespace {
 
-using test::prepare;
-using test::uniform;
-using test::with_shapes;
-
 constexpr double kPi = std::numbers::pi;
 
 bool collided(const ClosedLoopResult& r) {
@@ -43,20 +39,21 @@ TEST(SweepMargin, AThinMarginPassesOnlyFreePoses) {
   int passed = 0, failed = 0, turns_passed = 0;
   for (int i = 0; i < 300; ++i) {
     const World world = test::random_small_world(rng, 8.0, 0.1, 12);
-    const auto map = prepare(world);
+    const auto map = test::prepare(world);
     const CollisionChecker thin(map, norma(), CheckMode::fast, 0.01);
-    const Pose pose{uniform(rng, 1.5, 6.5), uniform(rng, 1.5, 6.5), uniform(rng, -kPi, kPi)};
+    const Pose pose{test::uniform(rng, 1.5, 6.5), test::uniform(rng, 1.5, 6.5),
+                    test::uniform(rng, -kPi, kPi)};
     if (thin.check_pose(pose) != Elimination::none) continue;
-    const double curvature = uniform(rng, -2.5, 2.5), length = uniform(rng, 0.3, 3.0);
+    const double curvature = test::uniform(rng, -2.5, 2.5), length = test::uniform(rng, 0.3, 3.0);
     const Method method = i % 2 == 0 ? Method::modified : Method::classic;
-    const Tentacle tentacle(method, MotionState{pose, uniform(rng, -0.2, 0.2)},
+    const Tentacle tentacle(method, MotionState{pose, test::uniform(rng, -0.2, 0.2)},
                             TentacleSpec{0, 0.25, curvature, length, norma().rotational_acceleration});
     const SweepResult r = thin.sweep(tentacle, length);
     const double free_to = r.reason == Elimination::none ? length : r.free_length;
     for (double s = 0.0; s <= free_to; s += 0.001)
       ASSERT_EQ(thin.check_pose(tentacle.state_at(s).pose), Elimination::none) << i << " at " << s;
     ++(r.reason == Elimination::none ? passed : failed);
-    const double turn = uniform(rng, -kPi, kPi);
+    const double turn = test::uniform(rng, -kPi, kPi);
     const RotationSweepResult t = thin.sweep_rotation(pose, turn);
     if (t.reason == Elimination::none) {
       ++turns_passed;
@@ -71,7 +68,7 @@ TEST(SweepMargin, AThinMarginPassesOnlyFreePoses) {
 
 // The default grows the footprint by 0.45 cells; a thin margin by at most that, never more.
 TEST(SweepMargin, IsTheSmallerOfItAndHalfACellAndIsChecked) {
-  const auto map = prepare(empty_world(4.0, 4.0, 0.1));
+  const auto map = test::prepare(empty_world(4.0, 4.0, 0.1));
   const Pose pose{2.0, 2.0, 0.0};
   // clearance() adds the margin back to what the grown outline has: the same answer within a cell's
   // rounding either way, so compare the two on a pose far from everything (the map's edge 1.44 m away).
@@ -102,9 +99,9 @@ TEST(SweepMargin, IsTheSmallerOfItAndHalfACellAndIsChecked) {
 // footprint. The thesis's indoor set 0 (0.25 m/s), closed loop, the realistic model. About a second.
 TEST(SweepMargin, NormaDrivesThroughAGapThatTheDefaultMarginCloses) {
   // Cells at 0.1 m; the free cells of the gap have centres 2.65 ... 3.35, so the gap is [2.6, 3.4].
-  const World world = with_shapes(empty_world(6.0, 8.0, 0.1),
-                                  {Rectangle{{1.29, 4.0}, 2.58, 0.4}, Rectangle{{4.71, 4.0}, 2.58, 0.4}});
-  const auto map = prepare(world);
+  const World world = test::with_shapes(
+      empty_world(6.0, 8.0, 0.1), {Rectangle{{1.29, 4.0}, 2.58, 0.4}, Rectangle{{4.71, 4.0}, 2.58, 0.4}});
+  const auto map = test::prepare(world);
   const CollisionChecker truth(map, norma());
   ClosedLoopParams loop;
   loop.time_limit = 60.0;
