@@ -93,6 +93,13 @@ struct PlannerConfig {
   bool speed_transient = false;
   double linear_acceleration = 0.5;  // [m/s^2], in [0.01, 1000]: no more than the chair accelerates at
   double linear_deceleration = 1.0;  // [m/s^2], in [0.01, 1000]: no more than the chair brakes at
+  // Issue 13 point 7 (MRPB), beyond the thesis: how much a sweep grows the footprint between its samples
+  // [m], 0 or in [0.001, 1]. 0 (the default) grows it by 0.45 cells (4.5 cm on a 0.1 m map: a 0.635 m chair
+  // then needs 0.725 m, padding aside, to pass between walls); else by the smaller of this and 0.45 cells,
+  // with samples close enough that no footprint point moves more than twice it between two (more samples:
+  // a 1 cm margin costs up to 4.5 times the samples on a 0.1 m map). The same proof that nothing between
+  // samples collides (CollisionChecker).
+  double sweep_margin = 0.0;
   CheckMode check_mode = CheckMode::fast;
   CandidateChecks candidate_checks = CandidateChecks::until_chosen;
 };

@@ -65,6 +65,8 @@ void visit_planner_fields(Config& config, Visit&& visit) {
   visit("speed_transient", config.speed_transient);
   visit("linear_acceleration", config.linear_acceleration);
   visit("linear_deceleration", config.linear_deceleration);
+  // Issue 13 point 7 (MRPB): the sweep's margin.
+  visit("sweep_margin", config.sweep_margin);
 }
 
 }  // namespace tentacles
