@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_nav_settings.hpp"
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "exit_codes.hpp"
@@ -36,35 +37,6 @@ namespace tentacles::cli {
 namespace {
 
 constexpr int kFigureRuns = 4;  // the worst failures drawn in failures.png
-
-struct BenchNavOptions {
-  std::string suite;
-  std::optional<std::string> benchmarks;
-  std::optional<std::string> robot;
-  std::string method = "modified";
-  std::string heuristic = "route";
-  int jobs = 0;
-  std::optional<int> limit;
-  std::optional<std::string> tasks;
-  std::uint64_t seed = 1;
-  std::string out;
-  std::vector<std::string> planner_settings;  // --set KEY=VALUE, PlannerConfig's fields by name
-};
-
-// Every setting of a benchmark run, in one place; summary.json writes all of them.
-struct NavSettings {
-  Robot robot;             // the robot as it is: the footprint checked along the driven path
-  Robot planned;           // as its planner checks it: the footprint grown by tracking_margin()
-  double padding = 0.0;    // that growth [m]
-  PlannerConfig planner;   // indoor: chair_planner_config() at speed set 0, arrival within BARN's 1 m
-  ClosedLoopParams loop;   // the ROS node's 30 Hz commands, a planning step at 10 Hz
-  RobotModelParams model;  // documented_realistic_model(), its noise seed per task
-  NavRules rules;          // BARN's success rule and score, MRPB's safety distance
-  // The time limit of a task: BARN's 100 s for BARN; elsewhere (tasks 10-35 m long) the larger of 100 s and
-  // kSlackTimes the shortest route driven at the speed set's speed.
-  bool barn_time_limit = true;
-  static constexpr double kSlackTimes = 4.0;
-};
 
 // One --set KEY=VALUE: the PlannerConfig field of that name (planner_fields.hpp), as a scenario's `planner:`
 // names it; validate(PlannerConfig) checks the value's range when the planner is built.
@@ -106,6 +78,8 @@ void apply_planner_setting(PlannerConfig& config, const std::string& setting) {
   if (!found) refuse("unknown planner setting " + key);
 }
 
+}  // namespace
+
 NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   NavSettings s;
   const std::string robot = o.robot.value_or(layout == io::NavSuiteLayout::barn ? "jackal" : "norma");
@@ -140,6 +114,8 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   s.planned.footprint = inflate(s.robot.footprint, s.padding);
   return s;
 }
+
+namespace {
 
 double task_time_limit(const NavSettings& s, double shortest_length, double speed) {
   if (s.barn_time_limit) return s.rules.time_limit;

@@ -10,6 +10,7 @@ target_link_libraries(tentacles_bench PRIVATE tentacles::tentacles benchmark::be
 if(TENTACLES_BUILD_APPS)
   # The planning step needs the map_server loader for the BARN and MRPB worlds.
   target_sources(tentacles_bench PRIVATE bench_planning.cpp bench_dwa.cpp)
-  target_link_libraries(tentacles_bench PRIVATE tentacles::io)
+  # BM_PlanningStep/barn plans with bench-nav's settings (apps/bench_nav_settings.hpp).
+  target_link_libraries(tentacles_bench PRIVATE tentacles::io tentacles_cli_commands)
   target_compile_definitions(tentacles_bench PRIVATE TENTACLES_BENCHMARKS_DIR="${CMAKE_SOURCE_DIR}/../shared/benchmarks")
 endif()
