@@ -210,27 +210,9 @@ bool CollisionChecker::footprint_hits_obstacle_by_cells(const Pose& pose, const 
   return false;
 }
 
-bool CollisionChecker::footprint_hits_obstacle(const Pose& pose, const Footprint& footprint) const {
+bool CollisionChecker::footprint_hits_obstacle(const Vec2* polygon, std::size_t n, double min_y,
+                                               double max_y) const {
   const OccupancyGrid& grid = map_->grid();
-  if (footprint.is_point()) {
-    const GridPoint g = grid.to_grid(pose.x, pose.y);
-    return map_->obstacle(static_cast<int>(std::floor(g.x)), static_cast<int>(std::floor(g.y)));
-  }
-  std::array<Vec2, 16> stack_polygon;
-  std::vector<Vec2> heap_polygon;
-  const std::size_t n = footprint.vertices.size();
-  Vec2* polygon = stack_polygon.data();
-  if (n > stack_polygon.size()) {
-    heap_polygon.resize(n);
-    polygon = heap_polygon.data();
-  }
-  double min_y = INFINITY, max_y = -INFINITY;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Vec2 v = to_world(pose, footprint.vertices[k]);
-    const GridPoint g = grid.to_grid(v.x, v.y);
-    polygon[k] = {g.x, g.y};
-    min_y = std::min(min_y, g.y), max_y = std::max(max_y, g.y);
-  }
   // Row by row: a cell's open square meets the convex polygon exactly when the cell's x-interval meets the
   // x-extent of the polygon's part inside the cell's row, because the square spans the whole row. That extent
   // is reached at the row's two edges or at a vertex inside it, so one pass over the edges, stepping through
@@ -288,15 +270,46 @@ Elimination CollisionChecker::check_pose(const Pose& pose) const {
 
 Elimination CollisionChecker::verdict(const Pose& pose, const Footprint& footprint) const {
   const OccupancyGrid& grid = map_->grid();
-  const std::vector<Vec2> outline = footprint.at(pose);
-  for (const Vec2& v : outline) {
-    const GridPoint g = grid.to_grid(v.x, v.y);
+  if (footprint.is_point()) {
+    const GridPoint g = grid.to_grid(pose.x, pose.y);
     if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return Elimination::off_map;
+    for (const Boundary& boundary : map_->world().boundaries)
+      if (violates(boundary, {{pose.x, pose.y}})) return Elimination::boundary;
+    const bool hit = mode_ == CheckMode::reference ? footprint_hits_obstacle_by_cells(pose, footprint)
+                                                   : map_->obstacle(static_cast<int>(std::floor(g.x)),
+                                                                    static_cast<int>(std::floor(g.y)));
+    return hit ? Elimination::obstacle : Elimination::none;
   }
-  for (const Boundary& boundary : map_->world().boundaries)
-    if (violates(boundary, outline)) return Elimination::boundary;
+  // The outline in the world and in grid cells, each vertex placed once: the same arithmetic as
+  // Footprint::at() and to_world(), with the heading's cosine and sine taken once for all of them.
+  const std::size_t n = footprint.vertices.size();
+  std::array<Vec2, 16> stack_world, stack_cells;
+  std::vector<Vec2> heap_world, heap_cells;
+  Vec2* world = stack_world.data();
+  Vec2* cells = stack_cells.data();
+  if (n > stack_world.size()) {
+    heap_world.resize(n);
+    heap_cells.resize(n);
+    world = heap_world.data();
+    cells = heap_cells.data();
+  }
+  const PlacedPose placed(pose);
+  double min_y = INFINITY, max_y = -INFINITY;
+  for (std::size_t k = 0; k < n; ++k) {
+    world[k] = placed.to_world(footprint.vertices[k]);
+    const GridPoint g = grid.to_grid(world[k].x, world[k].y);
+    if (!(g.x >= 0.0 && g.y >= 0.0 && g.x < grid.width() && g.y < grid.height())) return Elimination::off_map;
+    cells[k] = {g.x, g.y};
+    min_y = std::min(min_y, g.y), max_y = std::max(max_y, g.y);
+  }
+  const auto& boundaries = map_->world().boundaries;
+  if (!boundaries.empty()) {
+    const std::vector<Vec2> outline(world, world + n);
+    for (const Boundary& boundary : boundaries)
+      if (violates(boundary, outline)) return Elimination::boundary;
+  }
   const bool hit = mode_ == CheckMode::reference ? footprint_hits_obstacle_by_cells(pose, footprint)
-                                                 : footprint_hits_obstacle(pose, footprint);
+                                                 : footprint_hits_obstacle(cells, n, min_y, max_y);
   return hit ? Elimination::obstacle : Elimination::none;
 }
 

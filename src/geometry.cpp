@@ -10,8 +10,7 @@ double norm(Vec2 a) {
 }
 
 Vec2 to_world(const Pose& pose, Vec2 body) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  return {pose.x + c * body.x - s * body.y, pose.y + s * body.x + c * body.y};
+  return PlacedPose(pose).to_world(body);
 }
 
 std::vector<Vec2> corners(const Rectangle& r) {

@@ -17,7 +17,8 @@ std::vector<Vec2> Footprint::at(const Pose& pose) const {
   if (vertices.empty()) return {{pose.x, pose.y}};
   std::vector<Vec2> world;
   world.reserve(vertices.size());
-  for (const Vec2& v : vertices) world.push_back(to_world(pose, v));
+  const PlacedPose placed(pose);
+  for (const Vec2& v : vertices) world.push_back(placed.to_world(v));
   return world;
 }
 

@@ -138,7 +138,8 @@ class CollisionChecker {
   Lattice lattice(const Tentacle& tentacle, double up_to) const;
 
   Elimination verdict(const Pose& pose, const Footprint& footprint) const;
-  bool footprint_hits_obstacle(const Pose& pose, const Footprint& footprint) const;  // row by row (fast)
+  // Row by row (fast): the convex outline in grid cells, n vertices, its extent in y.
+  bool footprint_hits_obstacle(const Vec2* polygon, std::size_t n, double min_y, double max_y) const;
   bool footprint_hits_obstacle_by_cells(const Pose& pose,
                                         const Footprint& footprint) const;  // every cell (reference)
   /// A lower bound on the distance from the footprint's outline to anything that can fail [m], from the

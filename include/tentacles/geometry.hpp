@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <variant>
 #include <vector>
 
@@ -31,6 +32,15 @@ double norm(Vec2 a);
 
 /// A point given in a pose's body frame, expressed in the world frame.
 Vec2 to_world(const Pose& pose, Vec2 body);
+
+/// A pose with its heading's cosine and sine taken once, to place many body points: to_world(body) is
+/// tentacles::to_world(pose, body), bit for bit.
+struct PlacedPose {
+  explicit PlacedPose(const Pose& pose)
+      : x(pose.x), y(pose.y), c(std::cos(pose.theta)), s(std::sin(pose.theta)) {}
+  Vec2 to_world(Vec2 body) const { return {x + c * body.x - s * body.y, y + s * body.x + c * body.y}; }
+  double x, y, c, s;
+};
 
 /// A disc obstacle.
 struct Circle {
