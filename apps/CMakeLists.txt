@@ -15,6 +15,8 @@ add_library(tentacles_cli_commands STATIC
   corridor_command.cpp
   safety_command.cpp
   bench_nav_command.cpp
+  figures_command.cpp
+  thesis_experiments.cpp
   progress.cpp
 )
 target_include_directories(tentacles_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -23,6 +23,7 @@ int run_cli(const std::vector<std::string>& args, std::ostream& out, std::ostrea
   add_corridor_command(app, context);
   add_safety_command(app, context);
   add_bench_nav_command(app, context);
+  add_figures_command(app, context);
   const auto fail = [&](std::string_view prefix, std::string_view message, std::string_view suffix,
                         int code) {
     err << printable(std::string(prefix) + std::string(message) + std::string(suffix)) << '\n';

@@ -17,5 +17,6 @@ void add_sweep_command(CLI::App& app, Context& context);
 void add_corridor_command(CLI::App& app, Context& context);
 void add_safety_command(CLI::App& app, Context& context);
 void add_bench_nav_command(CLI::App& app, Context& context);
+void add_figures_command(CLI::App& app, Context& context);
 
 }  // namespace tentacles::cli

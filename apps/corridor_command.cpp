@@ -16,24 +16,12 @@
 #include "tentacles/io/scenario.hpp"
 #include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
+#include "thesis_experiments.hpp"
 #include "work_bounds.hpp"
 
 namespace tentacles::cli {
 
 namespace {
-
-// Thesis Table 7.1: biggest deviations [m] on Norma in a LIDAR-mapped corridor at 0.25 m/s.
-constexpr double kThesisClassic[4] = {0.35, 0.40, 0.37, 0.42};
-constexpr double kThesisModified[4] = {0.20, 0.18, 0.22, 0.24};
-
-// The realistic model of the thesis's corridor runs: latency 0.05 s, motor lag 0.1 s, wheel speed noise 0.01
-// m/s.
-RobotModelParams corridor_model() {
-  return {.kind = RobotModelKind::realistic,
-          .command_latency = 0.05,
-          .motor_time_constant = 0.1,
-          .wheel_speed_noise = 0.01};
-}
 
 struct CorridorOptions {
   std::string scenario;
@@ -128,9 +116,7 @@ void run_corridor(const CorridorOptions& o, Context& context) {
     throw UsageError(fmt::format(
         "--seed = {}: must be <= {} for {} runs (run N uses seed + N - 1)", o.seed,
         std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(o.runs - 1), o.runs));
-  io::Scenario scenario = io::read_scenario(o.scenario);
-  // The thesis's chair's controller.
-  scenario.planner.control_period = 1.0 / kDefaultControlRate;
+  const io::Scenario scenario = corridor_scenario(o.scenario);
   RobotModelParams model = o.model;
   validate_model(model);
   io::OutputSet out = output_directory(o.out, corridor_files(o.runs));
@@ -155,10 +141,7 @@ void run_corridor(const CorridorOptions& o, Context& context) {
     const Planner planner(map, scenario.robot, config);
     for (int test = 1; test <= o.runs; ++test) {
       model.noise_seed = o.seed + static_cast<std::uint64_t>(test) - 1;
-      const Run run = plan_and_drive(planner, scenario.start, scenario.destination, model, execution);
-      if (run.plan.status != PlanStatus::arrived)
-        throw std::runtime_error(fmt::format("{}: the {} plan did not arrive: {}", scenario.path.string(),
-                                             to_string(method), run.plan.message));
+      const Run run = drive_corridor_open_loop(planner, scenario, model, o.seed, test, execution);
       collisions += run.collision.has_value();
       deviations[method == Method::classic].push_back(run.deviation.max_time_aligned);
       plot::SimulationPicture picture;
@@ -192,8 +175,9 @@ void run_corridor(const CorridorOptions& o, Context& context) {
   for (int m = 1; m >= 0; --m) {
     table += fmt::format("| {} (thesis, Table 7.1) |", m == 1 ? "classic" : "modified");
     for (int test = 0; test < o.runs; ++test)
-      table +=
-          test < 4 ? fmt::format(" {:.2f} |", m == 1 ? kThesisClassic[test] : kThesisModified[test]) : " |";
+      table += test < 4 ? fmt::format(" {:.2f} |",
+                                      m == 1 ? kThesisCorridorClassic[test] : kThesisCorridorModified[test])
+                        : " |";
     table += "\n";
   }
   const std::string markdown = fmt::format(

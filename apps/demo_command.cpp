@@ -17,24 +17,12 @@
 #include "tentacles/plot/loop_plot.hpp"
 #include "tentacles/plot/plan_plot.hpp"
 #include "tentacles/plot/simulation_plot.hpp"
+#include "thesis_experiments.hpp"
 #include "work_bounds.hpp"
 
 namespace tentacles::cli {
 
 namespace {
-
-// The thesis's biggest deviations (spec §9), one random map per speed set.
-const std::map<std::pair<int, Method>, std::string> kThesis = {
-    {{0, Method::modified}, "~0.1"}, {{0, Method::classic}, "~0.9"}, {{4, Method::modified}, "~0.4"},
-    {{4, Method::classic}, "~0.9"},  {{8, Method::modified}, "0.3"}, {{8, Method::classic}, "4"}};
-
-// The demo drives each chain by the thesis's model and by the realistic one at its documented figures,
-// seeded by the map's seed.
-struct DemoModels {
-  RobotModelParams thesis;
-  RobotModelParams realistic = documented_realistic_model();
-  explicit DemoModels(std::uint64_t seed) { realistic.noise_seed = seed; }
-};
 
 struct DemoOptions {
   std::string out = "demo-out";
@@ -61,10 +49,7 @@ void run_demo_in_loop(const DemoOptions& o, const LoopParams& loop, const std::s
   };
   for (int k : o.speed_sets)
     for (Method method : {Method::modified, Method::classic}) {
-      PlannerConfig config;
-      config.speed_set = k;
-      config.method = method;
-      config.control_period = 1.0 / loop.closed_loop.control_rate;
+      const PlannerConfig config = demo_planner_config(PlannerConfig{}, k, method, loop);
       const Planner planner(map, robot, config);
       const LoopRun ideal = run_loop(planner, planner.checker(), start, destination, thesis_model, loop);
       const LoopRun real = run_loop(planner, planner.checker(), start, destination, realistic, loop);
@@ -150,14 +135,10 @@ void run_demo(const DemoOptions& o, Context& context) {
   io::OutputSet out = output_directory(o.out, demo_files(o.speed_sets));
   if (context.check_only()) return;
 
-  // The chapter 6 setting: one seeded random map, 100 x 100 m at 50 cells/m, start (20, 25), destination (65,
-  // 55).
-  RandomMapParams map_params;
-  map_params.seed = o.seed;
-  const MotionState start{{20.0, 25.0, 0.0}, 0.0};
-  const Vec2 destination{65.0, 55.0};
-  const auto world =
-      std::make_shared<const World>(random_obstacle_world(map_params, {{20.0, 25.0}, destination}));
+  const DemoSetting setting = demo_setting(o.seed);
+  const MotionState& start = setting.start;
+  const Vec2 destination = setting.destination;
+  const auto& world = setting.world;
   if (loop.mode != LoopMode::open) return run_demo_in_loop(o, loop, world, start, destination, out, context);
   const auto map = std::make_shared<const CollisionMap>(world);
   // The thesis's simulated chair: its sets 4 and 8 (2.2 and 4.9 m/s) are beyond a real C300's top speed.
@@ -175,15 +156,11 @@ void run_demo(const DemoOptions& o, Context& context) {
   nlohmann::json json_rows = nlohmann::json::array();
   for (int k : o.speed_sets)
     for (Method method : {Method::modified, Method::classic}) {
-      PlannerConfig config = base;
-      config.speed_set = k;
-      config.method = method;
-      config.control_period = 1.0 / loop.closed_loop.control_rate;
+      const PlannerConfig config = demo_planner_config(base, k, method, loop);
       const Planner planner(map, robot, config);
-      const ExecutionParams execution = execution_params(
-          loop.closed_loop.control_rate, planner.speed_set().speed(), map_params.resolution, "demo map");
-      DemoRow row{k, method, plan_and_drive(planner, start, destination, thesis_model, execution),
-                  plan_and_drive(planner, start, destination, realistic, execution)};
+      const ExecutionParams execution = demo_execution(planner, setting, loop);
+      DemoRow row{k, method, drive_demo_open_loop(planner, setting, thesis_model, loop),
+                  drive_demo_open_loop(planner, setting, realistic, loop)};
       const std::string stem = fmt::format("set{}-{}", k, to_string(method));
       plot::SimulationPicture picture;
       picture.title = fmt::format(
@@ -210,7 +187,7 @@ void run_demo(const DemoOptions& o, Context& context) {
           d.max_time_aligned, row.realistic_model.deviation.max_time_aligned);
       auto run_json = io::run_to_json(row.thesis_model, planner, start, destination, thesis_model, execution);
       out.add(stem + ".json", json_text(run_json) + "\n");
-      const auto thesis = kThesis.find({k, method});
+      const auto thesis = thesis_demo_deviation(k, method);
       json_rows.push_back({{"speed_set", k},
                            {"speed", planner.speed_set().speed()},
                            {"method", std::string(to_string(method))},
@@ -221,7 +198,7 @@ void run_demo(const DemoOptions& o, Context& context) {
                            {"collided", row.thesis_model.collision.has_value()},
                            {"realistic_max_deviation", row.realistic_model.deviation.max_time_aligned},
                            {"realistic_collided", row.realistic_model.collision.has_value()},
-                           {"thesis_max_deviation", thesis == kThesis.end() ? "" : thesis->second}});
+                           {"thesis_max_deviation", thesis.value_or("")}});
       rows.push_back(std::move(row));
     }
 

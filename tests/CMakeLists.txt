@@ -38,6 +38,7 @@ if(TENTACLES_BUILD_APPS)
     test_cli_safety.cpp
     test_cli_loop.cpp
     test_cli_bench_nav.cpp
+    test_cli_figures.cpp
   )
   # The real binary for most tests; the commands library for the in-process checks (check-only mode).
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io tentacles_cli_commands

@@ -168,6 +168,10 @@ Figure::Figure(int width_px, int height_px) : canvas_(std::make_shared<Canvas>()
   cairo_paint(cr);
 }
 
+void Figure::crisp_edges() {
+  cairo_set_antialias(canvas_->cr, CAIRO_ANTIALIAS_NONE);
+}
+
 void Figure::title(const std::string& text) {
   cairo_t* cr = canvas_->cr;
   font(cr, 17.0, true);
