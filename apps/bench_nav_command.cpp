@@ -126,6 +126,16 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   if (layout == io::NavSuiteLayout::barn && robot == "jackal") {
     s.planner.speed_set = 1;
     s.planner.faster_speed_set = 2;
+    // Issue 13 points 5 and 7: a short straight reverse where no turn on the spot is free, and where the
+    // padded footprint overlaps something already, the recovery checked with the padding of its own slow
+    // manoeuvres (below).
+    s.planner.reverse_distance = 0.3;
+    s.planner.reverse_speed = 0.1;
+    s.planner.recovery_margin = 0.0;
+    // With those ways out, the dead-end look-ahead costs more than it saves: passing over the tentacles into
+    // a gap whose far side it finds blocked, it leaves the robot circling outside it (BARN: 10 no_progress
+    // runs with it, none without; 290 against 297 of 300 worlds reached).
+    s.planner.dead_end_check = false;
   }
   for (const std::string& setting : o.planner_settings) apply_planner_setting(s.planner, setting);
   s.loop.time_limit = s.rules.time_limit;
@@ -136,8 +146,18 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   const double speed =
       SpeedSet(s.planner.pattern, std::max(s.planner.speed_set, s.planner.faster_speed_set)).speed();
   s.padding = tracking_margin(s.robot, s.model, s.loop, speed, s.robot.footprint.circumscribed_radius());
+  // The planner pads the robot itself (footprint_margin), so that its recovery knows the robot as it is.
   s.planned = s.robot;
-  s.planned.footprint = inflate(s.robot.footprint, s.padding);
+  const double asked_margin = s.planner.footprint_margin;
+  s.planner.footprint_margin += s.padding;
+  // Issue 13 points 5 and 7: the recovery's margin bounds the tracking error of its turns and reverses (a
+  // set recovery_margin means: on, with the padding at the slower of them).
+  if (s.planner.recovery_margin >= 0.0)
+    s.planner.recovery_margin = std::min(
+        s.planner.footprint_margin,
+        asked_margin + std::max(s.planner.recovery_margin,
+                                tracking_margin(s.robot, s.model, s.loop, s.planner.reverse_speed,
+                                                s.robot.footprint.circumscribed_radius())));
   return s;
 }
 

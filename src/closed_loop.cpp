@@ -231,7 +231,7 @@ class Forecast {
       const double v = 0.5 * (between(from.speed, to.speed, time) + between(from.speed, to.speed, piece_end));
       ahead.state.pose = drive_ramp(ahead.state.pose, v, between(from.yaw_rate, to.yaw_rate, time),
                                     between(from.yaw_rate, to.yaw_rate, piece_end), piece_end - time);
-      ahead.length += v * (piece_end - time);
+      ahead.length += std::abs(v) * (piece_end - time);  // a reverse (issue 13 points 5, 7) counts too
       time = piece_end;
     }
     return ahead;
@@ -337,7 +337,10 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   if (config.pivot_recovery || config.final_approach_distance > 0.0 || params.goal_yaw)
     max_turn = std::max(max_turn, config.pivot_yaw_rate);
   const double max_yaw_rate = max_turn + 2.0 * noise / robot.track_width;
-  const double reach = fastest + noise + truth.robot().footprint.circumscribed_radius() * max_yaw_rate;
+  // Issue 13 points 5 and 7: the recovery's reverse.
+  const double reverse = config.pivot_recovery && config.reverse_distance > 0.0 ? config.reverse_speed : 0.0;
+  const double reach =
+      std::max(fastest, reverse) + noise + truth.robot().footprint.circumscribed_radius() * max_yaw_rate;
   FootprintMonitor monitor(truth, params.clearance_limit, reach, result);
 
   DifferentialDriveSimulator simulator(robot, model);
@@ -364,9 +367,10 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   std::optional<VelocityCommand> command;  // what the session decided, while it drives
   Claim command_claim = Claim::chosen;
   bool finished = false;
-  auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision) {
-    return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free,
-                                planner.checker(), params.clearance_limit, reach);
+  auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision,
+                         const CollisionChecker& checker) {
+    return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free, checker,
+                                params.clearance_limit, reach);
   };
 
   // One session update a tick (PlannerNode::on_control(), and replan() every ticks_per_replan ticks), a
@@ -387,8 +391,11 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     const auto started = std::chrono::steady_clock::now();
     const SessionUpdate update = session.update(
         input,
-        [&](const VelocityCommand& decision, const Tentacle&) { return drives_free(state, tick, decision); },
-        [&](const VelocityCommand& turn) { return drives_free(state, tick, turn); });
+        [&](const VelocityCommand& decision, const Tentacle&) {
+          return drives_free(state, tick, decision, planner.checker());
+        },
+        // Issue 13 points 5 and 7: with the checker that the session checked the manoeuvre with.
+        [&](const VelocityCommand& turn) { return drives_free(state, tick, turn, session.manoeuvre_checker()); });
     if (planning) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -396,10 +403,10 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
       result.planning_time_max = std::max(result.planning_time_max, seconds);
       ++result.planning_cycles;
     }
-    // Issue 13 point 5: a turn on the spot is (0, ω), or a stop before it.
+    // Issue 13 point 5: a turn on the spot is (0, ω), or a stop before it; points 5 and 7: a reverse (-v, 0).
     const bool turns =
         (update.status == SessionStatus::recovering || update.status == SessionStatus::turning) &&
-        update.command.yaw_rate != 0.0;
+        (update.command.yaw_rate != 0.0 || update.command.speed != 0.0);
     const bool drives =
         update.status == SessionStatus::driving || update.status == SessionStatus::committed || turns;
     command = drives ? std::optional<VelocityCommand>(update.command) : std::nullopt;

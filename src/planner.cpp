@@ -74,6 +74,13 @@ void validate(const PlannerConfig& c) {
   detail::require_in("final_approach_distance", c.final_approach_distance, 0.0, kMaxFinalApproachDistance,
                      "m");
   detail::require_above("yaw_tolerance", c.yaw_tolerance, 0.0, kMaxYawTolerance, "rad");
+  // Issue 13 points 5 and 7.
+  if (c.recovery_margin != -1.0 && !(c.recovery_margin >= 0.0 && c.recovery_margin <= c.footprint_margin))
+    detail::fail("recovery_margin", c.recovery_margin,
+                 "-1 (never) or in " + detail::interval(0.0, c.footprint_margin, "m") +
+                     " (at most footprint_margin)");
+  detail::require_in("reverse_distance", c.reverse_distance, 0.0, kMaxReverseDistance, "m");
+  detail::require_in("reverse_speed", c.reverse_speed, kMinSpeed, kMaxSpeed, "m/s");
   const SpeedSet set(c.pattern, c.speed_set);
   const double tightest = set.speed() * std::abs(set.curvature(0)) / c.sigma;
   if (!(tightest <= kMaxYawRate))
@@ -143,6 +150,8 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
     other.speed_set = speed_set;
     other.slower_speed_set = other.faster_speed_set = -1;
     other.footprint_margin = 0.0;
+    other.recovery_margin = -1.0;
+    other.reverse_distance = 0.0;
     const SpeedSet set(other.pattern, speed_set);
     if (checker_.robot().top_speed > 0.0 && set.speed() > checker_.robot().top_speed)
       throw InvalidArgument(fmt::format("{} = {}: v_k = {:.4g} m/s is above {}'s top speed of {:.4g} m/s",
@@ -168,6 +177,19 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
     if (other) other->routes_ = routes_;
   slower_ = std::move(slower);
   faster_ = std::move(faster);
+  // Issue 13 points 5 and 7: the recovery's checkers.
+  auto turned_around = [&](const Robot& facing) {
+    Robot turned = facing;
+    for (Vec2& v : turned.footprint.vertices) v = {-v.x, -v.y};
+    return std::make_shared<const CollisionChecker>(map, turned, config_.check_mode);
+  };
+  if (config_.recovery_margin >= 0.0)
+    recovery_checker_ = std::make_shared<const CollisionChecker>(
+        map, padded_robot(robot, config_.recovery_margin), config_.check_mode);
+  if (config_.reverse_distance > 0.0) {
+    reverse_checker_ = turned_around(checker_.robot());
+    if (recovery_checker_) recovery_reverse_checker_ = turned_around(recovery_checker_->robot());
+  }
   if (critics_.empty()) {
     critics_ = thesis_critics(config_.goal_weight, config_.time_weight);
     if (config_.heuristic == Heuristic::route) critics_[0].critic = std::make_shared<RouteCritic>();

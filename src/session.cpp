@@ -181,7 +181,8 @@ SessionUpdate PlanningSession::advance(const SessionInput& input, const Admissib
       if (std::abs(error) > config.yaw_tolerance) {
         committed_.reset();
         arriving_ = false;
-        turn_ = Turn{TurnKind::heading, *params_.goal_yaw, error > 0.0 ? 1 : -1};
+        turn_ = Turn{TurnKind::heading, *params_.goal_yaw, error > 0.0 ? 1 : -1, {}};
+        manoeuvre_checker_ = nullptr;
         if (input.plan) {
           if (std::optional<SessionUpdate> turning = drive_turn(input, admissible_turn)) return *turning;
         } else {
@@ -294,7 +295,8 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
         to_goal <= config.final_approach_distance && std::abs(bearing) > kFinalApproachBearing &&
         approach_turns_ < kMaxApproachTurns) {
       ++approach_turns_;
-      turn_ = Turn{TurnKind::approach, input.measured.pose.theta + bearing, bearing > 0.0 ? 1 : -1};
+      turn_ = Turn{TurnKind::approach, input.measured.pose.theta + bearing, bearing > 0.0 ? 1 : -1, {}};
+      manoeuvre_checker_ = nullptr;
       committed_.reset();
       arriving_ = false;
       if (std::optional<SessionUpdate> turning = drive_turn(input, admissible_turn)) {
@@ -307,6 +309,7 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
       committed_ = Commitment{t, verdict.checked_length, travelled_ahead + verdict.checked_length};
       arriving_ = verdict.arrives;
       ++chosen_steps_;
+      recoveries_ = 0;
       return decided(SessionStatus::driving, command, t, verdict.checked_length,
                      fmt::format("tentacle {}, zoom {:.2f}, {:.2f} m to go", t.index(), zoom,
                                  distance_between(destination_, input.measured.pose)));
@@ -360,18 +363,40 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
   if (config.pivot_recovery && online()) {
     if (std::abs(input.measured_speed) > kTurnAtRestSpeed) {
       why += "; stopping before a turn on the spot";
-    } else if (std::optional<Turn> turn = recovery_turn(input.measured.pose)) {
-      turn_ = turn;
-      if (std::optional<SessionUpdate> turning = drive_turn(input, admissible_turn)) {
-        turning->message = why + "; " + turning->message;
-        last_.message = turning->message;
-        turning->step = std::move(step);
-        return *turning;
-      }
-      if (turn_) why += "; the turn on the spot is done already";
-      turn_.reset();
     } else {
-      why += "; recovery failed: no turn on the spot of up to 165 degrees either way is free";
+      // Issue 13 points 5 and 7: where the planner's footprint overlaps something already, every way out
+      // would fail at its start: the recovery's own margin, if there is one.
+      const Pose& pose = input.measured.pose;
+      manoeuvre_checker_ = nullptr;
+      if (planner_->recovery_checker() &&
+          planner_->checker().sweep_rotation(pose, 0.0).reason != Elimination::none) {
+        manoeuvre_checker_ = planner_->recovery_checker();
+        why += fmt::format("; the footprint padded by {} m overlaps here: the recovery checks with {} m",
+                           config.footprint_margin, config.recovery_margin);
+      }
+      const CollisionChecker& checker = manoeuvre_checker();
+      // A reverse first when the last recoveries came to nothing (turns that alternate).
+      const bool reverse_first = config.reverse_distance > 0.0 && recoveries_ >= kRecoveriesBeforeReverse;
+      std::optional<Turn> way = reverse_first ? recovery_reverse(pose, checker) : std::nullopt;
+      if (!way) way = recovery_turn(pose, checker);
+      if (!way && config.reverse_distance > 0.0 && !reverse_first) way = recovery_reverse(pose, checker);
+      if (way) {
+        turn_ = way;
+        ++recoveries_;
+        if (std::optional<SessionUpdate> turning = drive_turn(input, admissible_turn)) {
+          turning->message = why + "; " + turning->message;
+          last_.message = turning->message;
+          turning->step = std::move(step);
+          return *turning;
+        }
+        if (turn_) why += "; the turn on the spot is done already";
+        turn_.reset();
+      } else {
+        why += config.reverse_distance > 0.0
+                   ? "; recovery failed: no turn on the spot of up to 165 degrees either way is free, nor a "
+                     "reverse"
+                   : "; recovery failed: no turn on the spot of up to 165 degrees either way is free";
+      }
     }
   }
   last_ = SessionUpdate{};
@@ -385,9 +410,9 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
 
 // Issue 13 point 5: the turn on the spot.
 
-std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& pose) const {
+std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& pose,
+                                                                    const CollisionChecker& checker) const {
   const PlannerConfig& config = planner_->config();
-  const CollisionChecker& checker = planner_->checker();
   const SpeedSet& set = planner_->speed_set();
   constexpr double kStep = std::numbers::pi / 12.0;  // 15 degrees
   constexpr int kMostSteps = 11;                     // 165 degrees: the direction of a turn stays clear
@@ -418,17 +443,82 @@ std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& 
       if (score > best_score || (score == best_score && bearing < best_bearing)) {
         best_score = score;
         best_bearing = bearing;
-        best = Turn{TurnKind::recovery, heading, direction};
+        best = Turn{TurnKind::recovery, heading, direction, {}};
       }
     }
   }
   return best;
 }
 
+std::optional<PlanningSession::Turn> PlanningSession::recovery_reverse(const Pose& pose,
+                                                                       const CollisionChecker& checker) const {
+  const PlannerConfig& config = planner_->config();
+  const CollisionChecker* reverse = planner_->reverse_checker(checker);
+  if (!reverse) return std::nullopt;
+  // The footprint turned by π, driven forward from the pose turned by π: the robot driven straight back.
+  const double length = config.reverse_distance + kReverseStopAllowance;
+  const Tentacle back(Method::classic, MotionState{{pose.x, pose.y, pose.theta + std::numbers::pi}, 0.0},
+                      TentacleSpec{planner_->speed_set().straight_index(), config.reverse_speed, 0.0, length,
+                                   checker.robot().rotational_acceleration});
+  const SweepResult swept = reverse->sweep(back, length);
+  const double free = swept.reason == Elimination::none ? length : swept.free_length;
+  const double target = std::min(config.reverse_distance, free - kReverseStopAllowance);
+  if (!(target >= kMinReverse)) return std::nullopt;
+  return Turn{TurnKind::reverse, target, -1, pose};
+}
+
+std::optional<SessionUpdate> PlanningSession::drive_reverse(const SessionInput& input,
+                                                            const AdmissibleTurn& admissible_turn) {
+  const PlannerConfig& config = planner_->config();
+  const Turn turn = *turn_;
+  const Pose& pose = input.measured.pose;
+  // Driven back so far, along the heading it started at [m].
+  const double back =
+      -((pose.x - turn.from.x) * std::cos(turn.from.theta) + (pose.y - turn.from.y) * std::sin(turn.from.theta));
+  const double left = turn.target - back;
+  // Done once a stop would end at the target: what the measured speed coasts until a stop takes effect.
+  if (left <= kMinReverse / 2.0 + std::abs(input.measured_speed) * 0.2) return std::nullopt;
+  auto decided = [&](const VelocityCommand& command, std::string message) {
+    committed_.reset();
+    arriving_ = false;
+    last_ = SessionUpdate{};
+    last_.status = SessionStatus::recovering;
+    last_.command = command;
+    last_.message = std::move(message);
+    SessionUpdate out = last_;
+    return out;
+  };
+  if (input.measured_speed > kTurnAtRestSpeed)
+    return decided({}, fmt::format("recovery: stopping before a reverse of {:.2f} m", left));
+  const CollisionChecker& checker = manoeuvre_checker();
+  const double length = left + kReverseStopAllowance;
+  const Tentacle rest(Method::classic, MotionState{{pose.x, pose.y, pose.theta + std::numbers::pi}, 0.0},
+                      TentacleSpec{planner_->speed_set().straight_index(), config.reverse_speed, 0.0, length,
+                                   checker.robot().rotational_acceleration});
+  const SweepResult swept = planner_->reverse_checker(checker)->sweep(rest, length);
+  if (swept.reason != Elimination::none) {
+    turn_.reset();
+    return stop(SessionStatus::blocked,
+                fmt::format("recovery failed: the reverse of {:.2f} m is blocked ({}) {:.2f} m into it: stopping",
+                            left, to_string(swept.reason), swept.arc_length));
+  }
+  const VelocityCommand command{-config.reverse_speed, 0.0};
+  if (admissible_turn && !admissible_turn(command)) {
+    turn_.reset();
+    return stop(SessionStatus::blocked,
+                fmt::format("recovery failed: the reverse at {:.2f} m/s is vetoed: what the robot would drive "
+                            "under it is not proven free: stopping",
+                            command.speed));
+  }
+  return decided(command, fmt::format("recovery: reversing at {:.2f} m/s, {:.2f} m to go",
+                                      config.reverse_speed, left));
+}
+
 std::optional<SessionUpdate> PlanningSession::drive_turn(const SessionInput& input,
                                                          const AdmissibleTurn& admissible_turn) {
   const PlannerConfig& config = planner_->config();
   const Turn turn = *turn_;
+  if (turn.kind == TurnKind::reverse) return drive_reverse(input, admissible_turn);
   const Pose& pose = input.measured.pose;
   const double error = std::remainder(turn.target - pose.theta, 2.0 * std::numbers::pi);
   // Done where a stop now would end: the yaw rate in the turn's direction brakes at α over ω² / 2α.
@@ -470,7 +560,7 @@ std::optional<SessionUpdate> PlanningSession::drive_turn(const SessionInput& inp
   // The rest of the turn, and what braking the measured yaw rate needs past it.
   const double braking = yaw_rate * yaw_rate / (2.0 * alpha);
   const double sweep = turn.direction * std::min(std::abs(error) + braking, 4.0 * std::numbers::pi);
-  const RotationSweepResult swept = planner_->checker().sweep_rotation(pose, sweep);
+  const RotationSweepResult swept = manoeuvre_checker().sweep_rotation(pose, sweep);
   if (swept.reason != Elimination::none)
     return refused(fmt::format("the turn on the spot of {:.2f} rad is blocked ({}) {:.2f} rad into it", sweep,
                                to_string(swept.reason), std::abs(swept.turned)));

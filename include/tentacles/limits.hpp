@@ -78,6 +78,8 @@ inline constexpr double kMaxCommitmentTolerance = 10.0;  // off the committed te
 inline constexpr double kMaxFootprintMargin = 1.0;          // PlannerConfig::footprint_margin [m]
 inline constexpr double kMaxFinalApproachDistance = 100.0;  // PlannerConfig::final_approach_distance [m]
 inline constexpr double kMaxYawTolerance = 1.0;             // PlannerConfig::yaw_tolerance [rad]
+// Issue 13 points 5 and 7: the recovery's straight reverse (PlannerConfig::reverse_distance) [m].
+inline constexpr double kMaxReverseDistance = 10.0;
 // The loop modes (replanning.hpp).
 inline constexpr double kMaxReplanDeviation = 10.0;  // D, the path error that triggers a re-plan [m]
 inline constexpr int kMaxReplans = 100000;           // re-plans of one run

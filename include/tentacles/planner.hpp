@@ -91,6 +91,15 @@ class Planner {
   /// not set: the same map, robot, critics, prerequisites and route, at that set.
   const Planner* slower() const { return slower_.get(); }
   const Planner* faster() const { return faster_.get(); }
+  /// Issue 13 points 5 and 7: the checker of the recovery where the planner's footprint overlaps something at
+  /// the measured pose, the robot padded by PlannerConfig::recovery_margin (null when that is -1).
+  const CollisionChecker* recovery_checker() const { return recovery_checker_.get(); }
+  /// The checker whose footprint is `checker`'s (the planner's or recovery_checker()) turned by π: a forward
+  /// sweep of it from (x, y, θ + π) is the robot's straight reverse from (x, y, θ). Null when
+  /// PlannerConfig::reverse_distance is 0.
+  const CollisionChecker* reverse_checker(const CollisionChecker& checker) const {
+    return &checker == recovery_checker_.get() ? recovery_reverse_checker_.get() : reverse_checker_.get();
+  }
 
  private:
   StepResult step_at_set(const MotionState& state, Vec2 destination, double zoom, double travelled_length,
@@ -105,6 +114,8 @@ class Planner {
   SelectionTally empty_tally_;                                      // their reasons, each counted 0
   std::shared_ptr<const RouteCache> routes_;        // heuristic route: the routes built so far; else null
   std::shared_ptr<const Planner> slower_, faster_;  // issue 13 point 4 (b); null when not set
+  // Issue 13 points 5 and 7; null when not set.
+  std::shared_ptr<const CollisionChecker> recovery_checker_, reverse_checker_, recovery_reverse_checker_;
 };
 
 /// Where a tentacle first comes within `tolerance` (in [0, 100] m) of `destination` (|x|, |y| <= 1e8 m),

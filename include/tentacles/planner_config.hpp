@@ -82,6 +82,19 @@ struct PlannerConfig {
   // places. Every set's tentacle is driven at its own v_k.
   int slower_speed_set = -1;  // -1, or in 0..speed_set - 1
   int faster_speed_set = -1;  // -1, or in speed_set + 1..speed_set_count - 1, within the robot's top speed
+  // Issue 13 points 5 and 7, beyond the thesis: more ways out for pivot_recovery (online sessions only); off
+  // by default. Every manoeuvre below is checked with the footprint, and vetted by the caller's forecast,
+  // as a turn on the spot is (PlanningSession::update); none ever checks with less than the robot's own
+  // footprint (footprint_margin 0).
+  // Where the footprint padded by footprint_margin already overlaps something at the measured pose (so that
+  // every tentacle, turn and reverse fails at its start), the recovery checks its turn or reverse with the
+  // footprint padded by this margin instead [m]: -1 (the default) is never, else in [0, footprint_margin]. Use
+  // the tracking error of a slow manoeuvre (tracking_margin() at pivot and reverse speeds).
+  double recovery_margin = -1.0;
+  // When no turn on the spot is free (or the last recovery turns came to nothing), drive straight back up to
+  // this far [m], in [0, 10] (0: never), at reverse_speed, its footprint swept backwards, then plan again.
+  double reverse_distance = 0.0;
+  double reverse_speed = 0.1;  // [m/s], in [0.01, 50]
   CheckMode check_mode = CheckMode::fast;
   CandidateChecks candidate_checks = CandidateChecks::until_chosen;
 };

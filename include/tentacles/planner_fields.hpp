@@ -61,6 +61,10 @@ void visit_planner_fields(Config& config, Visit&& visit) {
   // Issue 13 point 4 (b): a change of speed set.
   visit("slower_speed_set", config.slower_speed_set);
   visit("faster_speed_set", config.faster_speed_set);
+  // Issue 13 points 5 and 7: more ways out of a recovery.
+  visit("recovery_margin", config.recovery_margin);
+  visit("reverse_distance", config.reverse_distance);
+  visit("reverse_speed", config.reverse_speed);
 }
 
 }  // namespace tentacles

@@ -69,6 +69,12 @@ inline constexpr double kTurnAtRestSpeed = 0.02;
 inline constexpr double kFinalApproachBearing = 0.35;
 /// Final-approach turns per session, at most.
 inline constexpr int kMaxApproachTurns = 3;
+/// Issue 13 points 5 and 7: a straight reverse of the recovery is at least this long [m] ...
+inline constexpr double kMinReverse = 0.05;
+/// ... and keeps this much free behind its end, for the stop [m].
+inline constexpr double kReverseStopAllowance = 0.05;
+/// After this many recovery manoeuvres with no chosen tentacle between them, a reverse comes before a turn.
+inline constexpr int kRecoveriesBeforeReverse = 2;
 
 /// One control cycle's input.
 struct SessionInput {
@@ -180,6 +186,12 @@ class PlanningSession {
   int committed_steps() const { return committed_steps_; }  // updates that drove on along the commitment
   int vetoed() const { return vetoed_; }                    // chosen tentacles that `admissible` refused
   SessionStatus status() const { return status_; }          // of the last update
+  /// Issue 13 points 5 and 7: the checker that the turn or reverse in progress is checked with (the
+  /// planner's, or its recovery_checker() where the planner's footprint overlaps something at the measured
+  /// pose); a caller's AdmissibleTurn vets the manoeuvre with it.
+  const CollisionChecker& manoeuvre_checker() const {
+    return manoeuvre_checker_ ? *manoeuvre_checker_ : planner_->checker();
+  }
 
  private:
   struct Commitment {
@@ -189,13 +201,18 @@ class PlanningSession {
   };
 
   // Issue 13 point 5: a turn on the spot in progress.
-  enum class TurnKind : std::uint8_t { recovery, approach, heading };
+  // Issue 13 points 5 and 7: reverse, a straight reverse (PlannerConfig::reverse_distance).
+  enum class TurnKind : std::uint8_t { recovery, approach, heading, reverse };
   struct Turn {
     TurnKind kind;
-    double target;  // the heading to reach [rad]
-    int direction;  // +1 counter-clockwise, -1 clockwise
+    double target;  // the heading to reach [rad]; reverse: the length to drive back [m]
+    int direction;  // +1 counter-clockwise, -1 clockwise; reverse: -1
+    Pose from;      // reverse: where it started
   };
-  std::optional<Turn> recovery_turn(const Pose& pose) const;
+  std::optional<Turn> recovery_turn(const Pose& pose, const CollisionChecker& checker) const;
+  // Issue 13 points 5 and 7: a straight reverse from `pose`, when one of at least kMinReverse is free.
+  std::optional<Turn> recovery_reverse(const Pose& pose, const CollisionChecker& checker) const;
+  std::optional<SessionUpdate> drive_reverse(const SessionInput& input, const AdmissibleTurn& admissible_turn);
   // The turn's update, or empty when it is done (within yaw_tolerance, or past its target).
   std::optional<SessionUpdate> drive_turn(const SessionInput& input, const AdmissibleTurn& admissible_turn);
   bool online() const { return params_.progress_timeout != INFINITY; }
@@ -230,6 +247,9 @@ class PlanningSession {
   // Issue 13 point 5.
   std::optional<Turn> turn_;  // the turn on the spot in progress
   int approach_turns_ = 0;    // final-approach turns so far, at most kMaxApproachTurns
+  // Issue 13 points 5 and 7.
+  const CollisionChecker* manoeuvre_checker_ = nullptr;  // null: the planner's
+  int recoveries_ = 0;  // recovery manoeuvres since the last chosen tentacle
 };
 
 }  // namespace tentacles
