@@ -153,11 +153,11 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   // Issue 13 points 5 and 7: the recovery's margin bounds the tracking error of its turns and reverses (a
   // set recovery_margin means: on, with the padding at the slower of them).
   if (s.planner.recovery_margin >= 0.0)
-    s.planner.recovery_margin = std::min(
-        s.planner.footprint_margin,
-        asked_margin + std::max(s.planner.recovery_margin,
-                                tracking_margin(s.robot, s.model, s.loop, s.planner.reverse_speed,
-                                                s.robot.footprint.circumscribed_radius())));
+    s.planner.recovery_margin =
+        std::min(s.planner.footprint_margin,
+                 asked_margin + std::max(s.planner.recovery_margin,
+                                         tracking_margin(s.robot, s.model, s.loop, s.planner.reverse_speed,
+                                                         s.robot.footprint.circumscribed_radius())));
   return s;
 }
 

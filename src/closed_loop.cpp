@@ -328,10 +328,10 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   for (const Planner* set : {&planner, planner.slower(), planner.faster()})
     if (set) {
       fastest = std::max(fastest, set->speed_set().speed());
-      max_turn = std::max(max_turn, config.method == Method::dwa ? config.dwa.max_vel_theta
-                                                                 : set->speed_set().speed() *
-                                                                       std::abs(set->speed_set().curvature(0)) /
-                                                                       config.sigma);
+      max_turn = std::max(
+          max_turn, config.method == Method::dwa
+                        ? config.dwa.max_vel_theta
+                        : set->speed_set().speed() * std::abs(set->speed_set().curvature(0)) / config.sigma);
     }
   // Issue 13 point 5: the turn on the spot.
   if (config.pivot_recovery || config.final_approach_distance > 0.0 || params.goal_yaw)
@@ -369,8 +369,8 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   bool finished = false;
   auto drives_free = [&](const RobotState& state, long tick, const VelocityCommand& decision,
                          const CollisionChecker& checker) {
-    return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free, checker,
-                                params.clearance_limit, reach);
+    return forecast.drives_free(state, tick, decision, params.ticks_per_replan, params.keep_stop_free,
+                                checker, params.clearance_limit, reach);
   };
 
   // One session update a tick (PlannerNode::on_control(), and replan() every ticks_per_replan ticks), a
@@ -395,7 +395,9 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
           return drives_free(state, tick, decision, planner.checker());
         },
         // Issue 13 points 5 and 7: with the checker that the session checked the manoeuvre with.
-        [&](const VelocityCommand& turn) { return drives_free(state, tick, turn, session.manoeuvre_checker()); });
+        [&](const VelocityCommand& turn) {
+          return drives_free(state, tick, turn, session.manoeuvre_checker());
+        });
     if (planning) {
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

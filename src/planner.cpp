@@ -76,9 +76,9 @@ void validate(const PlannerConfig& c) {
   detail::require_above("yaw_tolerance", c.yaw_tolerance, 0.0, kMaxYawTolerance, "rad");
   // Issue 13 points 5 and 7.
   if (c.recovery_margin != -1.0 && !(c.recovery_margin >= 0.0 && c.recovery_margin <= c.footprint_margin))
-    detail::fail("recovery_margin", c.recovery_margin,
-                 "-1 (never) or in " + detail::interval(0.0, c.footprint_margin, "m") +
-                     " (at most footprint_margin)");
+    detail::fail(
+        "recovery_margin", c.recovery_margin,
+        "-1 (never) or in " + detail::interval(0.0, c.footprint_margin, "m") + " (at most footprint_margin)");
   detail::require_in("reverse_distance", c.reverse_distance, 0.0, kMaxReverseDistance, "m");
   detail::require_in("reverse_speed", c.reverse_speed, kMinSpeed, kMaxSpeed, "m/s");
   const SpeedSet set(c.pattern, c.speed_set);

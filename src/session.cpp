@@ -450,8 +450,8 @@ std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& 
   return best;
 }
 
-std::optional<PlanningSession::Turn> PlanningSession::recovery_reverse(const Pose& pose,
-                                                                       const CollisionChecker& checker) const {
+std::optional<PlanningSession::Turn> PlanningSession::recovery_reverse(
+    const Pose& pose, const CollisionChecker& checker) const {
   const PlannerConfig& config = planner_->config();
   const CollisionChecker* reverse = planner_->reverse_checker(checker);
   if (!reverse) return std::nullopt;
@@ -473,8 +473,8 @@ std::optional<SessionUpdate> PlanningSession::drive_reverse(const SessionInput& 
   const Turn turn = *turn_;
   const Pose& pose = input.measured.pose;
   // Driven back so far, along the heading it started at [m].
-  const double back =
-      -((pose.x - turn.from.x) * std::cos(turn.from.theta) + (pose.y - turn.from.y) * std::sin(turn.from.theta));
+  const double back = -((pose.x - turn.from.x) * std::cos(turn.from.theta) +
+                        (pose.y - turn.from.y) * std::sin(turn.from.theta));
   const double left = turn.target - back;
   // Done once a stop would end at the target: what the measured speed coasts until a stop takes effect.
   if (left <= kMinReverse / 2.0 + std::abs(input.measured_speed) * 0.2) return std::nullopt;
@@ -498,20 +498,22 @@ std::optional<SessionUpdate> PlanningSession::drive_reverse(const SessionInput& 
   const SweepResult swept = planner_->reverse_checker(checker)->sweep(rest, length);
   if (swept.reason != Elimination::none) {
     turn_.reset();
-    return stop(SessionStatus::blocked,
-                fmt::format("recovery failed: the reverse of {:.2f} m is blocked ({}) {:.2f} m into it: stopping",
-                            left, to_string(swept.reason), swept.arc_length));
+    return stop(
+        SessionStatus::blocked,
+        fmt::format("recovery failed: the reverse of {:.2f} m is blocked ({}) {:.2f} m into it: stopping",
+                    left, to_string(swept.reason), swept.arc_length));
   }
   const VelocityCommand command{-config.reverse_speed, 0.0};
   if (admissible_turn && !admissible_turn(command)) {
     turn_.reset();
-    return stop(SessionStatus::blocked,
-                fmt::format("recovery failed: the reverse at {:.2f} m/s is vetoed: what the robot would drive "
-                            "under it is not proven free: stopping",
-                            command.speed));
+    return stop(
+        SessionStatus::blocked,
+        fmt::format("recovery failed: the reverse at {:.2f} m/s is vetoed: what the robot would drive "
+                    "under it is not proven free: stopping",
+                    command.speed));
   }
-  return decided(command, fmt::format("recovery: reversing at {:.2f} m/s, {:.2f} m to go",
-                                      config.reverse_speed, left));
+  return decided(
+      command, fmt::format("recovery: reversing at {:.2f} m/s, {:.2f} m to go", config.reverse_speed, left));
 }
 
 std::optional<SessionUpdate> PlanningSession::drive_turn(const SessionInput& input,

@@ -29,8 +29,8 @@ struct PlannerConfig {
   Heuristic heuristic = Heuristic::euclidean;
   double route_wall_weight = 2.0;  // the route's wall cost at the inscribed radius [-], in [0, 100]
   double route_wall_decay = 0.5;   // the distance over which it falls by e [m], in (0, 100]
-  double clearance_weight = 0.0;  // beyond the thesis: weight of ClearanceCritic's shortfall [1/m], in [0,
-                                  // 1e6]; 0 (the thesis's heuristic) leaves it out
+  double clearance_weight = 0.0;   // beyond the thesis: weight of ClearanceCritic's shortfall [1/m], in [0,
+                                   // 1e6]; 0 (the thesis's heuristic) leaves it out
   double wanted_clearance = 0.3;  // the clearance below which ClearanceCritic scores a shortfall [m], (0, 10]
   double arrival_tolerance = 5.0;  // arrived within this distance of the destination [m], in (0, 100]
   int max_iterations = 500;        // the loop always ends after this many tentacles, in 1..10000
@@ -41,8 +41,8 @@ struct PlannerConfig {
   bool dead_end_check = true;  // beyond the thesis: never choose a tentacle from whose end every tentacle is
                                // blocked, when another candidate has a way on
   // Issue 13 point 2, beyond the thesis: the footprint padded by this margin on every side for every
-  // collision check, the route's inflation and the clearance critic (padded_robot(), robot.hpp) [m], in [0, 1]; 0
-  // (the default) checks the footprint as it is.
+  // collision check, the route's inflation and the clearance critic (padded_robot(), robot.hpp) [m], in [0,
+  // 1]; 0 (the default) checks the footprint as it is.
   double footprint_margin = 0.0;
   // Issue 13 point 5, beyond the thesis (the thesis's second item of future work); all off by default, and
   // only in an online session (a finite progress_timeout: the receding horizon and drive_closed_loop).
@@ -88,8 +88,8 @@ struct PlannerConfig {
   // footprint (footprint_margin 0).
   // Where the footprint padded by footprint_margin already overlaps something at the measured pose (so that
   // every tentacle, turn and reverse fails at its start), the recovery checks its turn or reverse with the
-  // footprint padded by this margin instead [m]: -1 (the default) is never, else in [0, footprint_margin]. Use
-  // the tracking error of a slow manoeuvre (tracking_margin() at pivot and reverse speeds).
+  // footprint padded by this margin instead [m]: -1 (the default) is never, else in [0, footprint_margin].
+  // Use the tracking error of a slow manoeuvre (tracking_margin() at pivot and reverse speeds).
   double recovery_margin = -1.0;
   // When no turn on the spot is free (or the last recovery turns came to nothing), drive straight back up to
   // this far [m], in [0, 10] (0: never), at reverse_speed, its footprint swept backwards, then plan again.

@@ -165,7 +165,13 @@ class PlanningSession {
   /// the turn again (with what braking the measured yaw rate needs), and asks `admissible_turn`; the command
   /// slows to arrive at the target (ω = min(pivot_yaw_rate, sqrt(2 α |error|))); once a stop would end within
   /// yaw_tolerance of it (or past it: the measured yaw rate coasts ω² / 2α further) the session plans again.
-  /// No free turn: blocked, saying so.
+  /// No free turn: blocked, saying so. Issue 13 points 5 and 7: with PlannerConfig::reverse_distance, where
+  /// no turn is free (or first, after kRecoveriesBeforeReverse recoveries with no chosen tentacle), a
+  /// straight reverse (-reverse_speed, 0), as far as the footprint swept backwards from the measured pose
+  /// (Planner::reverse_checker()) is free less kReverseStopAllowance, at most reverse_distance and at least
+  /// kMinReverse, each planning update sweeping the rest again and asking `admissible_turn`. With
+  /// recovery_margin, where the planner's footprint overlaps something at the measured pose, the turn and the
+  /// reverse are checked with Planner::recovery_checker() instead (manoeuvre_checker()).
   SessionUpdate update(const SessionInput& input, const Admissible& admissible = {},
                        const AdmissibleTurn& admissible_turn = {});
 
@@ -212,7 +218,8 @@ class PlanningSession {
   std::optional<Turn> recovery_turn(const Pose& pose, const CollisionChecker& checker) const;
   // Issue 13 points 5 and 7: a straight reverse from `pose`, when one of at least kMinReverse is free.
   std::optional<Turn> recovery_reverse(const Pose& pose, const CollisionChecker& checker) const;
-  std::optional<SessionUpdate> drive_reverse(const SessionInput& input, const AdmissibleTurn& admissible_turn);
+  std::optional<SessionUpdate> drive_reverse(const SessionInput& input,
+                                             const AdmissibleTurn& admissible_turn);
   // The turn's update, or empty when it is done (within yaw_tolerance, or past its target).
   std::optional<SessionUpdate> drive_turn(const SessionInput& input, const AdmissibleTurn& admissible_turn);
   bool online() const { return params_.progress_timeout != INFINITY; }
@@ -249,7 +256,7 @@ class PlanningSession {
   int approach_turns_ = 0;    // final-approach turns so far, at most kMaxApproachTurns
   // Issue 13 points 5 and 7.
   const CollisionChecker* manoeuvre_checker_ = nullptr;  // null: the planner's
-  int recoveries_ = 0;  // recovery manoeuvres since the last chosen tentacle
+  int recoveries_ = 0;                                   // recovery manoeuvres since the last chosen tentacle
 };
 
 }  // namespace tentacles
