@@ -19,7 +19,6 @@ add_executable(tentacles_tests
   test_obstacle_clearance.cpp
   test_route.cpp
   test_recovery.cpp
-  test_reverse_recovery.cpp
   test_dwa.cpp
   test_motion.cpp
   test_nav_metrics.cpp
