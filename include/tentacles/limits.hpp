@@ -81,6 +81,8 @@ inline constexpr double kMaxYawTolerance = 1.0;             // PlannerConfig::ya
 // Issue 13 point 7 (MRPB): the footprint's growth between a sweep's samples, when set.
 inline constexpr double kMinSweepMargin = 0.001;  // PlannerConfig::sweep_margin [m]
 inline constexpr double kMaxSweepMargin = 1.0;    // [m]
+// Issue 13 points 5 and 7: the recovery's straight reverse (PlannerConfig::reverse_distance) [m].
+inline constexpr double kMaxReverseDistance = 10.0;
 // The loop modes (replanning.hpp).
 inline constexpr double kMaxReplanDeviation = 10.0;  // D, the path error that triggers a re-plan [m]
 inline constexpr int kMaxReplans = 100000;           // re-plans of one run

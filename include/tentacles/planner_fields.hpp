@@ -67,6 +67,10 @@ void visit_planner_fields(Config& config, Visit&& visit) {
   visit("linear_deceleration", config.linear_deceleration);
   // Issue 13 point 7 (MRPB): the sweep's margin.
   visit("sweep_margin", config.sweep_margin);
+  // Issue 13 points 5 and 7: more ways out of a recovery.
+  visit("recovery_margin", config.recovery_margin);
+  visit("reverse_distance", config.reverse_distance);
+  visit("reverse_speed", config.reverse_speed);
 }
 
 }  // namespace tentacles

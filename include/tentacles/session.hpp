@@ -79,6 +79,12 @@ inline constexpr double kTurnAtRestSpeed = 0.02;
 inline constexpr double kFinalApproachBearing = 0.35;
 /// Final-approach turns per session, at most.
 inline constexpr int kMaxApproachTurns = 3;
+/// Issue 13 points 5 and 7: a straight reverse of the recovery is at least this long [m] ...
+inline constexpr double kMinReverse = 0.05;
+/// ... and keeps this much free behind its end, for the stop [m].
+inline constexpr double kReverseStopAllowance = 0.05;
+/// After this many recovery manoeuvres with no chosen tentacle between them, a reverse comes before a turn.
+inline constexpr int kRecoveriesBeforeReverse = 2;
 
 /// One control cycle's input.
 struct SessionInput {
@@ -169,7 +175,13 @@ class PlanningSession {
   /// the turn again (with what braking the measured yaw rate needs), and asks `admissible_turn`; the command
   /// slows to arrive at the target (ω = min(pivot_yaw_rate, sqrt(2 α |error|))); once a stop would end within
   /// yaw_tolerance of it (or past it: the measured yaw rate coasts ω² / 2α further) the session plans again.
-  /// No free turn: blocked, saying so.
+  /// No free turn: blocked, saying so. Issue 13 points 5 and 7: with PlannerConfig::reverse_distance, where
+  /// no turn is free (or first, after kRecoveriesBeforeReverse recoveries with no chosen tentacle), a
+  /// straight reverse (-reverse_speed, 0), as far as the footprint swept backwards from the measured pose
+  /// (Planner::reverse_checker()) is free less kReverseStopAllowance, at most reverse_distance and at least
+  /// kMinReverse, each planning update sweeping the rest again and asking `admissible_turn`. With
+  /// recovery_margin, where the planner's footprint overlaps something at the measured pose, the turn and the
+  /// reverse are checked with Planner::recovery_checker() instead (manoeuvre_checker()).
   SessionUpdate update(const SessionInput& input, const Admissible& admissible = {},
                        const AdmissibleTurn& admissible_turn = {});
 
@@ -190,6 +202,12 @@ class PlanningSession {
   int committed_steps() const { return committed_steps_; }  // updates that drove on along the commitment
   int vetoed() const { return vetoed_; }                    // chosen tentacles that `admissible` refused
   SessionStatus status() const { return status_; }          // of the last update
+  /// Issue 13 points 5 and 7: the checker that the turn or reverse in progress is checked with (the
+  /// planner's, or its recovery_checker() where the planner's footprint overlaps something at the measured
+  /// pose); a caller's AdmissibleTurn vets the manoeuvre with it.
+  const CollisionChecker& manoeuvre_checker() const {
+    return manoeuvre_checker_ ? *manoeuvre_checker_ : planner_->checker();
+  }
 
  private:
   struct Commitment {
@@ -199,13 +217,19 @@ class PlanningSession {
   };
 
   // Issue 13 point 5: a turn on the spot in progress.
-  enum class TurnKind : std::uint8_t { recovery, approach, heading };
+  // Issue 13 points 5 and 7: reverse, a straight reverse (PlannerConfig::reverse_distance).
+  enum class TurnKind : std::uint8_t { recovery, approach, heading, reverse };
   struct Turn {
     TurnKind kind;
-    double target;  // the heading to reach [rad]
-    int direction;  // +1 counter-clockwise, -1 clockwise
+    double target;  // the heading to reach [rad]; reverse: the length to drive back [m]
+    int direction;  // +1 counter-clockwise, -1 clockwise; reverse: -1
+    Pose from;      // reverse: where it started
   };
-  std::optional<Turn> recovery_turn(const Pose& pose) const;
+  std::optional<Turn> recovery_turn(const Pose& pose, const CollisionChecker& checker) const;
+  // Issue 13 points 5 and 7: a straight reverse from `pose`, when one of at least kMinReverse is free.
+  std::optional<Turn> recovery_reverse(const Pose& pose, const CollisionChecker& checker) const;
+  std::optional<SessionUpdate> drive_reverse(const SessionInput& input,
+                                             const AdmissibleTurn& admissible_turn);
   // The turn's update, or empty when it is done (within yaw_tolerance, or past its target).
   std::optional<SessionUpdate> drive_turn(const SessionInput& input, const AdmissibleTurn& admissible_turn);
   bool online() const { return params_.progress_timeout != INFINITY; }
@@ -243,6 +267,9 @@ class PlanningSession {
 
   // Issue 13 point 4 (a): when the tentacle in force was decided (its profile's time 0) [s].
   double decided_time_ = 0.0;
+  // Issue 13 points 5 and 7.
+  const CollisionChecker* manoeuvre_checker_ = nullptr;  // null: the planner's
+  int recoveries_ = 0;                                   // recovery manoeuvres since the last chosen tentacle
 };
 
 }  // namespace tentacles
