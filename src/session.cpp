@@ -412,10 +412,8 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
         if (turn_) why += "; the turn on the spot is done already";
         turn_.reset();
       } else {
-        why += config.reverse_distance > 0.0
-                   ? "; recovery failed: no turn on the spot of up to 165 degrees either way is free, nor a "
-                     "reverse"
-                   : "; recovery failed: no turn on the spot of up to 165 degrees either way is free";
+        why += "; recovery failed: no turn on the spot of up to 165 degrees either way is free";
+        if (config.reverse_distance > 0.0) why += ", nor a reverse";
       }
     }
   }
@@ -470,17 +468,22 @@ std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& 
   return best;
 }
 
+SweepResult PlanningSession::sweep_back(const Pose& pose, double length, const CollisionChecker& checker,
+                                        const CollisionChecker& reverse) const {
+  // The footprint turned by π, driven forward from the pose turned by π: the robot driven straight back.
+  const Tentacle back(Method::classic, MotionState{{pose.x, pose.y, pose.theta + std::numbers::pi}, 0.0},
+                      TentacleSpec{planner_->speed_set().straight_index(), planner_->config().reverse_speed,
+                                   0.0, length, checker.robot().rotational_acceleration});
+  return reverse.sweep(back, length);
+}
+
 std::optional<PlanningSession::Turn> PlanningSession::recovery_reverse(
     const Pose& pose, const CollisionChecker& checker) const {
   const PlannerConfig& config = planner_->config();
   const CollisionChecker* reverse = planner_->reverse_checker(checker);
   if (!reverse) return std::nullopt;
-  // The footprint turned by π, driven forward from the pose turned by π: the robot driven straight back.
   const double length = config.reverse_distance + kReverseStopAllowance;
-  const Tentacle back(Method::classic, MotionState{{pose.x, pose.y, pose.theta + std::numbers::pi}, 0.0},
-                      TentacleSpec{planner_->speed_set().straight_index(), config.reverse_speed, 0.0, length,
-                                   checker.robot().rotational_acceleration});
-  const SweepResult swept = reverse->sweep(back, length);
+  const SweepResult swept = sweep_back(pose, length, checker, *reverse);
   const double free = swept.reason == Elimination::none ? length : swept.free_length;
   const double target = std::min(config.reverse_distance, free - kReverseStopAllowance);
   if (!(target >= kMinReverse)) return std::nullopt;
@@ -511,11 +514,8 @@ std::optional<SessionUpdate> PlanningSession::drive_reverse(const SessionInput& 
   if (input.measured_speed > kTurnAtRestSpeed)
     return decided({}, fmt::format("recovery: stopping before a reverse of {:.2f} m", left));
   const CollisionChecker& checker = manoeuvre_checker();
-  const double length = left + kReverseStopAllowance;
-  const Tentacle rest(Method::classic, MotionState{{pose.x, pose.y, pose.theta + std::numbers::pi}, 0.0},
-                      TentacleSpec{planner_->speed_set().straight_index(), config.reverse_speed, 0.0, length,
-                                   checker.robot().rotational_acceleration});
-  const SweepResult swept = planner_->reverse_checker(checker)->sweep(rest, length);
+  const SweepResult swept =
+      sweep_back(pose, left + kReverseStopAllowance, checker, *planner_->reverse_checker(checker));
   if (swept.reason != Elimination::none) {
     turn_.reset();
     return stop(

@@ -228,6 +228,10 @@ class PlanningSession {
   std::optional<Turn> recovery_turn(const Pose& pose, const CollisionChecker& checker) const;
   // Issue 13 points 5 and 7: a straight reverse from `pose`, when one of at least kMinReverse is free.
   std::optional<Turn> recovery_reverse(const Pose& pose, const CollisionChecker& checker) const;
+  // The robot's footprint (checked by `checker`) driven straight back `length` from `pose`, swept by
+  // `reverse`, the planner's reverse_checker(checker).
+  SweepResult sweep_back(const Pose& pose, double length, const CollisionChecker& checker,
+                         const CollisionChecker& reverse) const;
   std::optional<SessionUpdate> drive_reverse(const SessionInput& input,
                                              const AdmissibleTurn& admissible_turn);
   // The turn's update, or empty when it is done (within yaw_tolerance, or past its target).
