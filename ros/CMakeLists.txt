@@ -10,6 +10,13 @@ if(NOT ROS_EXTRA_FOUND)
                       "libstd-msgs-dev, libtf2-dev, libdiagnostic-msgs-dev, libros-rosgraph-msgs-dev): run "
                       "scripts/install-deps.sh, or configure with -DTENTACLES_BUILD_ROS=OFF")
 endif()
+# Issue 14 point 4: move_base's action server (actionlib, move_base_msgs) and the laser scans (sensor_msgs).
+pkg_check_modules(ROS_ISSUE14 QUIET IMPORTED_TARGET actionlib actionlib_msgs move_base_msgs sensor_msgs)
+if(NOT ROS_ISSUE14_FOUND)
+  message(FATAL_ERROR "ros/: pkg-config finds no actionlib, actionlib_msgs, move_base_msgs or sensor_msgs "
+                      "(Debian: libactionlib-dev, libactionlib-msgs-dev, libmove-base-msgs-dev, "
+                      "libsensor-msgs-dev): run scripts/install-deps.sh, or configure with -DTENTACLES_BUILD_ROS=OFF")
+endif()
 
 # A catkin-style devel space in the build tree, so that roslaunch finds the nodes without a workspace:
 # `source build/ros/devel/setup.sh` puts this source directory (package.xml, launch/, maps/, rviz/) on
@@ -30,7 +37,8 @@ export CMAKE_PREFIX_PATH="@TENTACLES_ROS_DEVEL@${CMAKE_PREFIX_PATH:+:$CMAKE_PREF
 # the library, messages <-> the library's types, the checks of every incoming message, and parameters.
 add_library(tentacles_ros STATIC src/core.cpp src/convert.cpp src/inputs.cpp src/params.cpp)
 target_include_directories(tentacles_ros PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tentacles_ros PUBLIC tentacles::tentacles tentacles::io PkgConfig::ROS PkgConfig::ROS_EXTRA)
+target_link_libraries(tentacles_ros PUBLIC tentacles::tentacles tentacles::io PkgConfig::ROS PkgConfig::ROS_EXTRA
+                      PkgConfig::ROS_ISSUE14)
 
 add_executable(tentacles_planner src/planner_node.cpp)
 target_link_libraries(tentacles_planner PRIVATE tentacles_ros)
@@ -103,6 +111,14 @@ if(TENTACLES_BUILD_TESTS)
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
     set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros RESOURCE_LOCK ros_real_time)
   endforeach()
+
+  # Issue 14 point 4: move_base's action through actionlib's own client (an invalid goal aborted, feedback, a
+  # cancel, preemption by a second goal and by a simple goal, arrival), launched with record:=true, and the bag
+  # of the run read back. About 30 s in real time; the script stops itself after 100 s.
+  add_test(NAME RosAction.move_base
+           COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/action_test.py
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(RosAction.move_base PROPERTIES TIMEOUT 130 LABELS ros RESOURCE_LOCK ros_real_time)
 
   # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
   # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.

@@ -30,6 +30,12 @@ if ((ros)); then
   # rosharness.py fails a test, naming the module, when one is missing.
   packages+=(python3 python3-rospy python3-rosgraph python3-roslaunch python3-rostopic python3-rosgraph-msgs
              python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-diagnostic-msgs)
+  # Issue 14 point 4: move_base's action (the node's server, the tests' Python client), laser scans, the bag a
+  # launch records (rosbag, and python3-rosbag that reads it back) and Rviz under a virtual X server (xvfb-run,
+  # xauth), whose window the test saves with xwd (x11-apps).
+  packages+=(libactionlib-dev libactionlib-msgs-dev libmove-base-msgs-dev libsensor-msgs-dev
+             python3-actionlib python3-actionlib-msgs python3-move-base-msgs python3-sensor-msgs
+             python3-visualization-msgs python3-rosbag rviz xvfb xauth x11-apps)
 fi
 
 if ((fuzz)); then

@@ -32,6 +32,10 @@
   <arg name="time_scale" default="0"/>
   <!-- A further parameter file for the planner, loaded last (its values win); empty: none. -->
   <arg name="extra_config" default=""/>
+  <!-- Issue 14 point 4: record:=true records every topic of the run with rosbag into `bag` (a relative path is
+       in ROS_HOME, ~/.ros by default); the bag is closed when roslaunch ends (Ctrl-C). -->
+  <arg name="record" default="false"/>
+  <arg name="bag" default="tentacles.bag"/>
 
   <param name="/use_sim_time" value="true" if="$(eval float(arg('time_scale')) > 0)"/>
 
@@ -65,4 +69,6 @@
     <remap from="odom" to="$(arg planner_odom)"/>
     <remap from="map" to="$(arg planner_map)"/>
   </node>
+
+  <node pkg="rosbag" type="record" name="record" args="--all --output-name=$(arg bag)" if="$(arg record)"/>
 </launch>

@@ -17,6 +17,9 @@
   <arg name="odom_timeout" default="0.5"/>               <!-- [s]: older odometry stops the robot -->
   <arg name="transform_timeout" default="1.0"/>          <!-- [s]: an older pose from tf stops it; 0: any age -->
   <arg name="unknown_is_free" default="false"/>
+  <!-- Issue 14 point 4: record:=true records every topic with rosbag into `bag` (relative: in ROS_HOME). -->
+  <arg name="record" default="false"/>
+  <arg name="bag" default="tentacles.bag"/>
 
   <node pkg="tentacles_ros" type="tentacles_planner" name="tentacles_planner" output="screen" required="true">
     <remap from="cmd_vel" to="$(arg cmd_vel)"/>
@@ -32,4 +35,6 @@
     <param name="transform_timeout" value="$(arg transform_timeout)"/>
     <param name="unknown_is_free" value="$(arg unknown_is_free)"/>
   </node>
+
+  <node pkg="rosbag" type="record" name="record" args="--all --output-name=$(arg bag)" if="$(arg record)"/>
 </launch>

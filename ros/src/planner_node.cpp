@@ -9,10 +9,12 @@
 // thread needs while it plans; the control thread watches its deadline and brakes when it is missed. Every
 // message is checked (inputs.hpp) before use, and no exception leaves a callback.
 
+#include <actionlib/server/action_server.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PolygonStamped.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
@@ -89,12 +91,12 @@ struct Settings {
       1.0;  // the pose from tf may be this old; 0: any age [s]. Above odom_timeout, so
             // that lost odometry (which also stops tf from a simulator) is reported as such
   tentacles::SessionParams session;  // receding_horizon: the library's PlanningSession's own settings
-  double step_deadline = 0.2;     // receding_horizon: a step running longer brakes the robot [s]
-  double plan_deadline = 5.0;     // thesis: a plan taking longer fails the goal [s]
-  double path_spacing = 0.05;     // between the poses of the published path [m]
-  int marker_points = 40;         // LINE_STRIP vertices per tentacle marker
-  bool ramp_yaw_rate = true;      // cmd_vel's yaw rate moves toward omega_j at no more than alpha
-  bool goal_heading = false;      // issue 13 point 5: after arrival, turn to the goal's heading
+  double step_deadline = 0.2;        // receding_horizon: a step running longer brakes the robot [s]
+  double plan_deadline = 5.0;        // thesis: a plan taking longer fails the goal [s]
+  double path_spacing = 0.05;        // between the poses of the published path [m]
+  int marker_points = 40;            // LINE_STRIP vertices per tentacle marker
+  bool ramp_yaw_rate = true;         // cmd_vel's yaw rate moves toward omega_j at no more than alpha
+  bool goal_heading = false;         // issue 13 point 5: after arrival, turn to the goal's heading
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
   InputLimits limits;      // what the topics may carry
   CommandLimits commands;  // what cmd_vel may carry
@@ -215,6 +217,8 @@ Settings read_settings(ParamReader& p) {
   return s;
 }
 
+using MoveBaseServer = actionlib::ActionServer<move_base_msgs::MoveBaseAction>;
+
 /// A job for the planning thread's callback queue.
 class Job : public ros::CallbackInterface {
  public:
@@ -247,6 +251,11 @@ class PlannerNode {
     odom_sub_ = nh.subscribe("odom", 10, &PlannerNode::on_odom, this);
     goal_sub_ = nh.subscribe("/move_base_simple/goal", 1, &PlannerNode::on_goal, this);
     cancel_sub_ = pnh.subscribe("cancel", 1, &PlannerNode::on_cancel, this);
+    // Issue 14 point 4: move_base's action beside its simple goal, on the control thread's queue like them.
+    action_server_ = std::make_unique<MoveBaseServer>(
+        nh, "move_base", [this](MoveBaseServer::GoalHandle gh) { on_action_goal(gh); },
+        [this](MoveBaseServer::GoalHandle gh) { on_action_cancel(gh); }, false);
+    action_server_->start();
     control_timer_ = nh.createTimer(ros::Duration(1.0 / s_.control_rate), &PlannerNode::on_control, this);
     // The planning thread: the map (building a collision map takes milliseconds to seconds) and the library.
     map_sub_ = planning_nh_.subscribe("map", 1, &PlannerNode::on_map, this);
@@ -390,47 +399,103 @@ class PlannerNode {
   void on_goal(const geometry_msgs::PoseStamped::ConstPtr& message) {
     guarded("the goal callback", [&] {
       std::lock_guard<std::mutex> lock(mutex_);
-      // Whatever it turns out to be, a new goal ends the one being driven.
+      end_action(ActionEnd::preempted, "preempted by a goal on " + goal_sub_.getTopic());
+      take_goal(*message);
+    });
+  }
+
+  // Issue 14 point 4: the MoveBase action. A goal is accepted at once (as move_base's SimpleActionServer
+  // does) and then handled as a goal on /move_base_simple/goal; it ends succeeded (arrived), aborted
+  // (rejected or failed, the status text saying why) or, cancelled or replaced by a newer goal of either
+  // kind, preempted.
+  void on_action_goal(MoveBaseServer::GoalHandle gh) {
+    guarded("the MoveBase goal callback", [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      end_action(ActionEnd::preempted, "preempted by a new MoveBase goal");
+      gh.setAccepted("accepted: checking it against the map");
+      action_goal_ = gh;
+      take_goal(gh.getGoal()->target_pose);
+    });
+  }
+
+  void on_action_cancel(MoveBaseServer::GoalHandle gh) {
+    guarded("the MoveBase cancel callback", [&] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!action_goal_ || *action_goal_ != gh) {
+        gh.setCanceled(move_base_msgs::MoveBaseResult(), "cancelled: it was no longer being driven");
+        return;
+      }
+      const bool waiting = pending_.has_value();
       pending_.reset();
       ++generation_;
-      if (goal_) {
-        ROS_INFO("tentacles_planner: the goal (%.3f, %.3f) is replaced by a new one", goal_->point.x,
-                 goal_->point.y);
-        drop_goal();
-        publish_zero();
-      }
-      const Checked<GoalInput> goal = check_goal(*message);
-      if (!goal) return reject(goal.reason);
-      tentacles::Vec2 point = goal.value->point;
-      double yaw = goal.value->yaw;
-      const std::string frame = goal.value->frame.empty() ? s_.map_frame : goal.value->frame;
-      if (frame != s_.map_frame) {
-        geometry_msgs::TransformStamped t;
-        try {
-          t = tf_buffer_.lookupTransform(s_.map_frame, frame, ros::Time(0));
-        } catch (const tf2::TransformException& e) {
-          return reject(format("the goal is in frame \"%s\", which tf cannot transform to \"%s\": %s",
-                               frame.c_str(), s_.map_frame.c_str(), e.what()));
-        }
-        const Checked<StampedPose> checked = check_transform(t, ros::Time::now().toSec(), 0.0, true);
-        if (!checked)
-          return reject(format("the transform %s -> %s is refused: %s", s_.map_frame.c_str(), frame.c_str(),
-                               checked.reason.c_str()));
-        const tf2::Transform transform(
-            tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-                            t.transform.rotation.w),
-            tf2::Vector3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z));
-        const tf2::Vector3 p = transform * tf2::Vector3(point.x, point.y, message->pose.position.z);
-        point = {p.x(), p.y()};
-        yaw += yaw_of(t.transform.rotation);
-        if (!(std::abs(point.x) <= kMaxCoordinate && std::abs(point.y) <= kMaxCoordinate))
-          return reject(format("the goal is at (%g, %g) in \"%s\": must be within %g m of the origin",
-                               point.x, point.y, s_.map_frame.c_str(), kMaxCoordinate));
-      }
-      pending_ = Pending{generation_, point, yaw};
-      // The planning thread checks it against the map; wake it now rather than at its next tick.
-      planning_queue_.addCallback(boost::make_shared<Job>([this] { on_pending(); }));
+      if (goal_ || waiting)
+        finish("cancelled", "the MoveBase goal was cancelled");
+      else
+        end_action(ActionEnd::preempted, "cancelled: the MoveBase goal was cancelled");
     });
+  }
+
+  enum class ActionEnd { succeeded, aborted, preempted };
+  /// Ends the MoveBase goal being driven, if there is one, with the status text. Under the lock (actionlib's
+  /// own lock is taken after ours, never before: it calls back without holding it).
+  void end_action(ActionEnd end, const std::string& text) {
+    if (!action_goal_) return;
+    MoveBaseServer::GoalHandle gh = *action_goal_;
+    action_goal_.reset();
+    const move_base_msgs::MoveBaseResult result;
+    switch (end) {
+      case ActionEnd::succeeded:
+        return gh.setSucceeded(result, text);
+      case ActionEnd::aborted:
+        return gh.setAborted(result, text);
+      case ActionEnd::preempted:
+        return gh.setCanceled(result, text);
+    }
+  }
+
+  /// A goal from either interface, under the lock: it ends the one being driven, is checked, and waits for
+  /// the planning thread.
+  void take_goal(const geometry_msgs::PoseStamped& message) {
+    // Whatever it turns out to be, a new goal ends the one being driven.
+    pending_.reset();
+    ++generation_;
+    if (goal_) {
+      ROS_INFO("tentacles_planner: the goal (%.3f, %.3f) is replaced by a new one", goal_->point.x,
+               goal_->point.y);
+      drop_goal();
+      publish_zero();
+    }
+    const Checked<GoalInput> goal = check_goal(message);
+    if (!goal) return reject(goal.reason);
+    tentacles::Vec2 point = goal.value->point;
+    double yaw = goal.value->yaw;
+    const std::string frame = goal.value->frame.empty() ? s_.map_frame : goal.value->frame;
+    if (frame != s_.map_frame) {
+      geometry_msgs::TransformStamped t;
+      try {
+        t = tf_buffer_.lookupTransform(s_.map_frame, frame, ros::Time(0));
+      } catch (const tf2::TransformException& e) {
+        return reject(format("the goal is in frame \"%s\", which tf cannot transform to \"%s\": %s",
+                             frame.c_str(), s_.map_frame.c_str(), e.what()));
+      }
+      const Checked<StampedPose> checked = check_transform(t, ros::Time::now().toSec(), 0.0, true);
+      if (!checked)
+        return reject(format("the transform %s -> %s is refused: %s", s_.map_frame.c_str(), frame.c_str(),
+                             checked.reason.c_str()));
+      const tf2::Transform transform(
+          tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+                          t.transform.rotation.w),
+          tf2::Vector3(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z));
+      const tf2::Vector3 p = transform * tf2::Vector3(point.x, point.y, message.pose.position.z);
+      point = {p.x(), p.y()};
+      yaw += yaw_of(t.transform.rotation);
+      if (!(std::abs(point.x) <= kMaxCoordinate && std::abs(point.y) <= kMaxCoordinate))
+        return reject(format("the goal is at (%g, %g) in \"%s\": must be within %g m of the origin", point.x,
+                             point.y, s_.map_frame.c_str(), kMaxCoordinate));
+    }
+    pending_ = Pending{generation_, point, yaw};
+    // The planning thread checks it against the map; wake it now rather than at its next tick.
+    planning_queue_.addCallback(boost::make_shared<Job>([this] { on_pending(); }));
   }
 
   // --- inputs and planning (planning thread)
@@ -707,9 +772,9 @@ class PlannerNode {
         command_time_ = ros::Time::now();
         // The tentacle driven, its part that counts.
         if (update.step && update.tentacle)
-          path_pub_.publish(
-              path_msg(update.tentacle->sample(s_.path_spacing, update.checked_length, tentacles::SampleSpacing::even),
-                       s_.map_frame, now));
+          path_pub_.publish(path_msg(
+              update.tentacle->sample(s_.path_spacing, update.checked_length, tentacles::SampleSpacing::even),
+              s_.map_frame, now));
         return set_status("driving", update.message);
       case tentacles::SessionStatus::committed:
         command_ = update.command;
@@ -927,6 +992,13 @@ class PlannerNode {
       footprint_pub_.publish(polygon_msg(s_.robot.footprint.at(state->pose), s_.map_frame, now));
     publish_diagnostics(now);
     if (!goal_) return publish_zero();
+    if (action_goal_) {  // MoveBase's feedback: where the robot is, at the control rate
+      move_base_msgs::MoveBaseFeedback feedback;
+      feedback.base_position.header.frame_id = s_.map_frame;
+      feedback.base_position.header.stamp = now;
+      feedback.base_position.pose = pose_msg(state->pose);
+      action_goal_->publishFeedback(feedback);
+    }
     const bool resumed = std::exchange(stopped_, false);
     if (resumed) ROS_INFO("tentacles_planner: inputs are back: driving on");
     if (s_.mode == Mode::thesis) {
@@ -1041,6 +1113,13 @@ class PlannerNode {
                   Repeat repeat = Repeat::when_changed) {
     std_msgs::String message;
     message.data = status + ": " + detail;
+    // The MoveBase goal ends with the goal's answer as its status text.
+    if (status == "arrived")
+      end_action(ActionEnd::succeeded, message.data);
+    else if (status == "failed" || status == "rejected")
+      end_action(ActionEnd::aborted, message.data);
+    else if (status == "cancelled")
+      end_action(ActionEnd::preempted, message.data);
     if (repeat == Repeat::when_changed && message.data == last_status_) return;
     last_status_ = message.data;
     status_pub_.publish(message);
@@ -1113,6 +1192,7 @@ class PlannerNode {
   ros::Publisher cmd_pub_, path_pub_, marker_pub_, footprint_pub_, status_pub_, diagnostics_pub_;
   ros::Subscriber map_sub_, odom_sub_, goal_sub_, cancel_sub_;
   ros::Timer control_timer_, replan_timer_;
+  std::unique_ptr<MoveBaseServer> action_server_;  // issue 14 point 4: move_base's action, "move_base"
 
   // The planning thread's own: the planner for the current map, and that map's stamp.
   std::shared_ptr<const tentacles::Planner> planner_;
@@ -1128,6 +1208,7 @@ class PlannerNode {
   std::uint64_t generation_ = 0;  // every new goal, cancel and end of a goal increments it
   std::optional<Pending> pending_;
   std::optional<Goal> goal_;
+  std::optional<MoveBaseServer::GoalHandle> action_goal_;  // the MoveBase goal being driven or checked
   std::optional<InFlight> in_flight_;
   std::optional<tentacles::VelocityCommand>
       command_;  // receding_horizon: the chosen tentacle's (v_k, omega_j)

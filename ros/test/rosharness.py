@@ -447,6 +447,13 @@ REQUIRED_MODULES = (
     ("std_msgs.msg", "python3-std-msgs"),
     ("rosgraph_msgs.msg", "python3-rosgraph-msgs"),
     ("diagnostic_msgs.msg", "python3-diagnostic-msgs"),
+    # Issue 14 point 4: move_base's action, laser scans and markers, and the bags a launch records.
+    ("actionlib", "python3-actionlib"),
+    ("actionlib_msgs.msg", "python3-actionlib-msgs"),
+    ("move_base_msgs.msg", "python3-move-base-msgs"),
+    ("sensor_msgs.msg", "python3-sensor-msgs"),
+    ("visualization_msgs.msg", "python3-visualization-msgs"),
+    ("rosbag", "python3-rosbag"),
 )
 
 
