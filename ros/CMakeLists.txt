@@ -120,6 +120,15 @@ if(TENTACLES_BUILD_TESTS)
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(RosAction.move_base PROPERTIES TIMEOUT 130 LABELS ros RESOURCE_LOCK ros_real_time)
 
+  # Issue 14 point 4: Rviz with rviz/tentacles.rviz under xvfb-run while the robot drives: the config loads (every
+  # display subscribed, no error), and the screenshot, the thesis's Fig. 7.2, is written to ros-test-output/.
+  # About 30 s in real time; the script stops itself after 120 s.
+  add_test(NAME RosRviz.fig7_2
+           COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/rviz_test.py
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
+                   --output ${CMAKE_BINARY_DIR}/ros-test-output)
+  set_tests_properties(RosRviz.fig7_2 PROPERTIES TIMEOUT 150 LABELS ros RESOURCE_LOCK ros_real_time)
+
   # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
   # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
   # Under the sanitizers a step takes about three times as long, so simulated time runs only twice as fast:
