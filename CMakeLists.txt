@@ -71,6 +71,7 @@ add_library(tentacles
   src/replanning.cpp
   src/safety.cpp
   src/nav_metrics.cpp
+  src/crowd.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC

@@ -25,6 +25,8 @@ add_executable(tentacles_tests
   # Issue 13 point 4 (a): the speed transient.
   test_speed_transient.cpp
   test_mrpb.cpp
+  # Issue 14 point 2: pedestrians, unmapped obstacles, the simulated laser.
+  test_crowd.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

@@ -115,4 +115,15 @@ inline constexpr double kMinArrivalStep =
 inline constexpr double kMaxGoalRadius = kMaxArrivalTolerance;    // NavRules::goal_radius [m]
 inline constexpr double kMaxSafetyDistance = kMaxClearanceLimit;  // NavRules::safety_distance [m]
 
+// Issue 14 point 2: the simulator's crowd and laser (crowd.hpp).
+inline constexpr int kMaxCrowd = 1000;                 // CrowdParams::people, unmapped
+inline constexpr double kMaxPersonRadius = 5.0;        // [m]
+inline constexpr double kMaxPersonSpeed = 10.0;        // [m/s]
+inline constexpr double kMaxCrowdDistance = 1000.0;    // path lengths, keep_clear [m]
+inline constexpr double kMaxCrowdObstacleSize = 100.0;  // obstacle sizes, route_offset, keep_passable [m]
+inline constexpr int kMaxLidarBeams = 100000;          // LidarParams::beams
+inline constexpr double kMaxLidarRange = 1000.0;       // range_max [m]
+inline constexpr double kMaxLidarNoise = 10.0;         // range_noise, a standard deviation [m]
+inline constexpr double kMaxMovingSpeed = 10.0;        // CrowdLoopParams::moving_speed [m/s]
+
 }  // namespace tentacles

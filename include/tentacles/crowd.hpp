@@ -1,0 +1,118 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "tentacles/collision.hpp"
+#include "tentacles/geometry.hpp"
+#include "tentacles/range_scan.hpp"
+#include "tentacles/world.hpp"
+
+namespace tentacles {
+
+// Issue 14 point 2: what no map holds, for the simulator. Seeded pedestrians walking back and forth along
+// straight paths on the map's free space (some across the chair's route), unmapped static obstacles on or
+// near the route, and a simulated LIDAR that sees the map, the obstacles and the pedestrians. The people walk
+// blind: they do not avoid the chair, so a chair at rest can be walked into (drive_closed_loop counts that
+// apart from a collision while the chair moves).
+
+/// A pedestrian: a disc walking from `from` to `to` and back, forever, at a constant speed.
+struct Pedestrian {
+  Vec2 from, to;               // the path's ends, distinct [m]
+  double speed = 1.0;          // [m/s]
+  double phase = 0.0;          // where along the back-and-forth it is at time 0, in [0, 2 |to - from|) [m]
+  double radius = 0.3;         // [m]
+  bool crosses_route = false;  // its path was drawn across the route
+};
+
+/// Where the pedestrian's centre is at `time` [s] (any finite time, negative too).
+Vec2 position(const Pedestrian& pedestrian, double time);
+
+struct Crowd {
+  std::vector<Pedestrian> people;
+  std::vector<Shape> unmapped;  // static obstacles that the map does not hold
+};
+
+/// The seeded crowd's settings. Ranges beside each field; the same params, map and route give the same crowd
+/// on every machine (std::mt19937_64, uniforms drawn by hand as random_obstacle_world draws them).
+struct CrowdParams {
+  int people = 0;                  // pedestrians, in 0..1000
+  int unmapped = 0;                // unmapped static obstacles, in 0..1000
+  std::uint64_t seed = 1;          // any
+  double person_radius = 0.3;      // [m], in (0, 5]
+  double min_person_speed = 0.5;   // [m/s], in (0, 10]
+  double max_person_speed = 1.4;   // [m/s], in [min_person_speed, 10]
+  double crossing_share = 0.6;     // probability that a pedestrian's path crosses the route [-], in [0, 1]
+  double min_path_length = 2.0;    // of a pedestrian's path [m], in (0, 1000]
+  double max_path_length = 8.0;    // [m], in [min_path_length, 1000]
+  double min_obstacle_size = 0.3;  // smallest disc diameter and box side [m], in (0, 100]
+  double max_obstacle_size = 0.6;  // largest [m], in [min_obstacle_size, 100]
+  double route_offset = 0.6;  // an unmapped obstacle's centre lies at most this far from the route [m], in
+                              // [0, 100]
+  // Nothing of the crowd comes nearer than this to the route's start and end: no unmapped obstacle, no point
+  // of a pedestrian's disc along its whole path [m], in [0, 1000].
+  double keep_clear = 1.5;
+  // With a positive radius, each unmapped obstacle is kept only if a disc of this radius can still go from
+  // the route's start to its end among the map's obstacles and the unmapped ones placed so far: a path of
+  // 8-connected cells whose centres lie at least this far from every obstacle cell's centre (and from the
+  // map's edge) links the start's cell and the end's cell [m], in [0, 100]. 0: no such guarantee.
+  double keep_passable = 0.0;
+};
+
+/// Throws InvalidArgument naming the field and the value.
+void validate(const CrowdParams& params);
+
+/// A seeded crowd on `map`'s free space about `route` (a polyline from the chair's start to its goal, at
+/// least one point, each on the map; the straight segment from start to goal will do, or the route's path).
+/// What it guarantees, by rejecting draws (up to 10,000 per pedestrian and per obstacle; throws
+/// InvalidArgument naming the count when one cannot be placed):
+///  - a pedestrian's disc stays clear of every map obstacle cell (and on the map) along its whole path, so
+///    it walks on free space, at a speed in [min_person_speed, max_person_speed]; a crossing one's path
+///    crosses the route polyline (at a point drawn along it), the others' lie anywhere on the map;
+///  - an unmapped obstacle (a disc or a rotated box, half each) does not overlap a map obstacle cell, lies
+///    on the map, and its centre lies within route_offset of the route;
+///  - nothing of the crowd within keep_clear of the route's start and end; and with keep_passable, the
+///    passage above. Pedestrians may walk through unmapped obstacles and each other (they are ghosts to one
+///    another); the goal may still be blocked at times by a pedestrian passing near it.
+Crowd make_crowd(const CrowdParams& params, const CollisionMap& map, const std::vector<Vec2>& route);
+
+/// The crowd at `time`: the unmapped obstacles and every pedestrian as a Circle at its position.
+std::vector<Shape> crowd_shapes(const Crowd& crowd, double time);
+
+/// The least distance from a convex polygon (counter-clockwise, or a single point) to any of the shapes [m]:
+/// 0 when they touch or overlap; `limit` when none is nearer.
+double polygon_clearance(const std::vector<Vec2>& polygon, const std::vector<Shape>& shapes, double limit);
+
+/// A simulated planar LIDAR mounted on the robot.
+struct LidarParams {
+  int beams = 541;                          // in 1..100000; the first and last at the field of view's ends
+  double field_of_view = 4.71238898038469;  // 270 degrees [rad], in (0, 2π]
+  double range_min = 0.05;                  // [m], in [0, range_max)
+  double range_max = 10.0;                  // [m], in (0, 1000]
+  double range_noise = 0.01;                // standard deviation of a range, Gaussian [m], in [0, 10]
+  std::uint64_t seed = 1;                   // of the noise, any
+  Pose mount;  // the laser in the robot's body frame (x forward) [m, rad]; |x|, |y| <= 50 m
+};
+
+/// Throws InvalidArgument naming the field and the value.
+void validate(const LidarParams& params);
+
+/// One scan from the robot at `robot` (map frame) at `time`: beam i at angle_min + i angle_increment from the
+/// laser's heading, angle_min = -field_of_view / 2 (one beam: 0). Each range is the exact distance along the
+/// beam to the first thing it meets: an obstacle cell of `map` (is_obstacle, the grid traversed cell by cell,
+/// the distance to where the beam enters the cell's square), an unmapped obstacle or a pedestrian at `time`
+/// (ray against disc and box, exactly); the map's boundary lines are painted, not seen. Then Gaussian noise
+/// (Box-Muller from std::mt19937_64 seeded by params.seed and `scan_index`: the same seed and index give the
+/// same scan on every machine). Nothing within range_max, or a beam leaving the map: +inf; a true range below
+/// range_min is reported as it is (no reading, as a real laser's); a noisy one below range_min is raised to
+/// range_min, above range_max becomes +inf. A laser off the map sees only the
+/// crowd. Cost: per beam, at most range_max / resolution x 2 + 2 cells, and one test per shape.
+RangeScan simulate_scan(const World& map, const Crowd& crowd, const Pose& robot, double time,
+                        const LidarParams& params, std::uint64_t scan_index = 0);
+
+/// The noiseless range along one ray from `origin` at heading `angle` [rad], as simulate_scan() finds it,
+/// up to `range_max` (infinity when nothing is within it) [m].
+double cast_ray(const World& map, const std::vector<Shape>& shapes, Vec2 origin, double angle,
+                double range_max);
+
+}  // namespace tentacles
