@@ -36,6 +36,16 @@
        in ROS_HOME, ~/.ros by default); the bag is closed when roslaunch ends (Ctrl-C). -->
   <arg name="record" default="false"/>
   <arg name="bag" default="tentacles.bag"/>
+  <!-- Issue 14 point 5: a simulated laser (scan_rate > 0 [Hz]: sensor_msgs/LaserScan on scan, frame laser at
+       the axle midpoint) and what the map does not hold: unmapped_boxes [[x0, y0, x1, y1], ...] [m], and a
+       seeded crowd (people, unmapped, crowd_seed) about crowd_route [[x, y], ...]; the planner sees them only
+       through the scan. -->
+  <arg name="scan_rate" default="0"/>
+  <arg name="unmapped_boxes" default="[]"/>
+  <arg name="people" default="0"/>
+  <arg name="unmapped" default="0"/>
+  <arg name="crowd_seed" default="1"/>
+  <arg name="crowd_route" default="[[1.0, 2.0], [9.0, 7.0]]"/>
 
   <param name="/use_sim_time" value="true" if="$(eval float(arg('time_scale')) > 0)"/>
 
@@ -55,6 +65,12 @@
     <param name="rate" value="50.0"/>
     <param name="odom_frame" value="$(arg odom_frame)"/>
     <param name="time_scale" value="$(arg time_scale)"/>
+    <param name="scan_rate" value="$(arg scan_rate)"/>
+    <rosparam param="unmapped_boxes" subst_value="true">$(arg unmapped_boxes)</rosparam>
+    <param name="people" value="$(arg people)"/>
+    <param name="unmapped" value="$(arg unmapped)"/>
+    <param name="crowd_seed" value="$(arg crowd_seed)"/>
+    <rosparam param="crowd_route" subst_value="true">$(arg crowd_route)</rosparam>
   </node>
 
   <node pkg="tentacles_ros" type="tentacles_planner" name="tentacles_planner" output="$(arg output)"

@@ -202,7 +202,8 @@ visualization_msgs::MarkerArray TentacleMarkers::update(const t::StepResult& ste
       m.color = colour(0.1f, 0.75f, 0.2f, 0.8f);  // green
     const double z = chosen ? 0.02 : 0.01;        // the chosen one on top
     const double spacing = std::max(verdict.checked_length / (std::max(points, 2) - 1), 1e-9);
-    for (const t::TentacleSample& s : tentacle.sample(spacing, verdict.checked_length, t::SampleSpacing::even))
+    for (const t::TentacleSample& s :
+         tentacle.sample(spacing, verdict.checked_length, t::SampleSpacing::even))
       m.points.push_back(point(s.state.pose.x, s.state.pose.y, z));
     now.insert(m.id);
     array.markers.push_back(std::move(m));
@@ -217,6 +218,58 @@ visualization_msgs::MarkerArray TentacleMarkers::clear(const std::string& frame,
   visualization_msgs::MarkerArray array;
   for (int id : published_) array.markers.push_back(deletion(id, frame, stamp));
   published_.clear();
+  return array;
+}
+
+sensor_msgs::LaserScan laser_scan_msg(const t::RangeScan& scan, const std::string& frame,
+                                      const ros::Time& stamp, double scan_time) {
+  sensor_msgs::LaserScan m;
+  m.header.frame_id = frame;
+  m.header.stamp = stamp;
+  m.angle_min = static_cast<float>(scan.angle_min);
+  m.angle_increment = static_cast<float>(scan.angle_increment);
+  const double beams = static_cast<double>(scan.ranges.empty() ? 0 : scan.ranges.size() - 1);
+  m.angle_max = static_cast<float>(scan.angle_min + beams * scan.angle_increment);
+  m.time_increment = 0.0f;  // every beam at once, as simulate_scan casts them
+  m.scan_time = static_cast<float>(scan_time);
+  m.range_min = static_cast<float>(scan.range_min);
+  m.range_max = static_cast<float>(scan.range_max);
+  m.ranges = scan.ranges;
+  return m;
+}
+
+visualization_msgs::MarkerArray crowd_markers(const std::vector<t::Shape>& people,
+                                              const std::vector<t::Shape>& unmapped, const std::string& frame,
+                                              const ros::Time& stamp) {
+  visualization_msgs::MarkerArray array;
+  const auto add = [&](const t::Shape& shape, const char* ns, int id, double height, std_msgs::ColorRGBA c) {
+    visualization_msgs::Marker m;
+    m.header.frame_id = frame;
+    m.header.stamp = stamp;
+    m.ns = ns;
+    m.id = id;
+    m.action = visualization_msgs::Marker::ADD;
+    m.color = c;
+    m.scale.z = height;
+    if (const auto* circle = std::get_if<t::Circle>(&shape)) {
+      m.type = visualization_msgs::Marker::CYLINDER;
+      m.pose.position = point(circle->centre.x, circle->centre.y, 0.5 * height);
+      m.pose.orientation.w = 1.0;
+      m.scale.x = m.scale.y = 2.0 * circle->radius;
+    } else {
+      const auto& box = std::get<t::Rectangle>(shape);
+      m.type = visualization_msgs::Marker::CUBE;
+      m.pose.position = point(box.centre.x, box.centre.y, 0.5 * height);
+      m.pose.orientation = quaternion_of(box.yaw);
+      m.scale.x = box.length;
+      m.scale.y = box.width;
+    }
+    array.markers.push_back(m);
+  };
+  for (std::size_t i = 0; i < people.size(); ++i)
+    add(people[i], "pedestrians", static_cast<int>(i), 1.7, colour(1.0f, 0.55f, 0.0f, 0.9f));  // orange
+  for (std::size_t i = 0; i < unmapped.size(); ++i)
+    add(unmapped[i], "unmapped", static_cast<int>(i), 0.8, colour(0.2f, 0.4f, 1.0f, 0.6f));  // blue
   return array;
 }
 

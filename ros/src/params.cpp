@@ -94,6 +94,31 @@ bool ParamReader::raw(const std::string& name, XmlRpc::XmlRpcValue& value) {
   return fetch(name, value);
 }
 
+std::vector<std::vector<double>> ParamReader::rows(const std::string& name, std::size_t columns,
+                                                   const std::string& row_shape) {
+  std::vector<std::vector<double>> out;
+  XmlRpc::XmlRpcValue list;
+  if (!raw(name, list)) return out;
+  if (list.getType() != XmlRpc::XmlRpcValue::TypeArray)
+    fail(name, "= " + show(list) + ": must be a list of " + row_shape);
+  for (int i = 0; i < list.size(); ++i) {
+    XmlRpc::XmlRpcValue& row = list[i];
+    const auto bad = [&] {
+      throw ParamError("~" + name + "[" + std::to_string(i) + "] = " + show(row) + ": must be " + row_shape);
+    };
+    if (row.getType() != XmlRpc::XmlRpcValue::TypeArray || static_cast<std::size_t>(row.size()) != columns)
+      bad();
+    std::vector<double> values;
+    for (int j = 0; j < row.size(); ++j) {
+      if (!numeric(row[j])) bad();
+      values.push_back(as_double(row[j]));
+      if (!std::isfinite(values.back())) bad();
+    }
+    out.push_back(std::move(values));
+  }
+  return out;
+}
+
 void ParamReader::fail(const std::string& name, const std::string& what) const {
   throw ParamError("~" + name + " " + what);
 }

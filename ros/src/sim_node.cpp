@@ -2,7 +2,10 @@
 // with ~time_scale > 0, as the clock of a simulated time that runs that many times faster (/clock, for nodes
 // with /use_sim_time). It obeys cmd_vel, publishes odom and the tf odom -> base_link (with a static identity
 // map -> odom), serves a map_server map as a latched OccupancyGrid, and checks the true footprint against
-// that map at every step.
+// that map at every step. Issue 14 point 5: it may also hold what the map does not (configured unmapped
+// boxes, a seeded crowd of pedestrians and unmapped obstacles, include/tentacles/crowd.hpp), publish them as
+// markers, check the footprint against them too, and publish a simulated laser scan (simulate_scan) that sees
+// them.
 
 #include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -15,14 +18,17 @@
 #include <std_msgs/Float64.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tentacles/collision.hpp"
+#include "tentacles/crowd.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/io/map_server.hpp"
 #include "tentacles/obstacle_clearance.hpp"
@@ -47,6 +53,13 @@ struct SimSettings {
   double time_scale = 0.0;       // > 0: publish /clock, simulated time running this many times faster [-]
   double clock_step = 0.01;      // simulated seconds per /clock message [s]
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
+  // Issue 14 point 5: what the map does not hold, and a laser that sees it.
+  std::vector<tentacles::Shape> unmapped_boxes;  // ~unmapped_boxes: [[x0, y0, x1, y1], ...] [m]
+  tentacles::CrowdParams crowd;              // ~people, ~unmapped, ~crowd_seed: seeded, about ~crowd_route
+  std::vector<tentacles::Vec2> crowd_route;  // [[x, y], ...] [m]
+  double scan_rate = 0.0;                    // [Hz], [0, 100]; 0: no scan
+  tentacles::LidarParams lidar;              // ~scan_beams, ~scan_field_of_view, ..., ~laser_x, ...
+  std::string laser_frame = "laser";
 };
 
 SimSettings read_sim_settings(ParamReader& p) {
@@ -82,6 +95,47 @@ SimSettings read_sim_settings(ParamReader& p) {
   s.base_frame = p.text("base_frame", s.base_frame);
   if (s.map_frame.empty() || s.odom_frame.empty() || s.base_frame.empty())
     throw ParamError("~map_frame, ~odom_frame and ~base_frame must name frames");
+  // Issue 14 point 5.
+  for (const std::vector<double>& box :
+       p.rows("unmapped_boxes", 4, "[x0, y0, x1, y1] with x0 < x1, y0 < y1 [m]")) {
+    if (!(box[0] < box[2] && box[1] < box[3]))
+      p.fail("unmapped_boxes", "[" + std::to_string(s.unmapped_boxes.size()) + "] = [" + number(box[0]) +
+                                   ", " + number(box[1]) + ", " + number(box[2]) + ", " + number(box[3]) +
+                                   "]: must be [x0, y0, x1, y1] with x0 < x1, y0 < y1 [m]");
+    s.unmapped_boxes.push_back(tentacles::Rectangle{
+        {0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])}, box[2] - box[0], box[3] - box[1], 0.0});
+  }
+  s.crowd.people = p.integer("people", s.crowd.people);
+  s.crowd.unmapped = p.integer("unmapped", s.crowd.unmapped);
+  const int crowd_seed = p.integer("crowd_seed", 1);
+  if (crowd_seed < 0) p.fail("crowd_seed", "= " + std::to_string(crowd_seed) + ": must be >= 0");
+  s.crowd.seed = static_cast<std::uint64_t>(crowd_seed);
+  validated([&] { tentacles::validate(s.crowd); });
+  for (const std::vector<double>& point : p.rows("crowd_route", 2, "[x, y] [m]"))
+    s.crowd_route.push_back({point[0], point[1]});
+  if ((s.crowd.people > 0 || s.crowd.unmapped > 0) && s.crowd_route.empty())
+    p.fail("crowd_route",
+           "is required with ~people or ~unmapped: [[x, y], ...] from the start to the goal [m]");
+  s.scan_rate = p.real("scan_rate", s.scan_rate);
+  if (!(s.scan_rate >= 0.0 && s.scan_rate <= 100.0))
+    p.fail("scan_rate", "= " + number(s.scan_rate) + ": must be in [0, 100] Hz (0: no scan)");
+  s.lidar.beams = p.integer("scan_beams", s.lidar.beams);
+  s.lidar.field_of_view = p.real("scan_field_of_view", s.lidar.field_of_view);
+  s.lidar.range_min = p.real("scan_range_min", s.lidar.range_min);
+  s.lidar.range_max = p.real("scan_range_max", s.lidar.range_max);
+  s.lidar.range_noise = p.real("scan_range_noise", s.lidar.range_noise);
+  const int scan_seed = p.integer("scan_seed", 1);
+  if (scan_seed < 0) p.fail("scan_seed", "= " + std::to_string(scan_seed) + ": must be >= 0");
+  s.lidar.seed = static_cast<std::uint64_t>(scan_seed);
+  s.lidar.mount = {p.real("laser_x", 0.0), p.real("laser_y", 0.0), p.real("laser_theta", 0.0)};
+  try {  // the library names LidarParams' fields; the parameters are scan_<field> and laser_<x, y, theta>
+    tentacles::validate(s.lidar);
+  } catch (const tentacles::InvalidArgument& e) {
+    const std::string what = e.what();
+    throw ParamError(what.rfind("mount.", 0) == 0 ? "~laser_" + what.substr(6) : "~scan_" + what);
+  }
+  s.laser_frame = p.text("laser_frame", s.laser_frame);
+  if (s.laser_frame.empty()) p.fail("laser_frame", "= \"\": must name a frame");
   p.check_no_others();
   return s;
 }
@@ -92,7 +146,8 @@ class SimNode {
       : s_(std::move(settings)),
         simulator_(s_.robot, s_.model),
         map_(load(s_.map_file, s_.unknown_is_free)),
-        checker_(map_, s_.robot) {
+        checker_(map_, s_.robot),
+        crowd_(make_crowd(s_, *map_)) {
     reach_ = s_.robot.footprint.circumscribed_radius();
     const std::string at_start = collision(s_.start.pose);
     if (!at_start.empty())
@@ -108,6 +163,9 @@ class SimNode {
     cmd_sub_ = nh.subscribe("cmd_vel", 10, &SimNode::on_cmd_vel, this);
     pause_sub_ = pnh.subscribe("pause_odometry", 1, &SimNode::on_pause, this);
     reset_sub_ = pnh.subscribe("reset", 1, &SimNode::on_reset, this);
+    if (s_.scan_rate > 0.0) scan_pub_ = nh.advertise<sensor_msgs::LaserScan>("scan", 5);
+    if (!crowd_.people.empty() || !crowd_.unmapped.empty())
+      crowd_pub_ = nh.advertise<visualization_msgs::MarkerArray>("pedestrians", 1, true);
     if (s_.time_scale > 0.0) {
       clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
       sim_now_ = ros::Time(1.0);  // 0 would be "no stamp"
@@ -115,15 +173,30 @@ class SimNode {
     }
 
     const ros::Time now = this->now();
+    start_time_ = now;
     map_pub_.publish(grid_msg(map_->grid(), s_.map_frame, now));
+    std::vector<geometry_msgs::TransformStamped> statics;
     if (s_.map_frame != s_.odom_frame) {
       geometry_msgs::TransformStamped identity;
       identity.header.stamp = now;
       identity.header.frame_id = s_.map_frame;
       identity.child_frame_id = s_.odom_frame;
       identity.transform.rotation.w = 1.0;
-      static_broadcaster_.sendTransform(identity);
+      statics.push_back(identity);
     }
+    if (s_.scan_rate > 0.0) {  // the laser on the robot
+      geometry_msgs::TransformStamped mount;
+      mount.header.stamp = now;
+      mount.header.frame_id = s_.base_frame;
+      mount.child_frame_id = s_.laser_frame;
+      mount.transform.translation.x = s_.lidar.mount.x;
+      mount.transform.translation.y = s_.lidar.mount.y;
+      mount.transform.rotation = quaternion_of(s_.lidar.mount.theta);
+      statics.push_back(mount);
+      next_scan_ = now;
+    }
+    if (!statics.empty()) static_broadcaster_.sendTransform(statics);
+    if (crowd_pub_) crowd_pub_.publish(crowd_markers(people_at(0.0), crowd_.unmapped, s_.map_frame, now));
     publish_collided();
     last_step_ = last_command_ = now;
     clearance_ = clearance(s_.start.pose);
@@ -147,6 +220,13 @@ class SimNode {
         s_.time_scale > 0.0
             ? ("simulated time at " + number(s_.time_scale) + " x real time on /clock").c_str()
             : "real time");
+    if (s_.scan_rate > 0.0 || !crowd_.people.empty() || !crowd_.unmapped.empty())
+      ROS_INFO("tentacles_sim: %zu unmapped obstacles, %zu pedestrians; %s", crowd_.unmapped.size(),
+               crowd_.people.size(),
+               s_.scan_rate > 0.0 ? ("a laser scan of " + std::to_string(s_.lidar.beams) + " beams at " +
+                                     number(s_.scan_rate) + " Hz on scan, frame " + s_.laser_frame)
+                                        .c_str()
+                                  : "no laser scan");
   }
 
   ~SimNode() {
@@ -155,6 +235,24 @@ class SimNode {
   }
 
  private:
+  /// The configured unmapped boxes, and the seeded crowd about ~crowd_route (none without people or
+  /// unmapped obstacles).
+  static tentacles::Crowd make_crowd(const SimSettings& s, const tentacles::CollisionMap& map) {
+    tentacles::Crowd crowd;
+    if (s.crowd.people > 0 || s.crowd.unmapped > 0) {
+      try {
+        crowd = tentacles::make_crowd(s.crowd, map, s.crowd_route);
+      } catch (const tentacles::InvalidArgument& e) {
+        throw ParamError(std::string("~people, ~unmapped, ~crowd_route: ") + e.what());
+      }
+    }
+    crowd.unmapped.insert(crowd.unmapped.end(), s.unmapped_boxes.begin(), s.unmapped_boxes.end());
+    return crowd;
+  }
+
+  /// The crowd's clock: seconds since the simulator started [s].
+  double crowd_time(const ros::Time& now) const { return (now - start_time_).toSec(); }
+
   static std::shared_ptr<const tentacles::CollisionMap> load(const std::string& file, bool unknown_is_free) {
     try {
       return prepare_map(tentacles::io::load_map_server(file), unknown_is_free);
@@ -168,13 +266,20 @@ class SimNode {
   /// "" when the footprint at the pose is free, else why not: obstacle, boundary or off_map.
   std::string collision(const tentacles::Pose& pose) const {
     const tentacles::Elimination reason = checker_.check_pose(pose);
-    return reason == tentacles::Elimination::none ? "" : std::string(tentacles::to_string(reason));
+    if (reason != tentacles::Elimination::none) return std::string(tentacles::to_string(reason));
+    if (!crowd_.unmapped.empty() &&
+        tentacles::polygon_clearance(s_.robot.footprint.at(pose), crowd_.unmapped, 1.0) <= 0.0)
+      return "unmapped obstacle";
+    return "";
   }
 
   /// The footprint's distance to the nearest obstacle cell, up to ~clearance_limit (the map's edge is not
   /// one: the corridor is open to it) [m].
   double clearance(const tentacles::Pose& pose) const {
-    return tentacles::obstacle_clearance(*map_, s_.robot.footprint.at(pose), s_.clearance_limit);
+    const std::vector<tentacles::Vec2> footprint = s_.robot.footprint.at(pose);
+    const double to_map = tentacles::obstacle_clearance(*map_, footprint, s_.clearance_limit);
+    if (crowd_.unmapped.empty()) return to_map;
+    return std::min(to_map, tentacles::polygon_clearance(footprint, crowd_.unmapped, s_.clearance_limit));
   }
 
   /// Advances the robot to `now`, checking the footprint along the way.
@@ -186,17 +291,26 @@ class SimNode {
     const tentacles::RobotState& state = simulator_.state();
     const double speed = std::max(std::abs(state.speed) + std::abs(state.yaw_rate) * reach_, 0.05);
     const double max_step = std::max(0.25 * map_->grid().resolution() / speed, 1e-3);
+    const double start = (now - start_time_).toSec() - remaining;
+    double done = 0.0;
     while (remaining > 0.0) {
       const double step = std::min(remaining, max_step);
       simulator_.advance(step);
       remaining -= step;
-      check_pose();
+      done += step;
+      check_pose(start + done);
     }
   }
 
-  void check_pose() {
+  /// `time`: the crowd's clock [s].
+  void check_pose(double time) {
     const tentacles::RobotState& state = simulator_.state();
-    const std::string reason = collision(state.pose);
+    std::string reason = collision(state.pose);
+    // A pedestrian walking into a chair at rest is not the chair's collision (the people walk blind).
+    const bool moving = state.speed != 0.0 || state.yaw_rate != 0.0;
+    if (reason.empty() && moving && !crowd_.people.empty() &&
+        tentacles::polygon_clearance(s_.robot.footprint.at(state.pose), people_at(time), 1.0) <= 0.0)
+      reason = "pedestrian";
     if (!reason.empty() && !collided_) {
       collided_ = true;
       ROS_ERROR("tentacles_sim: the footprint collides (%s) at (%.3f, %.3f, %.3f), t = %.2f s",
@@ -281,6 +395,7 @@ class SimNode {
       clearance_ = now_clearance;
       publish_clearance();
     }
+    publish_scan(state.pose, now);
     if (paused_) return;
     odom_pub_.publish(odometry_msg(state, s_.odom_frame, s_.base_frame, now));
     geometry_msgs::TransformStamped t;
@@ -291,6 +406,32 @@ class SimNode {
     t.transform.translation.y = state.pose.y;
     t.transform.rotation = quaternion_of(state.pose.theta);
     broadcaster_.sendTransform(t);
+  }
+
+  std::vector<tentacles::Shape> people_at(double time) const {
+    std::vector<tentacles::Shape> people;
+    people.reserve(crowd_.people.size());
+    for (const tentacles::Pedestrian& p : crowd_.people)
+      people.push_back(tentacles::Circle{tentacles::position(p, time), p.radius});
+    return people;
+  }
+
+  /// At ~scan_rate, stamped as the odometry and tf of this tick: what the laser sees from the true pose (the
+  /// map, the unmapped obstacles, the pedestrians), and the crowd's markers. Scans go on while the odometry
+  /// is paused: the laser is another sensor.
+  void publish_scan(const tentacles::Pose& pose, const ros::Time& now) {
+    if (s_.scan_rate <= 0.0 && crowd_.people.empty()) return;
+    if (now < next_scan_) return;
+    const double period = 1.0 / (s_.scan_rate > 0.0 ? s_.scan_rate : 10.0);
+    next_scan_ += ros::Duration(period);
+    if (next_scan_ < now) next_scan_ = now;
+    const double time = crowd_time(now);
+    if (s_.scan_rate > 0.0)
+      scan_pub_.publish(
+          laser_scan_msg(tentacles::simulate_scan(map_->world(), crowd_, pose, time, s_.lidar, scan_index_++),
+                         s_.laser_frame, now, period));
+    if (!crowd_.people.empty())
+      crowd_pub_.publish(crowd_markers(people_at(time), crowd_.unmapped, s_.map_frame, now));
   }
 
   void publish_collided() {
@@ -309,7 +450,8 @@ class SimNode {
   tentacles::DifferentialDriveSimulator simulator_;
   std::shared_ptr<const tentacles::CollisionMap> map_;
   tentacles::CollisionChecker checker_;  // the unpadded footprint on map_
-  ros::Publisher map_pub_, odom_pub_, collided_pub_, clearance_pub_, clock_pub_;
+  tentacles::Crowd crowd_;               // issue 14 point 5: what the map does not hold
+  ros::Publisher map_pub_, odom_pub_, collided_pub_, clearance_pub_, clock_pub_, scan_pub_, crowd_pub_;
   ros::Subscriber cmd_sub_, pause_sub_, reset_sub_;
   tf2_ros::TransformBroadcaster broadcaster_;
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
@@ -317,6 +459,8 @@ class SimNode {
   ros::WallTimer clock_timer_;
   ros::Time sim_now_, next_odometry_;  // with ~time_scale: the simulated time, and when odometry is next due
   ros::Time last_step_, last_command_;
+  ros::Time start_time_, next_scan_;  // the crowd's clock starts at start_time_; the next scan is due then
+  std::uint64_t scan_index_ = 0;      // seeds each scan's noise
   bool paused_ = false, collided_ = false, stopped_by_watchdog_ = false;
   double clearance_ = INFINITY;
   double reach_ = 0.0;  // the footprint's farthest point from the axle midpoint [m]

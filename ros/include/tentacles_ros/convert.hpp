@@ -11,14 +11,17 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/time.h>
+#include <sensor_msgs/LaserScan.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <set>
 #include <string>
 #include <vector>
 
+#include "tentacles/geometry.hpp"
 #include "tentacles/grid.hpp"
 #include "tentacles/planner.hpp"
+#include "tentacles/range_scan.hpp"
 #include "tentacles/simulator.hpp"
 #include "tentacles/state.hpp"
 
@@ -55,6 +58,17 @@ nav_msgs::Path path_msg(const std::vector<tentacles::TentacleSample>& samples, c
 
 geometry_msgs::PolygonStamped polygon_msg(const std::vector<tentacles::Vec2>& points,
                                           const std::string& frame, const ros::Time& stamp);
+
+/// Issue 14 point 4: a scan as sensor_msgs/LaserScan in the laser's frame: its angles and ranges as they are
+/// (angle_max = angle_min + (n - 1) angle_increment), scan_time the period between scans [s].
+sensor_msgs::LaserScan laser_scan_msg(const tentacles::RangeScan& scan, const std::string& frame,
+                                      const ros::Time& stamp, double scan_time);
+
+/// Issue 14 point 4: the simulator's truth for Rviz: each pedestrian a CYLINDER (namespace "pedestrians", its
+/// index as id, 1.7 m tall) and each unmapped obstacle a CYLINDER or CUBE (namespace "unmapped").
+visualization_msgs::MarkerArray crowd_markers(const std::vector<tentacles::Shape>& people,
+                                              const std::vector<tentacles::Shape>& unmapped,
+                                              const std::string& frame, const ros::Time& stamp);
 
 /// The candidates of one planning step as LINE_STRIP markers in the namespace "tentacles", as the thesis's
 /// Fig. 7.2 shows them: eliminated red, feasible green, the chosen one purple and wider, each the part that

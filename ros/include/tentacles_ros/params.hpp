@@ -36,6 +36,11 @@ class ParamReader {
   std::string text(const std::string& name, const std::string& fallback);
   /// The raw value, for lists; false when the parameter is not set.
   bool raw(const std::string& name, XmlRpc::XmlRpcValue& value);
+  /// A list of rows of `columns` finite numbers each (issue 14: the simulator's unmapped boxes, the crowd's
+  /// route), empty when the parameter is not set; else ParamError "~name[i] = ...: must be [a, b, ...]" with
+  /// `row_shape` as the rule.
+  std::vector<std::vector<double>> rows(const std::string& name, std::size_t columns,
+                                        const std::string& row_shape);
 
   /// Throws ParamError when the parameter `old_name`, renamed `new_name`, is set.
   void renamed(const std::string& old_name, const std::string& new_name) const;
