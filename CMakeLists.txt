@@ -71,6 +71,9 @@ add_library(tentacles
   src/replanning.cpp
   src/safety.cpp
   src/nav_metrics.cpp
+  # Issue 14 point 1: range scans and the live obstacle layer.
+  src/range_scan.cpp
+  src/live_layer.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC

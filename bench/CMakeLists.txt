@@ -4,6 +4,8 @@ add_executable(tentacles_bench
   bench_pattern.cpp
   bench_scaling.cpp
   bench_route.cpp
+  # Issue 14 point 1: the live obstacle layer.
+  bench_live_layer.cpp
 )
 target_link_libraries(tentacles_bench PRIVATE tentacles::tentacles benchmark::benchmark benchmark::benchmark_main)
 

@@ -44,6 +44,21 @@ CollisionMap::CollisionMap(std::shared_ptr<const World> world) : world_(std::mov
   }
 }
 
+void require_same_grid(const GridInfo& given, const GridInfo& expected) {
+  auto same = [](std::string_view field, double value, double wanted, std::string_view unit) {
+    if (value != wanted)
+      detail::fail(field, value,
+                   detail::format_number(wanted) + (unit.empty() ? "" : " ") + std::string(unit) +
+                       ", as the planner's map (the same grid)");
+  };
+  same("map.width", given.width, expected.width, "cells");
+  same("map.height", given.height, expected.height, "cells");
+  same("map.resolution", given.resolution, expected.resolution, "m/cell");
+  same("map.origin.x", given.origin.x, expected.origin.x, "m");
+  same("map.origin.y", given.origin.y, expected.origin.y, "m");
+  same("map.origin.theta", given.origin.theta, expected.origin.theta, "rad");
+}
+
 bool CollisionMap::obstacle_in_row(int y, int x0, int x1) const {
   const std::uint64_t* words = &mask_[static_cast<std::size_t>(y) * words_per_row_];
   const int first = x0 >> 6, last = x1 >> 6;
@@ -198,6 +213,14 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
       outline_chunks_.push_back(chunk);
     }
   }
+}
+
+CollisionChecker CollisionChecker::with_map(std::shared_ptr<const CollisionMap> map) const {
+  if (!map) throw InvalidArgument("collision map: must not be null");
+  require_same_grid(map->grid().info(), map_->grid().info());
+  CollisionChecker checker = *this;
+  checker.map_ = std::move(map);
+  return checker;
 }
 
 bool CollisionChecker::footprint_hits_obstacle_by_cells(const Pose& pose, const Footprint& footprint) const {

@@ -178,11 +178,9 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
     routes_ = std::make_shared<const RouteCache>(
         map, RouteParams{inscribed_radius(checker_.robot().footprint), config_.route_wall_weight,
                          config_.route_wall_decay});
-  if (critics_.empty() && config_.method == Method::dwa) {
-    critics_ = dwa_critics(config_.dwa, checker_);
-    if (config_.clearance_weight > 0.0)
-      critics_.push_back(
-          {std::make_shared<ClearanceCritic>(checker_, config_.wanted_clearance), config_.clearance_weight});
+  if (critics_.empty()) {
+    critics_ = default_critics(config_, checker_);
+    built_critics_ = true;
   }
   for (const auto& other : {slower, faster})
     if (other) other->routes_ = routes_;
@@ -200,13 +198,6 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
   if (config_.reverse_distance > 0.0) {
     reverse_checker_ = turned_around(checker_.robot());
     if (recovery_checker_) recovery_reverse_checker_ = turned_around(recovery_checker_->robot());
-  }
-  if (critics_.empty()) {
-    critics_ = thesis_critics(config_.goal_weight, config_.time_weight);
-    if (config_.heuristic == Heuristic::route) critics_[0].critic = std::make_shared<RouteCritic>();
-    if (config_.clearance_weight > 0.0)
-      critics_.push_back(
-          {std::make_shared<ClearanceCritic>(checker_, config_.wanted_clearance), config_.clearance_weight});
   }
   for (std::size_t i = 0; i < critics_.size(); ++i) {
     if (!critics_[i].critic) throw InvalidArgument("critics[" + std::to_string(i) + "]: must not be null");
@@ -252,6 +243,37 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
           detail::format_number(kMaxYawRate) + " rad/s on " +
           detail::format_number(checker_.map().grid().resolution()) +
           " m cells: use a coarser map, shorter tentacles (length_scale) or a faster speed set");
+}
+
+std::vector<WeightedCritic> Planner::default_critics(const PlannerConfig& config,
+                                                     const CollisionChecker& checker) {
+  std::vector<WeightedCritic> critics;
+  if (config.method == Method::dwa) {
+    critics = dwa_critics(config.dwa, checker);
+  } else {
+    critics = thesis_critics(config.goal_weight, config.time_weight);
+    if (config.heuristic == Heuristic::route) critics[0].critic = std::make_shared<RouteCritic>();
+  }
+  if (config.clearance_weight > 0.0)
+    critics.push_back(
+        {std::make_shared<ClearanceCritic>(checker, config.wanted_clearance), config.clearance_weight});
+  return critics;
+}
+
+Planner Planner::with_map(std::shared_ptr<const CollisionMap> map) const {
+  if (!map) throw InvalidArgument("map: must not be null");
+  Planner planner = *this;
+  planner.checker_ = checker_.with_map(map);
+  if (built_critics_) planner.critics_ = default_critics(config_, planner.checker_);
+  auto moved = [&](const std::shared_ptr<const CollisionChecker>& checker) {
+    return checker ? std::make_shared<const CollisionChecker>(checker->with_map(map)) : nullptr;
+  };
+  planner.recovery_checker_ = moved(recovery_checker_);
+  planner.reverse_checker_ = moved(reverse_checker_);
+  planner.recovery_reverse_checker_ = moved(recovery_reverse_checker_);
+  if (slower_) planner.slower_ = std::make_shared<const Planner>(slower_->with_map(map));
+  if (faster_) planner.faster_ = std::make_shared<const Planner>(faster_->with_map(map));
+  return planner;
 }
 
 std::shared_ptr<const RouteField> Planner::route(Vec2 destination) const {

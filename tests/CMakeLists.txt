@@ -25,6 +25,8 @@ add_executable(tentacles_tests
   # Issue 13 point 4 (a): the speed transient.
   test_speed_transient.cpp
   test_mrpb.cpp
+  # Issue 14 points 1 and 6: the live obstacle layer.
+  test_live_layer.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

@@ -12,6 +12,8 @@
 
 namespace tentacles {
 
+class LiveObstacleLayer;
+
 /// Why the prerequisite selection eliminated a tentacle (spec §6), or `none` when it survived.
 /// The planner's tally names them by to_string(): "obstacle", "boundary", "off_map" (and "feasible" for
 /// none).
@@ -38,11 +40,19 @@ class CollisionMap {
   const DistanceField& distance_field() const { return distance_; }
 
  private:
+  // Issue 14 point 1: the live layer keeps a merged mask and field up to date in place and hands out copies.
+  friend class LiveObstacleLayer;
+  CollisionMap() = default;
+
   std::shared_ptr<const World> world_;
   std::size_t words_per_row_ = 0;
   std::vector<std::uint64_t> mask_;  // row by row, cell x of a row in bit x % 64 of word x / 64
   DistanceField distance_;
 };
+
+/// Issue 14 point 1: throws InvalidArgument naming the first field of `given` that differs from `expected`
+/// (`map.resolution = 0.1: must be 0.05 m/cell, as the planner's map (the same grid)`).
+void require_same_grid(const GridInfo& given, const GridInfo& expected);
 
 /// How the sweep along a tentacle is checked. Both give the same answer on the same sample lattice; `fast`
 /// skips the samples that the distance field, the map edge and the boundaries prove free.
@@ -95,6 +105,10 @@ class CollisionChecker {
   const Robot& robot() const { return robot_; }
   const CollisionMap& map() const { return *map_; }
   CheckMode mode() const { return mode_; }
+  /// Issue 14 point 1: this checker (robot, mode, margin, lattice) on another map of the same grid (see
+  /// require_same_grid), without redoing the footprint's preparation. Throws InvalidArgument for a null map
+  /// or another grid.
+  CollisionChecker with_map(std::shared_ptr<const CollisionMap> map) const;
 
   /// The exact verdict for one pose (|x|, |y| <= kMaxCoordinate, a finite heading).
   Elimination check_pose(const Pose& pose) const;

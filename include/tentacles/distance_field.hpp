@@ -5,6 +5,8 @@
 
 namespace tentacles {
 
+class LiveObstacleLayer;
+
 /// For every cell, the Euclidean distance from its centre to the nearest obstacle cell's centre, in
 /// sixteenths of a cell, rounded down (so it is a lower bound), saturating at kFar (4095.94 cells, still a
 /// lower bound). Exact (Felzenszwalb & Huttenlocher's lower envelope of parabolas), linear in the number of
@@ -27,6 +29,9 @@ class DistanceField {
   double cells(int x, int y) const { return at(x, y) * (1.0 / kSubdivisions); }
 
  private:
+  // Issue 14 point 1: the live layer updates its field in the windows that changed (live_layer.hpp).
+  friend class LiveObstacleLayer;
+
   int width_ = 0;
   int height_ = 0;
   std::vector<std::uint16_t> cells_;

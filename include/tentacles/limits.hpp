@@ -115,4 +115,13 @@ inline constexpr double kMinArrivalStep =
 inline constexpr double kMaxGoalRadius = kMaxArrivalTolerance;    // NavRules::goal_radius [m]
 inline constexpr double kMaxSafetyDistance = kMaxClearanceLimit;  // NavRules::safety_distance [m]
 
+// Issue 14 point 1: range scans and the live obstacle layer (range_scan.hpp, live_layer.hpp).
+inline constexpr int kMaxScanBeams = 100000;      // ranges of one RangeScan (a 0.0036° LIDAR over 360°)
+inline constexpr double kMaxScanRange = 1000.0;   // RangeScan::range_max, the layer's ranges [m]
+inline constexpr double kMaxDecayTime = 3600.0;   // LiveLayerParams::decay_time [s]
+inline constexpr double kMaxDistanceCap = 100.0;  // LiveLayerParams::distance_cap [m]
+inline constexpr int kMaxDistanceCapCells = 256;  // LiveLayerParams::distance_cap on the map's cells
+inline constexpr double kMaxScanRayCells = 1e8;   // cells that one scan's beams may cross (a work bound)
+inline constexpr double kMaxSegmentCells = 4e6;   // |dx| + |dy| of one cells_crossed segment [cells]
+
 }  // namespace tentacles

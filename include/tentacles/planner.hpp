@@ -52,6 +52,15 @@ class Planner {
           std::vector<WeightedCritic> critics = {},
           std::vector<std::shared_ptr<const Prerequisite>> prerequisites = {});
 
+  /// Issue 14 point 1: this planner (config, robot, critics, prerequisites, route cache, slower and faster
+  /// planners) on another map of the same grid (require_same_grid), e.g. LiveObstacleLayer::merged() each
+  /// planning cycle. Its checkers (the planner's, the recovery's and the reverse ones) and the critics that
+  /// the planner built itself (ClearanceCritic, dwa_critics()) move to the new map; the route stays the
+  /// one of the map that the planner was built on (the RouteCache is shared, so is what it has built); the
+  /// critics and prerequisites given to the constructor are shared as they are. Throws InvalidArgument for a
+  /// null map or another grid.
+  Planner with_map(std::shared_ptr<const CollisionMap> map) const;
+
   const PlannerConfig& config() const { return config_; }
   const CollisionChecker& checker() const { return checker_; }
   const SpeedSet& speed_set() const { return set_; }
@@ -109,6 +118,9 @@ class Planner {
  private:
   StepResult step_at_set(const MotionState& state, Vec2 destination, double zoom, double travelled_length,
                          std::optional<double> speed) const;
+  // The critics that the planner builds when given none, on `checker`.
+  static std::vector<WeightedCritic> default_critics(const PlannerConfig& config,
+                                                     const CollisionChecker& checker);
 
   PlannerConfig config_;
   SpeedSet set_;
@@ -121,6 +133,7 @@ class Planner {
   std::shared_ptr<const Planner> slower_, faster_;  // issue 13 point 4 (b); null when not set
   // Issue 13 points 5 and 7; null when not set.
   std::shared_ptr<const CollisionChecker> recovery_checker_, reverse_checker_, recovery_reverse_checker_;
+  bool built_critics_ = false;  // issue 14 point 1: critics_ are default_critics(), which with_map rebuilds
 };
 
 /// Where a tentacle first comes within `tolerance` (in [0, 100] m) of `destination` (|x|, |y| <= 1e8 m),
