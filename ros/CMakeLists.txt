@@ -129,6 +129,16 @@ if(TENTACLES_BUILD_TESTS)
                    --output ${CMAKE_BINARY_DIR}/ros-test-output)
   set_tests_properties(RosRviz.fig7_2 PROPERTIES TIMEOUT 150 LABELS ros RESOURCE_LOCK ros_real_time)
 
+  # Issue 14 points 4-6: the corridor with a box in the simulator's world that only its laser sees: the robot
+  # arrives or stops and never touches it; bad and stale scans refused; the latency from a scan to the cmd_vel
+  # that reflects it, measured and written to ros-test-output/scan_latency.txt (not asserted). About 40 s in
+  # real time; the script stops itself after 120 s.
+  add_test(NAME RosLaser.unmapped_box
+           COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/laser_test.py
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
+                   --output ${CMAKE_BINARY_DIR}/ros-test-output)
+  set_tests_properties(RosLaser.unmapped_box PROPERTIES TIMEOUT 150 LABELS ros RESOURCE_LOCK ros_real_time)
+
   # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
   # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
   # Under the sanitizers a step takes about three times as long, so simulated time runs only twice as fast:

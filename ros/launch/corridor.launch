@@ -28,6 +28,7 @@
   <!-- Where the planner listens, when something (a filter, the tests' fault injector) sits in between. -->
   <arg name="planner_odom" default="odom"/>
   <arg name="planner_map" default="map"/>
+  <arg name="planner_scan" default="scan"/>
   <!-- > 0: tentacles_sim is the clock (/clock, /use_sim_time) and simulated time runs this many times faster. -->
   <arg name="time_scale" default="0"/>
   <!-- A further parameter file for the planner, loaded last (its values win); empty: none. -->
@@ -84,6 +85,7 @@
     <rosparam command="load" file="$(arg extra_config)" if="$(eval arg('extra_config') != '')"/>
     <remap from="odom" to="$(arg planner_odom)"/>
     <remap from="map" to="$(arg planner_map)"/>
+    <remap from="scan" to="$(arg planner_scan)"/>
   </node>
 
   <node pkg="rosbag" type="record" name="record" args="--all --output-name=$(arg bag)" if="$(arg record)"/>

@@ -75,6 +75,56 @@ std::string check_frame(const std::string& frame, const char* parameter, const s
 
 }  // namespace
 
+Checked<ScanInput> check_scan(const sensor_msgs::LaserScan& m, double now, double max_age) {
+  using Result = Checked<ScanInput>;
+  if (m.header.frame_id.empty()) return Result::refuse("header.frame_id = \"\": must name the laser's frame");
+  if (auto why = check_stamp("header.stamp", m.header.stamp, now, max_age, "(~scan_timeout)"); !why.empty())
+    return Result::refuse(why);
+  if (auto why = first_non_finite("", {"angle_min", "angle_max", "angle_increment", "range_min", "range_max"},
+                                  {m.angle_min, m.angle_max, m.angle_increment, m.range_min, m.range_max});
+      !why.empty())
+    return Result::refuse(why);
+  if (m.angle_increment == 0.0f) return Result::refuse("angle_increment = 0: must not be 0");
+  if (m.ranges.empty()) return Result::refuse("ranges: empty: must hold a range per beam");
+  const double span = static_cast<double>(m.angle_max) - m.angle_min;
+  const double beams = span / m.angle_increment + 1.0;  // angle_max the last beam
+  const double count = static_cast<double>(m.ranges.size());
+  if (!(beams > 0.0 && count >= beams - 1.01 && count <= beams + 1.01))
+    return Result::refuse("ranges: " + std::to_string(m.ranges.size()) + " beams: must be the " +
+                          number(std::round(beams)) + " that angle_min = " + number(m.angle_min) +
+                          ", angle_max = " + number(m.angle_max) +
+                          " and angle_increment = " + number(m.angle_increment) + " give");
+  if (!(std::abs((count - 1.0) * m.angle_increment) <= 2.0 * M_PI + 1e-3))
+    return Result::refuse(
+        must("angle_increment", m.angle_increment,
+             "such that the " + std::to_string(m.ranges.size()) + " beams span at most one turn"));
+  if (!(m.range_min >= 0.0f)) return Result::refuse(must("range_min", m.range_min, ">= 0 m"));
+  if (!(m.range_max > m.range_min))
+    return Result::refuse(must("range_max", m.range_max, "above range_min = " + number(m.range_min) + " m"));
+  ScanInput in;
+  in.frame = m.header.frame_id;
+  in.stamp = seconds(m.header.stamp);
+  in.angle_min = m.angle_min;
+  in.angle_increment = m.angle_increment;
+  in.range_min = m.range_min;
+  in.range_max = m.range_max;
+  in.ranges = m.ranges;
+  return Result::accept(std::move(in));
+}
+
+tentacles::RangeScan range_scan(const ScanInput& in, const tentacles::Pose& sensor) {
+  tentacles::RangeScan scan;
+  scan.sensor = sensor;
+  scan.time = in.stamp;
+  scan.angle_min = in.angle_min;
+  scan.angle_increment = in.angle_increment;
+  scan.range_min = in.range_min;
+  scan.range_max = in.range_max;
+  scan.ranges = in.ranges;
+  tentacles::validate(scan);
+  return scan;
+}
+
 Checked<OdometryInput> check_odometry(const nav_msgs::Odometry& m, const InputLimits& limits,
                                       const std::string& odom_frame, double now) {
   using Result = Checked<OdometryInput>;

@@ -20,6 +20,7 @@
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Empty.h>
 #include <std_msgs/String.h>
 #include <tf2/LinearMath/Transform.h>
@@ -46,6 +47,7 @@
 #include "tentacles/error.hpp"
 #include "tentacles/follower.hpp"
 #include "tentacles/limits.hpp"
+#include "tentacles/live_layer.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/session.hpp"
 #include "tentacles/speed_set.hpp"
@@ -100,6 +102,11 @@ struct Settings {
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
   InputLimits limits;      // what the topics may carry
   CommandLimits commands;  // what cmd_vel may carry
+  // Issue 14 point 4: laser scans on `scan` (receding_horizon), integrated into the live obstacle layer.
+  bool use_scan = true;       // subscribe; the layer is used once a scan comes
+  double scan_timeout = 0.5;  // an older scan is refused, and once scans came, none for this long stops [s]
+  tentacles::LiveLayerParams live;   // ~live_decay_time, ~live_marking_range, ~live_clearing_range, ...
+  double live_obstacles_rate = 2.0;  // the live layer on live_obstacles at most this often [Hz]
 };
 
 Settings read_settings(ParamReader& p) {
@@ -209,6 +216,25 @@ Settings read_settings(ParamReader& p) {
   s.limits.max_heading_jump = p.real("max_heading_jump", s.limits.max_heading_jump);
   if (!(s.limits.max_heading_jump >= 0.0 && s.limits.max_heading_jump <= 7.0))
     p.fail("max_heading_jump", format("= %g: must be in [0, 7] rad", s.limits.max_heading_jump));
+  // Issue 14 point 4.
+  s.use_scan = p.boolean("use_scan", s.use_scan);
+  s.scan_timeout = p.real("scan_timeout", s.scan_timeout);
+  if (!(s.scan_timeout > 0.0 && s.scan_timeout <= 10.0))
+    p.fail("scan_timeout", format("= %g: must be in (0, 10] s", s.scan_timeout));
+  s.live.decay_time = p.real("live_decay_time", s.live.decay_time);
+  s.live.marking_range = p.real("live_marking_range", s.live.marking_range);
+  s.live.clearing_range = p.real("live_clearing_range", s.live.clearing_range);
+  s.live.distance_cap = p.real("live_distance_cap", s.live.distance_cap);
+  try {  // the library's message names live.<field>; the parameter is ~live_<field>
+    tentacles::validate(s.live);
+  } catch (const tentacles::InvalidArgument& e) {
+    std::string what = e.what();
+    if (what.rfind("live.", 0) == 0) what = what.substr(5);
+    throw ParamError("~live_" + what);
+  }
+  s.live_obstacles_rate = p.real("live_obstacles_rate", s.live_obstacles_rate);
+  if (!(s.live_obstacles_rate > 0.0 && s.live_obstacles_rate <= 100.0))
+    p.fail("live_obstacles_rate", format("= %g: must be in (0, 100] Hz", s.live_obstacles_rate));
   const int max_map_cells = p.integer("max_map_cells", static_cast<int>(s.limits.max_map_cells));
   if (max_map_cells < 1 || max_map_cells > 200'000'000)
     p.fail("max_map_cells", format("= %d: must be in 1..200000000", max_map_cells));
@@ -259,6 +285,11 @@ class PlannerNode {
     control_timer_ = nh.createTimer(ros::Duration(1.0 / s_.control_rate), &PlannerNode::on_control, this);
     // The planning thread: the map (building a collision map takes milliseconds to seconds) and the library.
     map_sub_ = planning_nh_.subscribe("map", 1, &PlannerNode::on_map, this);
+    // Issue 14 point 4: scans on the planning thread, which owns the live layer; each is planned on at once.
+    if (s_.use_scan && s_.mode == Mode::receding_horizon) {
+      scan_sub_ = planning_nh_.subscribe("scan", 5, &PlannerNode::on_scan, this);
+      live_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("live_obstacles", 1, true);
+    }
     replan_timer_ =
         planning_nh_.createTimer(ros::Duration(1.0 / s_.replan_rate), &PlannerNode::on_replan, this);
     {
@@ -323,6 +354,12 @@ class PlannerNode {
     std::uint64_t steps = 0, plans = 0, control_ticks = 0;
     double max_step_ms = 0.0, total_step_ms = 0.0;
     double max_command_gap = 0.0;  // the longest ROS-time gap between two cmd_vel messages [s]
+    // Issue 14 points 4 and 5: scans integrated, the time it took [ms], the live marks, and from a scan's
+    // arrival to the first cmd_vel planned on it [ms] (wall time).
+    std::uint64_t scans = 0, scan_latencies = 0;
+    std::size_t live_marks = 0;
+    double total_integrate_ms = 0.0, max_integrate_ms = 0.0;
+    double total_scan_latency_ms = 0.0, max_scan_latency_ms = 0.0, last_scan_latency_ms = 0.0;
     ros::Time max_command_gap_at, last_command;
     std::string last_error;
   };
@@ -359,15 +396,19 @@ class PlannerNode {
   }
 
   /// Counts a refused message and warns about it at most once a second per input.
-  void refuse(const std::string& input, const std::string& why) {
+  void refuse(const std::string& input, const std::string& why, bool error = false) {
     Refusals& r = stats_.refused[input];
     ++r.count;
     r.last = why;
     const auto now = std::chrono::steady_clock::now();
     if (now - r.warned < std::chrono::seconds(1)) return;
     r.warned = now;
-    ROS_WARN("tentacles_planner: %s refused (%llu so far): %s", input.c_str(),
-             static_cast<unsigned long long>(r.count), why.c_str());
+    if (error)
+      ROS_ERROR("tentacles_planner: %s refused (%llu so far): %s", input.c_str(),
+                static_cast<unsigned long long>(r.count), why.c_str());
+    else
+      ROS_WARN("tentacles_planner: %s refused (%llu so far): %s", input.c_str(),
+               static_cast<unsigned long long>(r.count), why.c_str());
   }
 
   // --- inputs (control thread) -----------------------------------------------------------------------------
@@ -520,10 +561,11 @@ class PlannerNode {
         return;
       }
       std::shared_ptr<const tentacles::Planner> planner;
+      std::shared_ptr<const tentacles::CollisionMap> static_map;
       const auto started = std::chrono::steady_clock::now();
       try {
-        planner = std::make_shared<const tentacles::Planner>(prepare_map(map.value->grid, s_.unknown_is_free),
-                                                             s_.planning_robot, s_.planner);
+        static_map = prepare_map(map.value->grid, s_.unknown_is_free);
+        planner = std::make_shared<const tentacles::Planner>(static_map, s_.planning_robot, s_.planner);
       } catch (const tentacles::InvalidArgument& e) {
         std::lock_guard<std::mutex> lock(mutex_);
         refuse("map", e.what());
@@ -541,6 +583,9 @@ class PlannerNode {
       }
       if (driven_to) planner->route(*driven_to);
       planner_ = std::move(planner);
+      static_map_ = std::move(static_map);
+      live_
+          .reset();  // issue 14 point 4: built on the new map at the next scan; the marks go with the old one
       map_stamp_ = map.value->stamp;
       std::optional<Pending> again;
       {
@@ -551,6 +596,7 @@ class PlannerNode {
         // old one, is driven on only where the new map leaves its rest free.
         if (goal_->session) {
           goal_->session->planner = *planner_;
+          goal_->session->live_map.reset();
           goal_->session->session.refresh_route();  // a cache hit when it is the goal built for above
         }
         // The thesis mode's chain was checked on the old map: it is planned anew from where the robot is.
@@ -567,6 +613,68 @@ class PlannerNode {
       else
         step();
     });
+  }
+
+  /// Issue 14 point 4: a laser scan, checked, placed at the laser's pose in the map frame at its stamp (tf),
+  /// integrated into the live layer, and planned on at once. A scan that is refused (bad, stale, or without a
+  /// transform) is dropped with a one-line error naming the field and its value, and counted; once scans have
+  /// come, none for ~scan_timeout stops the robot (measured_state).
+  void on_scan(const sensor_msgs::LaserScan::ConstPtr& message) {
+    guarded("the scan callback", [&] {
+      const auto arrived = std::chrono::steady_clock::now();
+      const double now = ros::Time::now().toSec();
+      const Checked<ScanInput> in = check_scan(*message, now, s_.scan_timeout);
+      if (!in) return refuse_scan(in.reason);
+      if (!static_map_) return;  // no map yet: nothing to merge it with
+      geometry_msgs::TransformStamped t;
+      try {
+        // The transform at the scan's stamp; the odometry's tf of that instant may come a little after it.
+        t = tf_buffer_.lookupTransform(s_.map_frame, in.value->frame, message->header.stamp,
+                                       ros::Duration(0.1));
+      } catch (const tf2::TransformException& e) {
+        return refuse_scan(format("no transform %s -> %s at header.stamp = %.3f: %s", s_.map_frame.c_str(),
+                                  in.value->frame.c_str(), in.value->stamp, e.what()));
+      }
+      const Checked<StampedPose> sensor = check_transform(t, now, s_.scan_timeout, false);
+      if (!sensor)
+        return refuse_scan(format("the transform %s -> %s is refused: %s", s_.map_frame.c_str(),
+                                  in.value->frame.c_str(), sensor.reason.c_str()));
+      const auto integrating = std::chrono::steady_clock::now();
+      try {
+        const tentacles::RangeScan scan = range_scan(*in.value, sensor.value->pose);
+        if (!live_) {
+          live_ = std::make_unique<tentacles::LiveObstacleLayer>(
+              std::shared_ptr<const tentacles::World>(static_map_, &static_map_->world()), s_.live);
+          ROS_INFO("tentacles_planner: laser scans on %s: planning on the map and the live obstacle layer",
+                   scan_sub_.getTopic().c_str());
+        }
+        live_->integrate(scan);
+      } catch (const tentacles::InvalidArgument& e) {
+        return refuse_scan(e.what());
+      }
+      const double integrate_ms = milliseconds_since(integrating);
+      if (live_pub_.getNumSubscribers() > 0 &&
+          (last_live_publish_.isZero() ||
+           (ros::Time::now() - last_live_publish_).toSec() >= 1.0 / s_.live_obstacles_rate)) {
+        last_live_publish_ = ros::Time::now();
+        live_pub_.publish(grid_msg(live_->live_grid(), s_.map_frame, message->header.stamp));
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        last_scan_ = in.value->stamp;
+        if (goal_ && goal_->session) scan_arrived_ = arrived;
+        ++stats_.scans;
+        stats_.live_marks = live_->live_marks();
+        stats_.total_integrate_ms += integrate_ms;
+        stats_.max_integrate_ms = std::max(stats_.max_integrate_ms, integrate_ms);
+      }
+      step();
+    });
+  }
+
+  void refuse_scan(const std::string& why) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    refuse("scan", why, true);
   }
 
   void on_replan(const ros::TimerEvent&) {
@@ -716,12 +824,25 @@ class PlannerNode {
     const ros::Time now = ros::Time::now();
     const bool show = marker_pub_.getNumSubscribers() > 0;
     in_flight_ = InFlight{generation, now, false};
+    // Issue 14 point 4: this step plans on every scan integrated so far; the first cmd_vel after it is the
+    // first that reflects the latest one.
+    const std::optional<std::chrono::steady_clock::time_point> scan_arrived =
+        std::exchange(scan_arrived_, {});
     lock.unlock();
 
     const auto started = std::chrono::steady_clock::now();
     tentacles::SessionUpdate update;
     std::string refused;  // the library refused the update's input (a clock that went back)
     try {
+      // Issue 14 point 4: on the static map and the live marks, when scans come (the session is the planning
+      // thread's while the step is in flight).
+      if (live_) {
+        std::shared_ptr<const tentacles::CollisionMap> merged = live_->merged();
+        if (merged != session->live_map) {
+          session->planner = planner_->with_map(merged);
+          session->live_map = std::move(merged);
+        }
+      }
       update = session->session.update(input(*measured, now, true));
     } catch (const tentacles::InvalidArgument& e) {
       refused = e.what();
@@ -745,6 +866,7 @@ class PlannerNode {
       return;
     }
     if (!refused.empty()) return finish("failed", "the planning session refused the update: " + refused);
+    if (scan_arrived) scan_reflected_ = scan_arrived;
     ++goal_->steps;
     goal_->step_ms += ms;
     goal_->max_step_ms = std::max(goal_->max_step_ms, ms);
@@ -898,6 +1020,13 @@ class PlannerNode {
       why = format("no odometry on %s for %.2f s (~odom_timeout = %.2f s)", odom_sub_.getTopic().c_str(), age,
                    s_.limits.odom_timeout) +
             refused_since("odometry");
+      return std::nullopt;
+    }
+    // Issue 14 point 4: once the planner plans on scans, it does not drive blind when they stop.
+    if (last_scan_ && now.toSec() - *last_scan_ > s_.scan_timeout) {
+      why = format("no laser scan integrated from %s for %.2f s (~scan_timeout = %.2f s)",
+                   scan_sub_.getTopic().c_str(), now.toSec() - *last_scan_, s_.scan_timeout) +
+            refused_since("scan");
       return std::nullopt;
     }
     tentacles::MotionState state;
@@ -1104,6 +1233,14 @@ class PlannerNode {
     }
     stats_.last_command = now;
     cmd_pub_.publish(twist);
+    if (scan_reflected_) {  // issue 14 point 5: from the scan's arrival to this cmd_vel, planned on it
+      const double ms = milliseconds_since(*scan_reflected_);
+      scan_reflected_.reset();
+      ++stats_.scan_latencies;
+      stats_.total_scan_latency_ms += ms;
+      stats_.max_scan_latency_ms = std::max(stats_.max_scan_latency_ms, ms);
+      stats_.last_scan_latency_ms = ms;
+    }
   }
 
   /// Progress is published when it changes; a goal's answer (rejected, or how it ended) every time, so that
@@ -1142,7 +1279,7 @@ class PlannerNode {
     };
     const auto count = [](std::uint64_t n) { return std::to_string(n); };
     std::uint64_t refused = 0;
-    for (const char* input : {"odometry", "transform", "map", "goal"}) {
+    for (const char* input : {"odometry", "transform", "map", "goal", "scan"}) {
       const auto it = stats_.refused.find(input);
       const std::uint64_t n = it == stats_.refused.end() ? 0 : it->second.count;
       refused += n;
@@ -1160,6 +1297,16 @@ class PlannerNode {
     add("max step [ms]", format("%.3f", stats_.max_step_ms));
     add("mean step [ms]", format("%.3f", stats_.steps ? stats_.total_step_ms / stats_.steps : 0.0));
     add("max cmd_vel gap [s]", format("%.4f", stats_.max_command_gap));
+    add("scans integrated", count(stats_.scans));
+    add("live marks", count(stats_.live_marks));
+    add("max scan integration [ms]", format("%.3f", stats_.max_integrate_ms));
+    add("mean scan integration [ms]",
+        format("%.3f", stats_.scans ? stats_.total_integrate_ms / stats_.scans : 0.0));
+    add("scan to cmd_vel count", count(stats_.scan_latencies));
+    add("max scan to cmd_vel [ms]", format("%.3f", stats_.max_scan_latency_ms));
+    add("mean scan to cmd_vel [ms]",
+        format("%.3f", stats_.scan_latencies ? stats_.total_scan_latency_ms / stats_.scan_latencies : 0.0));
+    add("last scan to cmd_vel [ms]", format("%.3f", stats_.last_scan_latency_ms));
     add("max cmd_vel gap at [s]", format("%.3f", stats_.max_command_gap_at.toSec()));
     add("max command speed [m/s]", format("%.6g", s_.commands.max_speed));
     add("max command yaw rate [rad/s]", format("%.6g", s_.commands.max_yaw_rate));
@@ -1190,13 +1337,18 @@ class PlannerNode {
   ros::CallbackQueue planning_queue_;
   ros::NodeHandle planning_nh_;
   ros::Publisher cmd_pub_, path_pub_, marker_pub_, footprint_pub_, status_pub_, diagnostics_pub_;
-  ros::Subscriber map_sub_, odom_sub_, goal_sub_, cancel_sub_;
+  ros::Subscriber map_sub_, odom_sub_, goal_sub_, cancel_sub_, scan_sub_;
+  ros::Publisher live_pub_;  // issue 14 point 4: the live layer, for Rviz
   ros::Timer control_timer_, replan_timer_;
   std::unique_ptr<MoveBaseServer> action_server_;  // issue 14 point 4: move_base's action, "move_base"
 
   // The planning thread's own: the planner for the current map, and that map's stamp.
   std::shared_ptr<const tentacles::Planner> planner_;
   double map_stamp_ = 0.0;
+  // Issue 14 point 4: the static map, and the live layer on it (built at the first scan after each map).
+  std::shared_ptr<const tentacles::CollisionMap> static_map_;
+  std::unique_ptr<tentacles::LiveObstacleLayer> live_;
+  ros::Time last_live_publish_;
 
   // Shared by both threads: only under mutex_, which nobody holds while the library plans.
   std::mutex mutex_;
@@ -1209,6 +1361,10 @@ class PlannerNode {
   std::optional<Pending> pending_;
   std::optional<Goal> goal_;
   std::optional<MoveBaseServer::GoalHandle> action_goal_;  // the MoveBase goal being driven or checked
+  // Issue 14 points 4-5: the stamp of the last scan integrated (none before the first), when the latest
+  // arrived (until a step takes it), and the arrival of the scan the last step planned on (until a cmd_vel).
+  std::optional<double> last_scan_;
+  std::optional<std::chrono::steady_clock::time_point> scan_arrived_, scan_reflected_;
   std::optional<InFlight> in_flight_;
   std::optional<tentacles::VelocityCommand>
       command_;  // receding_horizon: the chosen tentacle's (v_k, omega_j)

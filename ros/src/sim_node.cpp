@@ -395,8 +395,7 @@ class SimNode {
       clearance_ = now_clearance;
       publish_clearance();
     }
-    publish_scan(state.pose, now);
-    if (paused_) return;
+    if (paused_) return publish_scan(state.pose, now);
     odom_pub_.publish(odometry_msg(state, s_.odom_frame, s_.base_frame, now));
     geometry_msgs::TransformStamped t;
     t.header.stamp = now;
@@ -406,6 +405,7 @@ class SimNode {
     t.transform.translation.y = state.pose.y;
     t.transform.rotation = quaternion_of(state.pose.theta);
     broadcaster_.sendTransform(t);
+    publish_scan(state.pose, now);  // after the tf of its stamp, which the planner looks up for it
   }
 
   std::vector<tentacles::Shape> people_at(double time) const {

@@ -396,6 +396,93 @@ TEST(RosInputs, TransformsAreFiniteRecentRotations) {
   EXPECT_NE(check_transform(t, kNow, 1.0, true).reason.find("transform.rotation = "), std::string::npos);
 }
 
+// Issue 14 point 4: laser scans.
+sensor_msgs::LaserScan scan_message(int beams, double stamp) {
+  sensor_msgs::LaserScan m;
+  m.header.frame_id = "laser";
+  m.header.stamp = at(stamp);
+  m.angle_min = -2.35619449f;
+  m.angle_increment = 0.0043633231f;  // 0.25 degrees
+  m.angle_max = m.angle_min + static_cast<float>(beams - 1) * m.angle_increment;
+  m.range_min = 0.05f;
+  m.range_max = 30.0f;
+  m.ranges.assign(static_cast<std::size_t>(beams), 2.0f);
+  return m;
+}
+
+TEST(RosInputs, AGoodScanIsTakenAsItIsAndPlacedAtTheSensor) {
+  sensor_msgs::LaserScan m = scan_message(1081, kNow - 0.05);
+  m.ranges[0] = std::numeric_limits<float>::quiet_NaN();  // no reading
+  m.ranges[1] = std::numeric_limits<float>::infinity();   // nothing within range_max
+  m.ranges[2] = 0.01f;                                    // below range_min: no reading
+  const auto checked = check_scan(m, kNow, 0.5);
+  ASSERT_TRUE(checked) << checked.reason;
+  EXPECT_EQ(checked.value->frame, "laser");
+  EXPECT_NEAR(checked.value->stamp, kNow - 0.05, 1e-6);
+  EXPECT_EQ(checked.value->ranges.size(), 1081u);
+  const tentacles::RangeScan scan = range_scan(*checked.value, {1.0, 2.0, 0.5});
+  EXPECT_EQ(scan.sensor.x, 1.0);
+  EXPECT_EQ(scan.sensor.theta, 0.5);
+  EXPECT_EQ(scan.time, checked.value->stamp);
+  EXPECT_EQ(scan.angle_min, static_cast<double>(m.angle_min));
+  EXPECT_EQ(scan.angle_increment, static_cast<double>(m.angle_increment));
+  EXPECT_TRUE(std::isnan(scan.ranges[0]));
+  EXPECT_EQ(scan.ranges[3], 2.0f);
+  // angle_max one past the last beam, as some drivers give it, is taken too.
+  m.angle_max += m.angle_increment;
+  EXPECT_TRUE(check_scan(m, kNow, 0.5)) << check_scan(m, kNow, 0.5).reason;
+}
+
+TEST(RosInputs, BadScansAreRefusedNamingTheFieldAndTheValue) {
+  const auto reason = [](const sensor_msgs::LaserScan& m) {
+    const auto checked = check_scan(m, kNow, 0.5);
+    EXPECT_EQ(checked.value.has_value(), checked.reason.empty());
+    return checked.reason;
+  };
+  const sensor_msgs::LaserScan good = scan_message(541, kNow);
+  sensor_msgs::LaserScan m = good;
+  m.angle_min = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(reason(m), "angle_min = nan: must be finite");
+  m = good;
+  m.angle_increment = -std::numeric_limits<float>::infinity();
+  EXPECT_EQ(reason(m), "angle_increment = -inf: must be finite");
+  m = good;
+  m.range_max = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(reason(m), "range_max = nan: must be finite");
+  m = good;
+  m.angle_increment = 0.0f;
+  EXPECT_EQ(reason(m), "angle_increment = 0: must not be 0");
+  m = good;
+  m.ranges.resize(500);
+  EXPECT_NE(reason(m).find("ranges: 500 beams: must be the 541 that angle_min = "), std::string::npos)
+      << reason(m);
+  m = good;
+  m.ranges.clear();
+  EXPECT_EQ(reason(m), "ranges: empty: must hold a range per beam");
+  m = good;
+  m.range_min = -1.0f;
+  EXPECT_EQ(reason(m), "range_min = -1: must be >= 0 m");
+  m = good;
+  m.range_max = 0.01f;
+  EXPECT_EQ(reason(m), "range_max = 0.01: must be above range_min = 0.05 m");
+  m = good;
+  m.header.frame_id = "";
+  EXPECT_EQ(reason(m), "header.frame_id = \"\": must name the laser's frame");
+  m = good;
+  m.header.stamp = ros::Time();
+  EXPECT_EQ(reason(m), "header.stamp = 0: must be the time of the measurement");
+  // A stale scan (older than ~scan_timeout) and one from the future are refused, not integrated.
+  m = scan_message(541, kNow - 0.6);
+  EXPECT_NE(reason(m).find("(~scan_timeout) before now (1000 s): stale"), std::string::npos) << reason(m);
+  m = scan_message(541, kNow + 0.5);
+  EXPECT_NE(reason(m).find("the clocks disagree"), std::string::npos) << reason(m);
+  // More than one turn of beams.
+  m = good;
+  m.angle_increment = 0.1f;
+  m.angle_max = m.angle_min + 540.0f * m.angle_increment;
+  EXPECT_NE(reason(m).find("span at most one turn"), std::string::npos) << reason(m);
+}
+
 TEST(RosInputs, CommandsBeyondWhatTheNodeMayCommandAreRefused) {
   const CommandLimits limits{0.25, 1.5};
   EXPECT_EQ(check_command({0.25, 1.5}, limits), "");

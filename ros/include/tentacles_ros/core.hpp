@@ -57,6 +57,9 @@ struct GoalSession {
 
   tentacles::Planner planner;
   tentacles::PlanningSession session;
+  // Issue 14 point 4: the live layer's merged snapshot that `planner` plans on now (Planner::with_map); null
+  // while it plans on the static map.
+  std::shared_ptr<const tentacles::CollisionMap> live_map;
 };
 
 }  // namespace tentacles_ros

@@ -12,6 +12,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/message_traits.h>
 #include <ros/serialization.h>
+#include <sensor_msgs/LaserScan.h>
 
 #include <algorithm>
 #include <boost/shared_ptr.hpp>
@@ -23,6 +24,7 @@
 
 #include "tentacles/geometry.hpp"
 #include "tentacles/grid.hpp"
+#include "tentacles/range_scan.hpp"
 #include "tentacles/simulator.hpp"
 #include "tentacles/state.hpp"
 
@@ -88,6 +90,27 @@ struct GoalInput {
 /// is a broken message). Whether tf can bring it into the map frame, and whether the planner can reach it,
 /// the node checks next.
 Checked<GoalInput> check_goal(const geometry_msgs::PoseStamped& message);
+
+/// Issue 14 point 4: a laser scan as it came, checked; range_scan() puts it at the laser's pose in the map
+/// frame.
+struct ScanInput {
+  std::string frame;                              // header.frame_id: the laser's
+  double stamp = 0.0;                             // header.stamp [s]
+  double angle_min = 0.0, angle_increment = 0.0;  // [rad]
+  double range_min = 0.0, range_max = 0.0;        // [m]
+  std::vector<float> ranges;  // [m], as they came (NaN and infinities mean what they mean)
+};
+
+/// A frame, a stamp (set, at most `max_age` old (~scan_timeout), not from the future), finite angles with a
+/// non-zero increment, ranges whose count is what angle_min, angle_max and angle_increment give (within one
+/// beam: drivers differ on whether angle_max is the last beam or one past it), at most one turn of them, and
+/// 0 <= range_min < range_max, both finite. The ranges themselves may be anything: NaN, infinities and values
+/// outside [range_min, range_max] mean what sensor_msgs/LaserScan says (RangeScan).
+Checked<ScanInput> check_scan(const sensor_msgs::LaserScan& message, double now, double max_age);
+
+/// The scan at the laser's pose in the map frame, checked by the library (validate(RangeScan)): throws
+/// tentacles::InvalidArgument naming the field.
+tentacles::RangeScan range_scan(const ScanInput& scan, const tentacles::Pose& sensor);
 
 struct MapInput {
   tentacles::OccupancyGrid grid;
