@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
 """Rviz with ros/rviz/tentacles.rviz under a virtual X server, and the thesis's Fig. 7.2 (CTest: RosRviz.fig7_2).
 
-corridor.launch (receding_horizon, the thesis model) drives Norma toward (9, 7); Debian's rviz runs the package's
-config under xvfb-run (a 1200 x 800 screen). The test asserts that
+corridor.launch (receding_horizon, the thesis model) drives Norma toward (9, 7), with tentacles_sim's laser and an
+unmapped box in the corridor (issue 14: the scan and the planner's live layer are in the figure too); Debian's
+rviz runs the package's config under xvfb-run (a 1200 x 800 screen). The test asserts that
   - every display class the config names is one that the installed rviz declares (its plugin_description.xml);
   - rviz loaded the config: its node subscribes to every topic the config's displays name (a display that failed
-    to load subscribes to nothing), and its log holds no ERROR line (Debian's rviz always prints the rospack
-    error about the package media_export, which it does not ship: that line alone is allowed);
-  - the screen, saved with xwd once the robot has driven 1.5 m, shows the map (its walls), the candidate
-    tentacles (the chosen one purple, feasible green) and the footprint (green polygon): pixels of each colour.
+    to load subscribes to nothing), and its log holds no ERROR line (two are allowed, neither about the config:
+    Debian's rviz always prints the rospack error about the package media_export, which it does not ship, and
+    Mesa's GLSL linker refuses the Map display's palette shader under OGRE 1.12, ros2/rviz#1279, while the map
+    is drawn all the same);
+  - the screen, saved with xwd once the robot has driven 1.5 m, shows the map (its walls and free cells), the
+    candidate tentacles (the chosen one purple, feasible green), the footprint (green polygon) and the live
+    layer's marks (magenta, the costmap colours of 100): pixels of each colour.
 The screenshot is written as PNG (the XWD dump converted here, with zlib) to --output/fig7_2.png. A missing rviz,
 xvfb-run or xwd fails the test, naming the Debian package. Real time, about 30 s; a hard deadline after 120 s.
 """
@@ -29,7 +33,8 @@ GOAL = (9.0, 7.0)
 WIDTH, HEIGHT = 1200, 800  # the virtual screen, and the window size tentacles.rviz asks for [px]
 # Colours as the markers and displays draw them (convert.cpp's TentacleMarkers; the Map display's "map" scheme),
 # and how far a rendered pixel may be from one (lighting, blending over the background, antialiasing).
-PURPLE, GREEN, WALL, FREE = (148, 0, 212), (25, 191, 51), (0, 0, 0), (216, 216, 216)
+PURPLE, GREEN, WALL, FREE, MAGENTA = (148, 0, 212), (25, 191, 51), (0, 0, 0), (216, 216, 216), (255, 0, 255)
+BOX = (3.5, 1.0, 3.8, 1.7)  # an unmapped box, as laser_test.py's (x0, y0, x1, y1) [m]
 TOLERANCE = 40
 
 
@@ -137,7 +142,7 @@ def run(ctx):
     rec = rosharness.Recorder(rospy)
     rec.subscribe()
     goals = rosharness.Goals(rospy, rec)
-    launch = ctx.launch()
+    launch = ctx.launch(scan_rate=10, unmapped_boxes="[[%g, %g, %g, %g]]" % BOX)
     auth = os.path.join(ctx.tmp, "xauthority")
     # --auto-servernum: the first free display from 90 on.
     rviz = ctx.processes.start("rviz", [
@@ -182,7 +187,8 @@ def run(ctx):
     ctx.summary["screenshot"] = f"{shot} ({width} x {height}, {os.path.getsize(shot)} bytes)"
     counts = {name: pixels_near(rows, colour) for name, colour in
               (("purple (the chosen tentacle)", PURPLE), ("green (feasible tentacles, footprint)", GREEN),
-               ("black (the map's walls)", WALL), ("light grey (the map's free cells)", FREE))}
+               ("black (the map's walls)", WALL), ("light grey (the map's free cells)", FREE),
+               ("magenta (the live layer's marks)", MAGENTA))}
     ctx.summary["pixels"] = counts
     for name, count in counts.items():
         check(count >= 50, f"the screenshot shows hardly any {name}: {count} pixels")
