@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes the seed corpus of the fuzz target ros_messages (ros/fuzz/ros_messages.cpp) to fuzz/corpus/ros_messages/:
-each file is one byte that picks the message (0 odometry, 1 map, 2 goal, 3 a run of odometry, 4 a transform) and
+each file is one byte that picks the message (0 odometry, 1 map, 2 goal, 3 a run of odometry, 4 a transform, 5 a
+laser scan) and
 the message's ROS serialisation, as genpy (rospy) writes it on the wire. Good messages and the bad ones the node
 must refuse, stamped about t = 1000 s (the target's now). Run from anywhere:
 
@@ -15,8 +16,9 @@ import shutil
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from nav_msgs.msg import OccupancyGrid, Odometry
 import rospy
+from sensor_msgs.msg import LaserScan
 
-ODOMETRY, MAP, GOAL, RUN, TRANSFORM = range(5)
+ODOMETRY, MAP, GOAL, RUN, TRANSFORM, SCAN = range(6)
 NOW = 1000.0
 
 
@@ -63,6 +65,17 @@ def transform(x=1.0, y=2.0, yaw=0.2, stamp=NOW - 0.1):
     m.transform.translation.x, m.transform.translation.y = x, y
     r = m.transform.rotation
     r.x, r.y, r.z, r.w = quaternion(yaw)
+    return m
+
+
+def scan(beams=541, stamp=NOW - 0.05, angle_min=-2.35619449, increment=0.00872665, range_max=10.0, ranges=None):
+    m = LaserScan()
+    m.header.frame_id = "laser"
+    m.header.stamp = rospy.Time.from_sec(stamp) if stamp else rospy.Time()
+    m.angle_min, m.angle_increment = angle_min, increment
+    m.angle_max = angle_min + (beams - 1) * increment
+    m.range_min, m.range_max = 0.05, range_max
+    m.ranges = ranges if ranges is not None else [1.0 + 0.004 * i for i in range(beams)]
     return m
 
 
@@ -135,6 +148,16 @@ def main():
     seed("static", TRANSFORM, serialized(transform(stamp=0)))
     seed("stale", TRANSFORM, serialized(transform(stamp=NOW - 3)))
     seed("nan", TRANSFORM, serialized(transform(x=math.nan)))
+
+    seed("good", SCAN, serialized(scan()))
+    seed("no_readings", SCAN, serialized(scan(ranges=[math.nan, math.inf, -math.inf, 0.0, 50.0] * 108 + [1.0])))
+    seed("nan_angle", SCAN, serialized(scan(angle_min=math.nan)))
+    seed("zero_increment", SCAN, serialized(scan(increment=0.0)))
+    seed("short", SCAN, serialized(scan(ranges=[2.0] * 100)))
+    seed("stale", SCAN, serialized(scan(stamp=NOW - 3)))
+    seed("unstamped", SCAN, serialized(scan(stamp=0)))
+    seed("far_range", SCAN, serialized(scan(range_max=1e6, ranges=[5e5] * 541)))
+    seed("truncated", SCAN, serialized(scan())[:-40])
 
     for name, payload in sorted(seeds.items()):
         with open(os.path.join(folder, name), "wb") as f:

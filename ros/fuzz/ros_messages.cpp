@@ -6,6 +6,9 @@
 //   2  geometry_msgs/PoseStamped  check_goal, then Planner::check_destination
 //   3  a run of nav_msgs/Odometry, back to back, through one PoseTracker
 //   4  geometry_msgs/TransformStamped  check_transform (the robot's pose, and a goal's static frame)
+//   5  sensor_msgs/LaserScan    check_scan, range_scan, a LiveObstacleLayer on the room that integrates it,
+//   and
+//                               a Planner::step on the merged map (issue 14 point 4)
 // A refusal is fine; an exception, a crash, a sanitizer report, a hang or a leak is a finding. The library
 // may not refuse what the checks accepted: its InvalidArgument escapes here, as it would reach the node's
 // callback boundary (where it stops the chair). The seed corpus is fuzz/corpus/ros_messages/, written by
@@ -15,6 +18,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/serialization.h>
+#include <sensor_msgs/LaserScan.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -23,6 +27,8 @@
 #include <vector>
 
 #include "../test/corridor_settings.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/live_layer.hpp"
 #include "tentacles/speed_set.hpp"
 #include "tentacles_ros/core.hpp"
 #include "tentacles_ros/inputs.hpp"
@@ -46,7 +52,8 @@ InputLimits corridor_limits() {
 /// A 6 m x 4 m room at 0.05 m/cell with a pillar, and Norma's planner on it.
 struct Room {
   tentacles::Robot robot = padded(tentacles::norma(), 0.05);
-  tentacles::Planner planner{make_map(), robot, corridor_settings()};
+  std::shared_ptr<const tentacles::CollisionMap> map = make_map();
+  tentacles::Planner planner{map, robot, corridor_settings()};
 
   static std::shared_ptr<const tentacles::CollisionMap> make_map() {
     tentacles::OccupancyGrid grid(tentacles::GridInfo{120, 80, 0.05, {}});
@@ -105,7 +112,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::uint8_t> buffer(std::max<std::size_t>(length, 1));
   std::copy(data + 1, data + size, buffer.begin());
   ros::serialization::IStream stream(buffer.data(), static_cast<std::uint32_t>(length));
-  switch (data[0] % 5) {
+  switch (data[0] % 6) {
     case 0: {
       nav_msgs::Odometry m;
       PoseTracker tracker(limits());
@@ -151,6 +158,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (const bool static_ok : {false, true}) {
         const Checked<StampedPose> pose = check_transform(m, kNow, 1.0, static_ok);
         if (pose) step_from(room().planner, {pose.value->pose, 0.0}, {5.0, 2.0});
+      }
+      break;
+    }
+    case 5: {
+      sensor_msgs::LaserScan m;
+      if (!deserialize(stream, m)) break;
+      const double stamp = static_cast<double>(m.header.stamp.sec) + 1e-9 * m.header.stamp.nsec;
+      for (const double now : {kNow, stamp + 0.01}) {
+        const Checked<ScanInput> in = check_scan(m, now, 0.5);
+        if (!in) continue;
+        const tentacles::Pose sensor{2.0, 2.0, 0.3};
+        // What the node catches: the library's own refusal of a scan (validate(RangeScan), too many cells).
+        try {
+          tentacles::LiveObstacleLayer layer(
+              std::shared_ptr<const tentacles::World>(room().map, &room().map->world()));
+          layer.integrate(range_scan(*in.value, sensor));
+          step_from(room().planner.with_map(layer.merged()), {sensor, 0.0}, {5.0, 2.0});
+        } catch (const tentacles::InvalidArgument&) {
+        }
       }
       break;
     }

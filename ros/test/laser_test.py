@@ -113,15 +113,7 @@ def run(ctx):
         ctx.summary["refused scans"] = [w for _, w in rec.warnings if "scan refused" in w][:2]
 
     # The goal.
-    deadline = time.monotonic() + 20.0
-    while True:
-        n, _ = goals.send(*GOAL)
-        s = goals.next_status(n, ("driving", "rejected"), 10.0)
-        if s.startswith("driving"):
-            break
-        if "no odometry" not in s or time.monotonic() > deadline:
-            raise Failed(f"the goal was rejected: {s}")
-        time.sleep(0.5)
+    n = goals.drive(*GOAL)
 
     # End to end: a ring of returns 0.9 m from the laser, while the robot drives straight before the box.
     wait_for("the robot to pass x = 1.6 m", lambda: rec.odom[1] > 1.6, 20.0)

@@ -161,15 +161,7 @@ def run(ctx):
     wait_for("rviz to subscribe to its displays' topics", lambda: not subscribed() or None, 60.0, step=0.2)
     ctx.summary["rviz subscribed to its displays' topics after [s]"] = round(time.monotonic() - started, 1)
 
-    deadline = time.monotonic() + 20.0
-    while True:
-        n, _ = goals.send(*GOAL)
-        s = goals.next_status(n, ("driving", "rejected"), 10.0)
-        if s.startswith("driving"):
-            break
-        if "no odometry" not in s or time.monotonic() > deadline:
-            raise Failed(f"the goal was rejected: {s}")
-        time.sleep(0.5)
+    goals.drive(*GOAL)
     x0 = rec.odom[1]
     wait_for("the robot to drive 1.5 m", lambda: rec.odom[1] - x0 > 1.5, 30.0)
     time.sleep(0.5)  # a few frames with the latest tentacles
