@@ -1250,16 +1250,17 @@ class PlannerNode {
                   Repeat repeat = Repeat::when_changed) {
     std_msgs::String message;
     message.data = status + ": " + detail;
-    // The MoveBase goal ends with the goal's answer as its status text.
+    if (repeat == Repeat::always || message.data != last_status_) {
+      last_status_ = message.data;
+      status_pub_.publish(message);
+    }
+    // The MoveBase goal ends with the goal's answer as its status text (after ~status has it).
     if (status == "arrived")
       end_action(ActionEnd::succeeded, message.data);
     else if (status == "failed" || status == "rejected")
       end_action(ActionEnd::aborted, message.data);
     else if (status == "cancelled")
       end_action(ActionEnd::preempted, message.data);
-    if (repeat == Repeat::when_changed && message.data == last_status_) return;
-    last_status_ = message.data;
-    status_pub_.publish(message);
   }
 
   /// Once a second on /diagnostics: the counts of refused inputs, missed deadlines and errors, and the step

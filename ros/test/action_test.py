@@ -81,12 +81,15 @@ def run(ctx):
         while True:
             n = len(rec.status)
             c.send_goal(goal_at(x, y), **callbacks)
-            s = goals.next_status(n, ("driving", "rejected", "failed"), 10.0)
-            if s.startswith("driving"):
+            # Driving on ~status, or the goal's end (its status text is the reason).
+            wait_for("the goal to be driven or to end", lambda: c.get_state() not in (
+                GoalStatus.PENDING, GoalStatus.ACTIVE) or any(
+                    s.startswith("driving") for _, s in rec.status[n:]), 10.0)
+            if c.get_state() == GoalStatus.ACTIVE:
                 return
-            if "no odometry" not in s or time.monotonic() > end:
-                raise Failed(f"the goal ({x}, {y}) was not driven: {s}")
-            result_of(c, 5.0)
+            text = c.get_goal_status_text()
+            if "no odometry" not in text or time.monotonic() > end:
+                raise Failed(f"the goal ({x}, {y}) was not driven: {state_name.get(c.get_state())}: {text}")
             time.sleep(0.3)
 
     def moved(distance, timeout):
