@@ -9,7 +9,9 @@
 // - BM_LiveLayerIntegrate: LiveObstacleLayer::integrate() of one scan (the target: at most 1 ms);
 // - BM_LiveLayerMerged: merged() after a scan, the snapshot that a planner takes;
 // - BM_PlannerWithMap: Planner::with_map() on that snapshot;
-// - BM_LiveLayerPlanningStep: the planning step on the merged map that follows each scan;
+// - BM_LiveLayerPlanningStep: the planning step on the merged map that follows each scan, and
+//   BM_LiveLayerPlanningStepRebuiltReference the same steps on maps rebuilt from scratch (an exact, uncapped
+//   distance field): what the cap costs the collision check's fast path;
 // - BM_LiveLayerRebuildReference: what the layer avoids, a full DistanceField of the same map's mask.
 #include <benchmark/benchmark.h>
 
@@ -200,7 +202,9 @@ void BM_PlannerWithMap(benchmark::State& state) {
 }
 BENCHMARK(BM_PlannerWithMap)->Unit(benchmark::kMicrosecond);
 
-void BM_LiveLayerPlanningStep(benchmark::State& state) {
+// The same steps on maps rebuilt from scratch (the merged mask with an exact, uncapped distance field) when
+// `rebuilt`: what the cap costs the collision check's fast path.
+void live_layer_planning_step(benchmark::State& state, bool rebuilt) {
   LiveRun run(20);
   const Planner planner(std::make_shared<const CollisionMap>(replay().world), simulated_norma(),
                         chair_config());
@@ -215,7 +219,15 @@ void BM_LiveLayerPlanningStep(benchmark::State& state) {
     const RangeScan scan = run.scan(run.next++);
     run.layer.integrate(scan);
     const Pose& p = scan.sensor;
-    cycles.push_back({planner.with_map(run.layer.merged()), {p, 0.0}, {p.x + 8.0 * std::cos(p.theta), 25.0}});
+    std::shared_ptr<const CollisionMap> map = run.layer.merged();
+    if (rebuilt) {
+      auto world = std::make_shared<World>(*replay().world);
+      for (int y = 0; y < world->grid.height(); ++y)
+        for (int x = 0; x < world->grid.width(); ++x)
+          if (map->obstacle(x, y)) world->grid.set(x, y, OccupancyGrid::kOccupied);
+      map = std::make_shared<const CollisionMap>(world);
+    }
+    cycles.push_back({planner.with_map(map), {p, 0.0}, {p.x + 8.0 * std::cos(p.theta), 25.0}});
   }
   std::size_t k = 0, chosen = 0;
   for (auto _ : state) {
@@ -225,7 +237,12 @@ void BM_LiveLayerPlanningStep(benchmark::State& state) {
   }
   state.counters["chosen_share"] = static_cast<double>(chosen) / static_cast<double>(k);
 }
-BENCHMARK(BM_LiveLayerPlanningStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(live_layer_planning_step, merged, false)
+    ->Name("BM_LiveLayerPlanningStep")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(live_layer_planning_step, rebuilt, true)
+    ->Name("BM_LiveLayerPlanningStepRebuiltReference")
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_LiveLayerRebuildReference(benchmark::State& state) {
   LiveRun run(20);

@@ -19,8 +19,16 @@ void validate(const LiveLayerParams& params) {
 
 namespace {
 
-GridSegment segment_at(GridPoint from, double heading, double cells) {
-  return {from, {from.x + cells * std::cos(heading), from.y + cells * std::sin(heading)}};
+struct Direction {
+  double c, s;  // cosine and sine of the heading in the grid's frame
+};
+
+GridSegment segment_at(GridPoint from, Direction d, double cells) {
+  return {from, {from.x + cells * d.c, from.y + cells * d.s}};
+}
+
+Direction direction(double heading) {
+  return {std::cos(heading), std::sin(heading)};
 }
 
 // The traversal of cells_crossed(), calling visit(x, y) for each cell in order.
@@ -100,7 +108,8 @@ GridSegment beam_segment(const OccupancyGrid& grid, const RangeScan& scan, int i
   detail::require_in("length", length, 0.0, kMaxScanRange, "m");
   const double heading = scan.sensor.theta - grid.info().origin.theta;
   return segment_at(grid.to_grid(scan.sensor.x, scan.sensor.y),
-                    heading + scan.angle_min + index * scan.angle_increment, length / grid.resolution());
+                    direction(heading + scan.angle_min + index * scan.angle_increment),
+                    length / grid.resolution());
 }
 
 std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int width, int height) {
@@ -119,11 +128,23 @@ std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int w
   return cells;
 }
 
+namespace {
+
+std::shared_ptr<const CollisionMap> prepared(std::shared_ptr<const World> world) {
+  if (!world) throw InvalidArgument("static map: must not be null");
+  return std::make_shared<const CollisionMap>(std::move(world));
+}
+
+}  // namespace
+
 LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const World> static_map, LiveLayerParams params)
-    : world_(std::move(static_map)), params_(params), time_(-std::numeric_limits<double>::infinity()) {
-  if (!world_) throw InvalidArgument("static map: must not be null");
+    : LiveObstacleLayer(prepared(std::move(static_map)), params) {}
+
+LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_map, LiveLayerParams params)
+    : static_(std::move(static_map)), params_(params), time_(-std::numeric_limits<double>::infinity()) {
+  if (!static_) throw InvalidArgument("static map: must not be null");
   validate(params_);
-  static_ = std::make_shared<const CollisionMap>(world_);
+  world_ = static_->world_;
   const OccupancyGrid& grid = world_->grid;
   width_ = grid.width();
   height_ = grid.height();
@@ -228,16 +249,18 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
     return true;
   };
   const int beams = static_cast<int>(scan.ranges.size());
-  // Clear, then mark.
+  // Clear, then mark; each beam's direction as beam_segment() takes it, once.
+  directions_.resize(scan.ranges.size());
   for (int i = 0; i < beams; ++i) {
     const double range = scan.ranges[i];
     if (std::isnan(range) || range < scan.range_min) continue;
     const bool returned = range <= scan.range_max;
-    const double angle = heading + scan.angle_min + i * scan.angle_increment;
+    const Direction d = direction(heading + scan.angle_min + i * scan.angle_increment);
+    directions_[i] = {d.c, d.s};
     const double length = returned ? std::min(range, params_.clearing_range) : reach;
     int ex = -1, ey = -1;
-    if (returned) end_cell(segment_at(origin, angle, range * inverse_resolution), ex, ey);
-    const GridSegment segment = segment_at(origin, angle, length * inverse_resolution);
+    if (returned) end_cell(segment_at(origin, d, range * inverse_resolution), ex, ey);
+    const GridSegment segment = segment_at(origin, d, length * inverse_resolution);
     traverse(segment, width_, height_, [&](int x, int y) {
       if (x == ex && y == ey) return;
       const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
@@ -247,9 +270,9 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
   for (int i = 0; i < beams; ++i) {
     const double range = scan.ranges[i];
     if (!(range >= scan.range_min && range <= scan.range_max && range <= params_.marking_range)) continue;
-    const double angle = heading + scan.angle_min + i * scan.angle_increment;
+    const Direction d{directions_[i].first, directions_[i].second};
     int ex, ey;
-    if (end_cell(segment_at(origin, angle, range * inverse_resolution), ex, ey))
+    if (end_cell(segment_at(origin, d, range * inverse_resolution), ex, ey))
       mark(static_cast<std::size_t>(ey) * width_ + ex, scan.time);
   }
   time_ = std::max(time_, scan.time);

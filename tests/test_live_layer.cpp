@@ -251,9 +251,9 @@ TEST(LiveObstacleLayer, ForgetsAMarkNotSeenForLongerThanTheDecayTime) {
   layer.integrate(scan);
   EXPECT_EQ(layer.live_marks(), 0u);
   EXPECT_DOUBLE_EQ(layer.time(), 12.6);
-  // decay_time 0 keeps the latest scan's marks only.
+  // decay_time 0 keeps the latest scan's marks only (on a static map prepared beforehand).
   params.decay_time = 0.0;
-  LiveObstacleLayer latest(world, params);
+  LiveObstacleLayer latest(std::make_shared<const CollisionMap>(world), params);
   scan.ranges = {2.0f, 3.0f};
   latest.integrate(scan);
   EXPECT_EQ(latest.live_marks(), 2u);
@@ -580,7 +580,8 @@ TEST(LiveLayerParams, BadInputNamesTheFieldAndTheValue) {
   EXPECT_EQ(error_with([](LiveLayerParams& p) { p.distance_cap = 13.0; }),
             "live.distance_cap = 13: must be at most 256 cells: 12.8 m at 0.05 m/cell");
   EXPECT_EQ(error_with([](LiveLayerParams& p) { p.distance_cap = 12.8; }), "no error");
-  EXPECT_THROW(LiveObstacleLayer(nullptr), InvalidArgument);
+  EXPECT_THROW(LiveObstacleLayer(std::shared_ptr<const World>()), InvalidArgument);
+  EXPECT_THROW(LiveObstacleLayer(std::shared_ptr<const CollisionMap>()), InvalidArgument);
 }
 
 }  // namespace

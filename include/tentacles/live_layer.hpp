@@ -86,6 +86,8 @@ class LiveObstacleLayer {
   /// Validates the world (see validate(World)) and the params, and that distance_cap is at most 256 cells
   /// of the map; builds the static CollisionMap (the same as CollisionMap(static_map) holds).
   LiveObstacleLayer(std::shared_ptr<const World> static_map, LiveLayerParams params = {});
+  /// The same on a static map already prepared (not null), so that runs on one map share its preparation.
+  LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_map, LiveLayerParams params = {});
 
   /// Marks, clears, decays up to scan.time (the layer's time becomes the later of the two), then updates the
   /// merged map. Validates the scan (see validate(RangeScan)) and throws InvalidArgument before any change
@@ -151,6 +153,7 @@ class LiveObstacleLayer {
   std::vector<int> row_low_, row_high_;
   std::vector<double> envelope_f_, envelope_z_;
   std::vector<int> envelope_v_;
+  std::vector<std::pair<double, double>> directions_;     // of the scan's beams: cosine, sine
   mutable std::shared_ptr<const CollisionMap> snapshot_;  // null when the layer changed since
 };
 
