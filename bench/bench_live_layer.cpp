@@ -160,14 +160,18 @@ void BM_LiveLayerIntegrate(benchmark::State& state) {
   std::vector<RangeScan> scans;
   for (int k = 0; k < 520; ++k) scans.push_back(run.scan(run.next + k));
   std::size_t k = 0;
-  double marks = 0.0;
+  double marks = 0.0, changed = 0.0, cleared = 0.0;
   for (auto _ : state) {
     RangeScan& scan = scans[k % scans.size()];
     scan.time = (run.next + static_cast<double>(k)) * kScanPeriod;
     run.layer.integrate(scan);
     marks += static_cast<double>(run.layer.live_marks());
+    changed += run.layer.last_update().changed;
+    cleared += run.layer.last_update().cleared;
     ++k;
   }
+  state.counters["changed_cells"] = changed / static_cast<double>(k);
+  state.counters["cleared"] = cleared / static_cast<double>(k);
   state.counters["beams"] = kBeams;
   state.counters["cells"] = static_cast<double>(run.layer.live_grid().data().size());
   state.counters["live_marks"] = marks / static_cast<double>(k);

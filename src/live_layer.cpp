@@ -113,7 +113,8 @@ GridSegment beam_segment(const OccupancyGrid& grid, const RangeScan& scan, int i
 }
 
 std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int width, int height) {
-  const double bound = kMaxCoordinate / kMinResolution;
+  // Beyond any position on any map: 2 x 1e8 m from a map's origin at 1 mm cells is 2e11 cells.
+  const double bound = 1e12;
   detail::require_in("segment.from.x", segment.from.x, -bound, bound, "cells");
   detail::require_in("segment.from.y", segment.from.y, -bound, bound, "cells");
   detail::require_in("segment.to.x", segment.to.x, -bound, bound, "cells");
@@ -166,6 +167,14 @@ LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_
         std::floor(DistanceField::kSubdivisions * std::sqrt(static_cast<double>(n))));
   const std::uint16_t capped = static_cast<std::uint16_t>(DistanceField::kSubdivisions * cap_);
   for (std::uint16_t& value : working_.distance_.cells_) value = std::min(value, capped);
+  const int side = 2 * cap_ + 1;
+  offset_sixteenths_.resize(static_cast<std::size_t>(side) * side);
+  for (int dy = -cap_; dy <= cap_; ++dy)
+    for (int dx = -cap_; dx <= cap_; ++dx) {
+      const std::size_t squared = static_cast<std::size_t>(dx * dx + dy * dy);
+      offset_sixteenths_[static_cast<std::size_t>(dy + cap_) * side + (dx + cap_)] =
+          squared < sixteenths_.size() ? sixteenths_[squared] : capped;
+    }
   // The column distances, capped at D + 1, a row at a time down and then up, as DistanceField's first pass.
   column_.assign(cells, 0);
   const std::uint32_t far = static_cast<std::uint32_t>(cap_) + 1u;
@@ -201,6 +210,7 @@ void LiveObstacleLayer::mark(std::size_t cell, double time) {
     seen = std::max(seen, time);
     return;
   }
+  ++last_update_.marked;
   marks_.push_back({static_cast<std::uint32_t>(cell), time});
   slot_[cell] = static_cast<std::uint32_t>(marks_.size());
   live_grid_.data()[cell] = OccupancyGrid::kOccupied;
@@ -220,9 +230,10 @@ void LiveObstacleLayer::unmark(std::size_t cell) {
 
 void LiveObstacleLayer::forget_expired() {
   for (std::size_t k = 0; k < marks_.size();) {
-    if (time_ - marks_[k].last_seen > params_.decay_time)
+    if (time_ - marks_[k].last_seen > params_.decay_time) {
       unmark(marks_[k].cell);  // moves the last mark into slot k
-    else
+      ++last_update_.forgotten;
+    } else
       ++k;
   }
 }
@@ -249,6 +260,7 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
     return true;
   };
   const int beams = static_cast<int>(scan.ranges.size());
+  last_update_ = {};
   // Clear, then mark; each beam's direction as beam_segment() takes it, once.
   directions_.resize(scan.ranges.size());
   for (int i = 0; i < beams; ++i) {
@@ -264,7 +276,10 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
     traverse(segment, width_, height_, [&](int x, int y) {
       if (x == ex && y == ey) return;
       const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
-      if (slot_[cell] != 0) unmark(cell);
+      if (slot_[cell] != 0) {
+        unmark(cell);
+        ++last_update_.cleared;
+      }
     });
   }
   for (int i = 0; i < beams; ++i) {
@@ -282,6 +297,7 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
 
 void LiveObstacleLayer::decay(double time) {
   detail::require_finite("time", time);
+  last_update_ = {};
   if (!(time > time_)) return;
   time_ = time;
   forget_expired();
@@ -300,6 +316,7 @@ void LiveObstacleLayer::update_merged() {
     changed.push_back(cell);
   }
   touched_.clear();
+  last_update_.changed = static_cast<int>(changed.size());
   if (changed.empty()) return;
   snapshot_.reset();
   // By column, then row: the order that both passes want.
@@ -308,7 +325,25 @@ void LiveObstacleLayer::update_merged() {
     return ax != bx ? ax < bx : a < b;
   });
   update_columns(changed);
-  update_rows(changed);
+  // A new obstacle only brings cells nearer: outside the windows of the removed ones, the exact capped value
+  // is the old one or the distance to a new obstacle, whichever is less (a table of offsets, no envelope).
+  // The windows of the removed ones are recomputed from the columns, which hold the new ones already.
+  std::vector<std::uint32_t> added, removed;
+  for (const std::uint32_t cell : changed)
+    (working_.obstacle(static_cast<int>(cell % width_), static_cast<int>(cell / width_)) ? added : removed)
+        .push_back(cell);
+  update_rows(removed);
+  const int D = cap_, side = 2 * D + 1;
+  for (const std::uint32_t cell : added) {
+    const int cx = static_cast<int>(cell % width_), cy = static_cast<int>(cell / width_);
+    const int x0 = std::max(0, cx - D), x1 = std::min(width_ - 1, cx + D);
+    for (int y = std::max(0, cy - D); y <= std::min(height_ - 1, cy + D); ++y) {
+      std::uint16_t* field = &working_.distance_.cells_[static_cast<std::size_t>(y) * width_ + x0];
+      const std::uint16_t* offsets =
+          &offset_sixteenths_[static_cast<std::size_t>(y - cy + D) * side + (x0 - cx + D)];
+      for (int k = 0; k <= x1 - x0; ++k) field[k] = std::min(field[k], offsets[k]);
+    }
+  }
 }
 
 void LiveObstacleLayer::update_columns(const std::vector<std::uint32_t>& changed) {

@@ -230,6 +230,8 @@ TEST(LiveObstacleLayer, ForgetsAMarkNotSeenForLongerThanTheDecayTime) {
   scan.time = 10.0;
   layer.integrate(scan);
   EXPECT_EQ(layer.live_marks(), 2u);
+  EXPECT_EQ(layer.last_update().marked, 2);
+  EXPECT_EQ(layer.last_update().changed, 2);
   EXPECT_EQ(layer.live_grid().at(140, 100), 100);
   EXPECT_EQ(layer.live_grid().at(100, 160), 100);
   // Seen again at 11 s, only the first.
@@ -240,6 +242,8 @@ TEST(LiveObstacleLayer, ForgetsAMarkNotSeenForLongerThanTheDecayTime) {
   EXPECT_EQ(layer.live_marks(), 2u);
   layer.decay(11.6);
   EXPECT_EQ(layer.live_marks(), 1u);
+  EXPECT_EQ(layer.last_update().forgotten, 1);
+  EXPECT_EQ(layer.last_update().changed, 1);
   EXPECT_EQ(layer.live_grid().at(100, 160), 0);
   EXPECT_FALSE(layer.merged()->obstacle(100, 160));
   EXPECT_TRUE(layer.merged()->obstacle(140, 100));

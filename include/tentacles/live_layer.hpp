@@ -31,6 +31,14 @@ struct LiveLayerParams {
   double distance_cap = 1.0;
 };
 
+/// What the last integrate() or decay() changed, for diagnostics and benchmarks.
+struct LiveLayerUpdate {
+  int marked = 0;     // cells newly marked
+  int cleared = 0;    // marks cleared by the beams
+  int forgotten = 0;  // marks decayed
+  int changed = 0;    // cells whose merged state (static OR live) changed, each costing a window update
+};
+
 /// Throws InvalidArgument naming the field (`live.decay_time = -1: must be in [0, 3600] s`).
 void validate(const LiveLayerParams& params);
 
@@ -49,7 +57,7 @@ GridSegment beam_segment(const OccupancyGrid& grid, const RangeScan& scan, int i
 /// in order from `from` (an exact grid traversal, Amanatides & Woo 1987, with an error term instead of
 /// divisions). A segment through a cell's corner does not meet the two cells that only touch it there; one
 /// along a grid line meets neither cell beside it; the cells off the grid are left out. The ends within
-/// kMaxCoordinate of the origin (in cells), the segment at most 4e6 cells long.
+/// 1e12 cells of the grid's origin, |dx| + |dy| at most kMaxSegmentCells (4e6 cells).
 std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int width, int height);
 
 /// Issue 14 point 1: the obstacles that range scans see, kept on the static map's grid and merged with it for
@@ -116,6 +124,8 @@ class LiveObstacleLayer {
   std::size_t live_marks() const { return marks_.size(); }
   /// The distance cap in cells (D).
   int distance_cap_cells() const { return cap_; }
+  /// What the last integrate() or decay() changed.
+  const LiveLayerUpdate& last_update() const { return last_update_; }
 
  private:
   struct Mark {
@@ -149,11 +159,14 @@ class LiveObstacleLayer {
   // when there is none within D.
   std::vector<std::uint16_t> column_;
   std::vector<std::uint16_t> sixteenths_;  // floor(16 sqrt(n)) for n < D², the field's values
+  // The capped value at each offset (dx, dy) in [-D, D]² from a new obstacle, row by row.
+  std::vector<std::uint16_t> offset_sixteenths_;
   // Scratch for the row updates.
   std::vector<int> row_low_, row_high_;
   std::vector<double> envelope_f_, envelope_z_;
   std::vector<int> envelope_v_;
-  std::vector<std::pair<double, double>> directions_;     // of the scan's beams: cosine, sine
+  std::vector<std::pair<double, double>> directions_;  // of the scan's beams: cosine, sine
+  LiveLayerUpdate last_update_;
   mutable std::shared_ptr<const CollisionMap> snapshot_;  // null when the layer changed since
 };
 
