@@ -73,17 +73,20 @@ std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int w
 /// - Decay: a mark last seen at t is forgotten at the first integrate() or decay() whose time is later than
 ///   t + decay_time.
 ///
-/// The merged map's distance field is kept up to date in the windows that changed, never rebuilt: a change
-/// of cell c rereads the column distances of c's column within 2 D cells of it and recomputes, with
-/// Felzenszwalb and Huttenlocher's lower envelope, the field in the cells within D of c (D = distance_cap in
-/// cells, rounded up). Every value is min(the exact value of DistanceField on the merged mask, 16 D), so it
-/// is exact below the cap and a lower bound everywhere, which is all that the collision check's fast path
-/// needs.
+/// The merged map's distance field is kept up to date in the windows that changed, never rebuilt (D =
+/// distance_cap in cells, rounded up): a change of cell c rereads the column distances of c's column within
+/// 2 D cells of it; a cell that stopped being an obstacle has the field in the cells within D of it
+/// recomputed with Felzenszwalb and Huttenlocher's lower envelope over those columns; a new obstacle lowers
+/// the field within D of it to its distance where that is less. Every value is min(the exact value of
+/// DistanceField on the merged mask, 16 D) sixteenths of a cell, so it is exact below the cap and a lower
+/// bound everywhere, which is all that the collision check's fast path needs; beyond the cap it holds the
+/// cap (16 D), whatever the true distance.
 ///
 /// Cost of integrate(): one step per cell that each beam crosses (at most 2 min(range_max, clearing_range) /
 /// resolution + 4 a beam; the scan's total is checked against kMaxScanRayCells before any work), plus the
-/// marks (each live mark visited once for decay), plus, for each cell whose merged state changed, about
-/// (2 D + 1) (4 D + 1) cells of the envelope and 4 D + 1 of its column. Memory: 10.1 bytes a cell of the map
+/// marks (each live mark visited once for decay), plus, for each cell whose merged state changed, 4 D + 1
+/// cells of its column and (2 D + 1)² of the field (a new obstacle) or about (2 D + 1) (4 D + 1) of the
+/// envelope (a removed one). Memory: 10.1 bytes a cell of the map
 /// besides the static CollisionMap (2.1), 16 bytes a live mark, and each merged() snapshot's 2.1 bytes a
 /// cell.
 ///
