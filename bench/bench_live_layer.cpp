@@ -11,7 +11,8 @@
 // - BM_PlannerWithMap: Planner::with_map() on that snapshot;
 // - BM_LiveLayerPlanningStep: the planning step on the merged map that follows each scan, and
 //   BM_LiveLayerPlanningStepRebuiltReference the same steps on maps rebuilt from scratch (an exact, uncapped
-//   distance field): what the cap costs the collision check's fast path;
+//   distance field): what the cap costs the collision check's fast path; BM_LiveLayerPlanningStepStaticMap
+//   the same steps on the static map alone, blind to the boxes and people: what seeing them costs;
 // - BM_LiveLayerRebuildReference: what the layer avoids, a full DistanceField of the same map's mask.
 #include <benchmark/benchmark.h>
 
@@ -81,7 +82,7 @@ Pose sensor_at(int k) {
   const double s = std::fmod(k * kScanPeriod, 52.0);
   const bool back = s > 26.0;
   const double x = back ? 38.0 - (s - 26.0) : 12.0 + s;
-  return {x, 25.0 - 0.3, back ? std::numbers::pi : 0.0};
+  return {x, 25.0, back ? std::numbers::pi : 0.0};
 }
 
 const Replay& replay() {
@@ -93,12 +94,14 @@ const Replay& replay() {
       Vec2 from, to;
       double speed;
     };
-    const std::vector<Walker> walkers = {{{14, 25.5}, {36, 25.5}, 1.4},
-                                         {{36, 24.6}, {14, 24.6}, 0.8},
+    // Three walk along the corridor beside the chair's lane, two cross it.
+    // Clear of the chair's lane (its footprint's cells at y = 25 +- 0.32 m).
+    const std::vector<Walker> walkers = {{{14, 25.67}, {36, 25.67}, 1.4},
+                                         {{36, 24.33}, {14, 24.33}, 0.8},
                                          {{25.2, 10}, {25.2, 40}, 1.2},
                                          {{24.8, 40}, {24.8, 12}, 0.5},
-                                         {{30, 25.3}, {18, 25.3}, 1.0}};
-    const std::vector<Vec2> boxes = {{20.0, 24.4}, {31.0, 25.6}, {25.5, 33.0}};
+                                         {{30, 25.69}, {18, 25.69}, 1.0}};
+    const std::vector<Vec2> boxes = {{20.0, 24.3}, {31.0, 25.65}, {25.5, 33.0}};
     std::normal_distribution<double> noise(0.0, 0.01);
     const int frames = 520;  // one whole lap of the sensor
     for (int k = 0; k < frames; ++k) {
@@ -190,11 +193,19 @@ void BM_LiveLayerMerged(benchmark::State& state) {
 BENCHMARK(BM_LiveLayerMerged)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 PlannerConfig chair_config() {
-  // The wheelchair-scale pattern (bench_planning.cpp's from_map).
+  // The wheelchair-scale pattern (bench_planning.cpp's from_map), toward the route's cost-to-go on the static
+  // map (which with_map keeps).
   PlannerConfig config;
   config.pattern.length_scale = 0.1;
   config.arrival_tolerance = 0.5;
+  config.heuristic = Heuristic::route;
   return config;
+}
+
+// Where the chair heads: the end of the corridor it drives toward (two destinations, which the route cache
+// keeps).
+Vec2 corridor_end(const Pose& sensor) {
+  return {sensor.theta == 0.0 ? 40.0 : 10.0, 25.0};
 }
 
 void BM_PlannerWithMap(benchmark::State& state) {
@@ -206,13 +217,16 @@ void BM_PlannerWithMap(benchmark::State& state) {
 }
 BENCHMARK(BM_PlannerWithMap)->Unit(benchmark::kMicrosecond);
 
-// The same steps on maps rebuilt from scratch (the merged mask with an exact, uncapped distance field) when
-// `rebuilt`: what the cap costs the collision check's fast path.
-void live_layer_planning_step(benchmark::State& state, bool rebuilt) {
+// Which map the steps plan on: the layer's merged map; the same mask rebuilt from scratch (an exact, uncapped
+// distance field), what the cap costs the collision check's fast path; the static map alone, what the live
+// obstacles cost the step.
+enum class StepMap { merged, rebuilt, static_only };
+
+void live_layer_planning_step(benchmark::State& state, StepMap which) {
   LiveRun run(20);
-  const Planner planner(std::make_shared<const CollisionMap>(replay().world), simulated_norma(),
-                        chair_config());
-  // Each scan's merged map and the step from the chair's pose there toward 8 m down the corridor.
+  const auto static_map = std::make_shared<const CollisionMap>(replay().world);
+  const Planner planner(static_map, simulated_norma(), chair_config());
+  // Each scan's merged map and the step from the chair's pose there toward the corridor's end.
   struct Cycle {
     Planner planner;
     MotionState state;
@@ -224,28 +238,35 @@ void live_layer_planning_step(benchmark::State& state, bool rebuilt) {
     run.layer.integrate(scan);
     const Pose& p = scan.sensor;
     std::shared_ptr<const CollisionMap> map = run.layer.merged();
-    if (rebuilt) {
+    if (which == StepMap::static_only) map = static_map;
+    if (which == StepMap::rebuilt) {
       auto world = std::make_shared<World>(*replay().world);
       for (int y = 0; y < world->grid.height(); ++y)
         for (int x = 0; x < world->grid.width(); ++x)
           if (map->obstacle(x, y)) world->grid.set(x, y, OccupancyGrid::kOccupied);
       map = std::make_shared<const CollisionMap>(world);
     }
-    cycles.push_back({planner.with_map(map), {p, 0.0}, {p.x + 8.0 * std::cos(p.theta), 25.0}});
+    cycles.push_back({planner.with_map(map), {p, 0.0}, corridor_end(p)});
   }
-  std::size_t k = 0, chosen = 0;
+  // Of the 64 steps, how many choose a tentacle (the same on the merged and the rebuilt maps).
+  int chosen = 0;
+  for (const Cycle& c : cycles)
+    chosen += c.planner.step(c.state, c.destination, 1.0, 0.0).status == StepStatus::chosen;
+  std::size_t k = 0;
   for (auto _ : state) {
     const Cycle& c = cycles[k++ % cycles.size()];
-    const StepResult step = c.planner.step(c.state, c.destination, 1.0, 0.0);
-    chosen += step.status == StepStatus::chosen;
+    benchmark::DoNotOptimize(c.planner.step(c.state, c.destination, 1.0, 0.0));
   }
-  state.counters["chosen_share"] = static_cast<double>(chosen) / static_cast<double>(k);
+  state.counters["chosen_of_64"] = chosen;
 }
-BENCHMARK_CAPTURE(live_layer_planning_step, merged, false)
+BENCHMARK_CAPTURE(live_layer_planning_step, merged, StepMap::merged)
     ->Name("BM_LiveLayerPlanningStep")
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(live_layer_planning_step, rebuilt, true)
+BENCHMARK_CAPTURE(live_layer_planning_step, rebuilt, StepMap::rebuilt)
     ->Name("BM_LiveLayerPlanningStepRebuiltReference")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(live_layer_planning_step, static_only, StepMap::static_only)
+    ->Name("BM_LiveLayerPlanningStepStaticMap")
     ->Unit(benchmark::kMicrosecond);
 
 void BM_LiveLayerRebuildReference(benchmark::State& state) {
