@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "check.hpp"
@@ -191,6 +192,7 @@ LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_
     }
   row_low_.assign(height_, 0);
   row_high_.assign(height_, INT_MIN);
+  row_version_.assign(height_, 0);
 }
 
 bool LiveObstacleLayer::merged_obstacle(std::size_t cell) const {
@@ -319,6 +321,13 @@ void LiveObstacleLayer::update_merged() {
   last_update_.changed = static_cast<int>(changed.size());
   if (changed.empty()) return;
   snapshot_.reset();
+  // Every row whose mask or field this update may change: those within D of a changed cell.
+  ++version_;
+  for (const std::uint32_t cell : changed) {
+    const int cy = static_cast<int>(cell / width_);
+    for (int y = std::max(0, cy - cap_); y <= std::min(height_ - 1, cy + cap_); ++y)
+      row_version_[y] = version_;
+  }
   // By column, then row: the order that both passes want.
   std::sort(changed.begin(), changed.end(), [&](std::uint32_t a, std::uint32_t b) {
     const std::uint32_t ax = a % width_, bx = b % width_;
@@ -467,8 +476,71 @@ void LiveObstacleLayer::recompute_row(int y, int x0, int x1) {
   }
 }
 
+struct LiveObstacleLayer::SnapshotPool {
+  static constexpr std::size_t kKept = 2;
+  struct Storage {
+    std::uint64_t version = 0;  // of the layer when its snapshot was made; 0: nothing in it yet
+    std::vector<std::uint64_t> mask;
+    std::vector<std::uint16_t> field;
+  };
+  std::mutex mutex;
+  std::vector<Storage> free;
+};
+
+LiveObstacleLayer::PoolHandle::PoolHandle() : pool(std::make_shared<SnapshotPool>()) {}
+LiveObstacleLayer::PoolHandle::PoolHandle(const PoolHandle&) : pool(std::make_shared<SnapshotPool>()) {}
+LiveObstacleLayer::PoolHandle& LiveObstacleLayer::PoolHandle::operator=(const PoolHandle&) {
+  pool = std::make_shared<SnapshotPool>();
+  return *this;
+}
+
 std::shared_ptr<const CollisionMap> LiveObstacleLayer::merged() const {
-  if (!snapshot_) snapshot_ = std::make_shared<const CollisionMap>(working_);
+  if (snapshot_) return snapshot_;
+  if (!pool_.pool) pool_.pool = std::make_shared<SnapshotPool>();  // moved from
+  SnapshotPool::Storage storage;
+  {
+    const std::lock_guard<std::mutex> lock(pool_.pool->mutex);
+    if (!pool_.pool->free.empty()) {
+      storage = std::move(pool_.pool->free.back());
+      pool_.pool->free.pop_back();
+    }
+  }
+  const std::vector<std::uint64_t>& mask = working_.mask_;
+  const std::vector<std::uint16_t>& field = working_.distance_.cells_;
+  if (storage.version == 0 || storage.mask.size() != mask.size() || storage.field.size() != field.size()) {
+    storage.mask = mask;
+    storage.field = field;
+  } else {
+    // Released storage: only the rows changed since its snapshot was made.
+    const std::size_t words = working_.words_per_row_, cells = static_cast<std::size_t>(width_);
+    for (int y = 0; y < height_; ++y) {
+      if (row_version_[y] <= storage.version) continue;
+      const std::size_t row = static_cast<std::size_t>(y);
+      std::copy_n(mask.begin() + row * words, words, storage.mask.begin() + row * words);
+      std::copy_n(field.begin() + row * cells, cells, storage.field.begin() + row * cells);
+    }
+  }
+  auto map = std::unique_ptr<CollisionMap>(new CollisionMap());
+  map->world_ = working_.world_;
+  map->words_per_row_ = working_.words_per_row_;
+  map->mask_ = std::move(storage.mask);
+  map->distance_.width_ = working_.distance_.width_;
+  map->distance_.height_ = working_.distance_.height_;
+  map->distance_.cells_ = std::move(storage.field);
+  // The map was made non-const, so the deleter may take its storage back for the pool, with the version it
+  // holds.
+  const std::weak_ptr<SnapshotPool> pool = pool_.pool;
+  const std::uint64_t version = version_;
+  // Should the shared_ptr fail to allocate, it calls the deleter on the map.
+  CollisionMap* const raw = map.release();
+  snapshot_ = std::shared_ptr<const CollisionMap>(raw, [pool, version](const CollisionMap* released) {
+    std::unique_ptr<CollisionMap> owned(const_cast<CollisionMap*>(released));
+    if (const std::shared_ptr<SnapshotPool> keeper = pool.lock()) {
+      const std::lock_guard<std::mutex> lock(keeper->mutex);
+      if (keeper->free.size() < SnapshotPool::kKept)
+        keeper->free.push_back({version, std::move(owned->mask_), std::move(owned->distance_.cells_)});
+    }
+  });
   return snapshot_;
 }
 

@@ -284,6 +284,35 @@ TEST(LiveObstacleLayer, ReturnsBeyondMarkingRangeAndInfiniteRangesMarkNothing) {
   EXPECT_EQ(live_cells(layer), (std::set<Cell>{{129, 100}}));
 }
 
+// Checks that the layer's merged map is the static obstacles OR the live marks, and its field min(a full
+// DistanceField rebuild, the cap) everywhere (so exact below the cap and a lower bound everywhere); returns
+// how many cells lie below the cap.
+int expect_merged_is_a_capped_rebuild(const LiveObstacleLayer& layer, const World& world) {
+  const auto merged = layer.merged();
+  const int w = world.grid.width(), h = world.grid.height();
+  const int D = layer.distance_cap_cells();
+  const auto cap = static_cast<std::uint16_t>(DistanceField::kSubdivisions * D);
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool expected = is_obstacle(world, x, y) || layer.live_grid().at(x, y) == 100;
+      EXPECT_EQ(merged->obstacle(x, y), expected);
+      if (merged->obstacle(x, y) != expected) return 0;
+      mask[static_cast<std::size_t>(y) * w + x] = expected;
+    }
+  const DistanceField rebuilt(mask, w, h);
+  int below_cap = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::uint16_t got = merged->distance_field().at(x, y), full = rebuilt.at(x, y);
+      EXPECT_LE(got, full) << "not a lower bound at (" << x << ", " << y << ")";
+      EXPECT_EQ(got, std::min(full, cap)) << "at (" << x << ", " << y << "), cap " << D << " cells";
+      if (got != std::min(full, cap)) return below_cap;
+      below_cap += full < cap;
+    }
+  return below_cap;
+}
+
 // The incremental field against a full rebuild over seeded random scans: equal to min(rebuild, the cap)
 // everywhere, so exact below the cap and a lower bound everywhere.
 TEST(LiveObstacleLayer, DistanceFieldEqualsACappedRebuildOverRandomScans) {
@@ -294,10 +323,7 @@ TEST(LiveObstacleLayer, DistanceFieldEqualsACappedRebuildOverRandomScans) {
     params.decay_time = uniform(rng, 0.0, 0.6);
     params.distance_cap = trial == 0 ? 0.05 : uniform(rng, 0.1, 1.2);
     LiveObstacleLayer layer(std::make_shared<const World>(world), params);
-    const int D = layer.distance_cap_cells();
-    const auto cap = static_cast<std::uint16_t>(DistanceField::kSubdivisions * D);
-    const OccupancyGrid& grid = world.grid;
-    const int w = grid.width(), h = grid.height();
+    const int w = world.grid.width(), h = world.grid.height();
     double time = 0.0;
     for (int k = 0; k < 12; ++k) {
       time += uniform(rng, 0.0, 0.3);
@@ -307,27 +333,43 @@ TEST(LiveObstacleLayer, DistanceFieldEqualsACappedRebuildOverRandomScans) {
         const Pose sensor{uniform(rng, 0.5, 11.5), uniform(rng, 0.5, 11.5), uniform(rng, -3.2, 3.2)};
         layer.integrate(random_scan(rng, sensor, time, 300));
       }
-      const auto merged = layer.merged();
-      std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h);
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const bool expected = is_obstacle(world, x, y) || layer.live_grid().at(x, y) == 100;
-          ASSERT_EQ(merged->obstacle(x, y), expected);
-          mask[static_cast<std::size_t>(y) * w + x] = expected;
-        }
-      const DistanceField rebuilt(mask, w, h);
-      int below_cap = 0;
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const std::uint16_t got = merged->distance_field().at(x, y), full = rebuilt.at(x, y);
-          ASSERT_LE(got, full) << "not a lower bound at (" << x << ", " << y << ")";
-          ASSERT_EQ(got, std::min(full, cap)) << "trial " << trial << " step " << k << " at (" << x << ", "
-                                              << y << "), cap " << D << " cells";
-          below_cap += full < cap;
-        }
+      const int below_cap = expect_merged_is_a_capped_rebuild(layer, world);
+      if (HasFatalFailure()) return;
       EXPECT_GT(below_cap, w * h / 50);
     }
   }
+}
+
+// A snapshot stays as it was while the layer goes on, also when later snapshots reuse released storage, and
+// outlives the layer.
+TEST(LiveObstacleLayer, SnapshotsStayAsTheyWereAndOutliveTheLayer) {
+  std::mt19937_64 rng(11);
+  const World world = test::random_small_world(rng, 8.0, 0.05, 4);
+  auto layer = std::make_unique<LiveObstacleLayer>(std::make_shared<const World>(world));
+  auto contents = [](const CollisionMap& map) {
+    std::vector<int> values;
+    for (int y = 0; y < map.grid().height(); ++y)
+      for (int x = 0; x < map.grid().width(); ++x)
+        values.push_back(map.obstacle(x, y) * 65536 + map.distance_field().at(x, y));
+    return values;
+  };
+  std::vector<std::shared_ptr<const CollisionMap>> kept;
+  std::vector<std::vector<int>> seen;
+  for (int k = 0; k < 12; ++k) {
+    layer->integrate(
+        random_scan(rng, {uniform(rng, 1, 7), uniform(rng, 1, 7), uniform(rng, -3, 3)}, 0.1 * k, 200));
+    const auto snapshot = layer->merged();
+    EXPECT_EQ(layer->merged().get(), snapshot.get());  // shared until the next change
+    expect_merged_is_a_capped_rebuild(*layer, world);  // also when made in reused storage
+    if (HasFailure()) return;
+    if (k % 3 == 0) {  // kept; the others are released and their storage reused
+      kept.push_back(snapshot);
+      seen.push_back(contents(*snapshot));
+    }
+  }
+  EXPECT_NE(seen.front(), seen.back());
+  layer.reset();
+  for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_EQ(contents(*kept[i]), seen[i]);
 }
 
 // A world with the live marks rasterised into its grid from scratch.

@@ -113,7 +113,9 @@ class LiveObstacleLayer {
   /// immutable snapshot of the layer now, shared until the next change. Its world() is the static map's
   /// (grid values, shapes, boundaries); its obstacle() is the merged mask; its distance_field() holds
   /// min(exact, 16 D) sixteenths of a cell (see the class comment). Costs a copy of the mask and the field
-  /// (2.1 bytes a cell) when the layer changed since the last call, nothing otherwise.
+  /// (2.1 bytes a cell) when the layer changed since the last call, nothing otherwise; the copy goes into the
+  /// storage of an earlier snapshot that every user has released, when there is one (two are kept).
+  /// Snapshots may outlive the layer.
   std::shared_ptr<const CollisionMap> merged() const;
   /// The live marks alone: 100 where marked, 0 elsewhere, on the static map's grid (what the ROS node
   /// publishes).
@@ -171,6 +173,23 @@ class LiveObstacleLayer {
   std::vector<std::pair<double, double>> directions_;  // of the scan's beams: cosine, sine
   LiveLayerUpdate last_update_;
   mutable std::shared_ptr<const CollisionMap> snapshot_;  // null when the layer changed since
+  // The storage of snapshots that every user has released, for the next ones to reuse (fresh memory costs a
+  // page fault every 4 KB); shared with the snapshots' deleters, which may run on any thread.
+  // A snapshot's storage is patched from the rows changed since it was made, so a copy of the layer, whose
+  // history differs from then on, gets a pool of its own.
+  struct SnapshotPool;
+  struct PoolHandle {
+    std::shared_ptr<SnapshotPool> pool;
+    PoolHandle();
+    PoolHandle(const PoolHandle&);
+    PoolHandle& operator=(const PoolHandle&);
+    PoolHandle(PoolHandle&&) noexcept = default;
+    PoolHandle& operator=(PoolHandle&&) noexcept = default;
+    ~PoolHandle() = default;
+  };
+  mutable PoolHandle pool_;
+  std::uint64_t version_ = 1;               // counts the updates that changed the merged state
+  std::vector<std::uint64_t> row_version_;  // per row: the last update that changed its mask or field
 };
 
 }  // namespace tentacles
