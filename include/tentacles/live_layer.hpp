@@ -86,9 +86,9 @@ std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int w
 /// resolution + 4 a beam; the scan's total is checked against kMaxScanRayCells before any work), plus the
 /// marks (each live mark visited once for decay), plus, for each cell whose merged state changed, 4 D + 1
 /// cells of its column and (2 D + 1)² of the field (a new obstacle) or about (2 D + 1) (4 D + 1) of the
-/// envelope (a removed one). Memory: 10.1 bytes a cell of the map
-/// besides the static CollisionMap (2.1), 16 bytes a live mark, and each merged() snapshot's 2.1 bytes a
-/// cell.
+/// envelope (a removed one). Memory: 10.1 bytes a cell of the map besides the static CollisionMap (2.1), 16
+/// bytes a live mark, and each merged() snapshot's 2.1 bytes a cell (live, or released and kept for reuse:
+/// at most two of those).
 ///
 /// Not thread-safe: one thread integrates; the snapshots that merged() hands out are immutable and may be
 /// shared among threads.
@@ -112,10 +112,10 @@ class LiveObstacleLayer {
   /// The static map plus the live marks, ready for a CollisionChecker or Planner (Planner::with_map): an
   /// immutable snapshot of the layer now, shared until the next change. Its world() is the static map's
   /// (grid values, shapes, boundaries); its obstacle() is the merged mask; its distance_field() holds
-  /// min(exact, 16 D) sixteenths of a cell (see the class comment). Costs a copy of the mask and the field
-  /// (2.1 bytes a cell) when the layer changed since the last call, nothing otherwise; the copy goes into the
-  /// storage of an earlier snapshot that every user has released, when there is one (two are kept).
-  /// Snapshots may outlive the layer.
+  /// min(exact, 16 D) sixteenths of a cell (see the class comment). Costs nothing when the layer did not
+  /// change since the last call; else a copy of the mask and the field (2.1 bytes a cell), or, into the
+  /// storage of an earlier snapshot that every user has released (two are kept), of their rows changed since
+  /// that one was made. Snapshots may outlive the layer.
   std::shared_ptr<const CollisionMap> merged() const;
   /// The live marks alone: 100 where marked, 0 elsewhere, on the static map's grid (what the ROS node
   /// publishes).
