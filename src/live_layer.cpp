@@ -263,6 +263,7 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
   };
   const int beams = static_cast<int>(scan.ranges.size());
   last_update_ = {};
+  const std::int8_t* const live_marks = live_grid_.data().data();
   // Clear, then mark; each beam's direction as beam_segment() takes it, once.
   directions_.resize(scan.ranges.size());
   for (int i = 0; i < beams; ++i) {
@@ -278,7 +279,7 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
     traverse(segment, width_, height_, [&](int x, int y) {
       if (x == ex && y == ey) return;
       const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
-      if (slot_[cell] != 0) {
+      if (live_marks[cell] == OccupancyGrid::kOccupied) {  // 1 byte a cell: fewer cache misses than slot_
         unmark(cell);
         ++last_update_.cleared;
       }
