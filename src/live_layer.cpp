@@ -4,6 +4,7 @@
 #include <climits>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "check.hpp"
@@ -19,8 +20,16 @@ void validate(const LiveLayerParams& params) {
 
 namespace {
 
-GridSegment segment_at(GridPoint from, double heading, double cells) {
-  return {from, {from.x + cells * std::cos(heading), from.y + cells * std::sin(heading)}};
+struct Direction {
+  double c, s;  // cosine and sine of the heading in the grid's frame
+};
+
+GridSegment segment_at(GridPoint from, Direction d, double cells) {
+  return {from, {from.x + cells * d.c, from.y + cells * d.s}};
+}
+
+Direction direction(double heading) {
+  return {std::cos(heading), std::sin(heading)};
 }
 
 // The traversal of cells_crossed(), calling visit(x, y) for each cell in order.
@@ -100,11 +109,13 @@ GridSegment beam_segment(const OccupancyGrid& grid, const RangeScan& scan, int i
   detail::require_in("length", length, 0.0, kMaxScanRange, "m");
   const double heading = scan.sensor.theta - grid.info().origin.theta;
   return segment_at(grid.to_grid(scan.sensor.x, scan.sensor.y),
-                    heading + scan.angle_min + index * scan.angle_increment, length / grid.resolution());
+                    direction(heading + scan.angle_min + index * scan.angle_increment),
+                    length / grid.resolution());
 }
 
 std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int width, int height) {
-  const double bound = kMaxCoordinate / kMinResolution;
+  // Beyond any position on any map: 2 x 1e8 m from a map's origin at 1 mm cells is 2e11 cells.
+  const double bound = 1e12;
   detail::require_in("segment.from.x", segment.from.x, -bound, bound, "cells");
   detail::require_in("segment.from.y", segment.from.y, -bound, bound, "cells");
   detail::require_in("segment.to.x", segment.to.x, -bound, bound, "cells");
@@ -119,11 +130,23 @@ std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int w
   return cells;
 }
 
+namespace {
+
+std::shared_ptr<const CollisionMap> prepared(std::shared_ptr<const World> world) {
+  if (!world) throw InvalidArgument("static map: must not be null");
+  return std::make_shared<const CollisionMap>(std::move(world));
+}
+
+}  // namespace
+
 LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const World> static_map, LiveLayerParams params)
-    : world_(std::move(static_map)), params_(params), time_(-std::numeric_limits<double>::infinity()) {
-  if (!world_) throw InvalidArgument("static map: must not be null");
+    : LiveObstacleLayer(prepared(std::move(static_map)), params) {}
+
+LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_map, LiveLayerParams params)
+    : static_(std::move(static_map)), params_(params), time_(-std::numeric_limits<double>::infinity()) {
+  if (!static_) throw InvalidArgument("static map: must not be null");
   validate(params_);
-  static_ = std::make_shared<const CollisionMap>(world_);
+  world_ = static_->world_;
   const OccupancyGrid& grid = world_->grid;
   width_ = grid.width();
   height_ = grid.height();
@@ -145,6 +168,14 @@ LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const World> static_map, Li
         std::floor(DistanceField::kSubdivisions * std::sqrt(static_cast<double>(n))));
   const std::uint16_t capped = static_cast<std::uint16_t>(DistanceField::kSubdivisions * cap_);
   for (std::uint16_t& value : working_.distance_.cells_) value = std::min(value, capped);
+  const int side = 2 * cap_ + 1;
+  offset_sixteenths_.resize(static_cast<std::size_t>(side) * side);
+  for (int dy = -cap_; dy <= cap_; ++dy)
+    for (int dx = -cap_; dx <= cap_; ++dx) {
+      const std::size_t squared = static_cast<std::size_t>(dx * dx + dy * dy);
+      offset_sixteenths_[static_cast<std::size_t>(dy + cap_) * side + (dx + cap_)] =
+          squared < sixteenths_.size() ? sixteenths_[squared] : capped;
+    }
   // The column distances, capped at D + 1, a row at a time down and then up, as DistanceField's first pass.
   column_.assign(cells, 0);
   const std::uint32_t far = static_cast<std::uint32_t>(cap_) + 1u;
@@ -161,6 +192,7 @@ LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const World> static_map, Li
     }
   row_low_.assign(height_, 0);
   row_high_.assign(height_, INT_MIN);
+  row_version_.assign(height_, 0);
 }
 
 bool LiveObstacleLayer::merged_obstacle(std::size_t cell) const {
@@ -180,6 +212,7 @@ void LiveObstacleLayer::mark(std::size_t cell, double time) {
     seen = std::max(seen, time);
     return;
   }
+  ++last_update_.marked;
   marks_.push_back({static_cast<std::uint32_t>(cell), time});
   slot_[cell] = static_cast<std::uint32_t>(marks_.size());
   live_grid_.data()[cell] = OccupancyGrid::kOccupied;
@@ -199,9 +232,10 @@ void LiveObstacleLayer::unmark(std::size_t cell) {
 
 void LiveObstacleLayer::forget_expired() {
   for (std::size_t k = 0; k < marks_.size();) {
-    if (time_ - marks_[k].last_seen > params_.decay_time)
+    if (time_ - marks_[k].last_seen > params_.decay_time) {
       unmark(marks_[k].cell);  // moves the last mark into slot k
-    else
+      ++last_update_.forgotten;
+    } else
       ++k;
   }
 }
@@ -228,28 +262,35 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
     return true;
   };
   const int beams = static_cast<int>(scan.ranges.size());
-  // Clear, then mark.
+  last_update_ = {};
+  const std::int8_t* const live_marks = live_grid_.data().data();
+  // Clear, then mark; each beam's direction as beam_segment() takes it, once.
+  directions_.resize(scan.ranges.size());
   for (int i = 0; i < beams; ++i) {
     const double range = scan.ranges[i];
     if (std::isnan(range) || range < scan.range_min) continue;
     const bool returned = range <= scan.range_max;
-    const double angle = heading + scan.angle_min + i * scan.angle_increment;
+    const Direction d = direction(heading + scan.angle_min + i * scan.angle_increment);
+    directions_[i] = {d.c, d.s};
     const double length = returned ? std::min(range, params_.clearing_range) : reach;
     int ex = -1, ey = -1;
-    if (returned) end_cell(segment_at(origin, angle, range * inverse_resolution), ex, ey);
-    const GridSegment segment = segment_at(origin, angle, length * inverse_resolution);
+    if (returned) end_cell(segment_at(origin, d, range * inverse_resolution), ex, ey);
+    const GridSegment segment = segment_at(origin, d, length * inverse_resolution);
     traverse(segment, width_, height_, [&](int x, int y) {
       if (x == ex && y == ey) return;
       const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
-      if (slot_[cell] != 0) unmark(cell);
+      if (live_marks[cell] == OccupancyGrid::kOccupied) {  // 1 byte a cell: fewer cache misses than slot_
+        unmark(cell);
+        ++last_update_.cleared;
+      }
     });
   }
   for (int i = 0; i < beams; ++i) {
     const double range = scan.ranges[i];
     if (!(range >= scan.range_min && range <= scan.range_max && range <= params_.marking_range)) continue;
-    const double angle = heading + scan.angle_min + i * scan.angle_increment;
+    const Direction d{directions_[i].first, directions_[i].second};
     int ex, ey;
-    if (end_cell(segment_at(origin, angle, range * inverse_resolution), ex, ey))
+    if (end_cell(segment_at(origin, d, range * inverse_resolution), ex, ey))
       mark(static_cast<std::size_t>(ey) * width_ + ex, scan.time);
   }
   time_ = std::max(time_, scan.time);
@@ -259,6 +300,7 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
 
 void LiveObstacleLayer::decay(double time) {
   detail::require_finite("time", time);
+  last_update_ = {};
   if (!(time > time_)) return;
   time_ = time;
   forget_expired();
@@ -277,15 +319,41 @@ void LiveObstacleLayer::update_merged() {
     changed.push_back(cell);
   }
   touched_.clear();
+  last_update_.changed = static_cast<int>(changed.size());
   if (changed.empty()) return;
   snapshot_.reset();
+  // Every row whose mask or field this update may change: those within D of a changed cell.
+  ++version_;
+  for (const std::uint32_t cell : changed) {
+    const int cy = static_cast<int>(cell / width_);
+    for (int y = std::max(0, cy - cap_); y <= std::min(height_ - 1, cy + cap_); ++y)
+      row_version_[y] = version_;
+  }
   // By column, then row: the order that both passes want.
   std::sort(changed.begin(), changed.end(), [&](std::uint32_t a, std::uint32_t b) {
     const std::uint32_t ax = a % width_, bx = b % width_;
     return ax != bx ? ax < bx : a < b;
   });
   update_columns(changed);
-  update_rows(changed);
+  // A new obstacle only brings cells nearer: outside the windows of the removed ones, the exact capped value
+  // is the old one or the distance to a new obstacle, whichever is less (a table of offsets, no envelope).
+  // The windows of the removed ones are recomputed from the columns, which hold the new ones already.
+  std::vector<std::uint32_t> added, removed;
+  for (const std::uint32_t cell : changed)
+    (working_.obstacle(static_cast<int>(cell % width_), static_cast<int>(cell / width_)) ? added : removed)
+        .push_back(cell);
+  update_rows(removed);
+  const int D = cap_, side = 2 * D + 1;
+  for (const std::uint32_t cell : added) {
+    const int cx = static_cast<int>(cell % width_), cy = static_cast<int>(cell / width_);
+    const int x0 = std::max(0, cx - D), x1 = std::min(width_ - 1, cx + D);
+    for (int y = std::max(0, cy - D); y <= std::min(height_ - 1, cy + D); ++y) {
+      std::uint16_t* field = &working_.distance_.cells_[static_cast<std::size_t>(y) * width_ + x0];
+      const std::uint16_t* offsets =
+          &offset_sixteenths_[static_cast<std::size_t>(y - cy + D) * side + (x0 - cx + D)];
+      for (int k = 0; k <= x1 - x0; ++k) field[k] = std::min(field[k], offsets[k]);
+    }
+  }
 }
 
 void LiveObstacleLayer::update_columns(const std::vector<std::uint32_t>& changed) {
@@ -409,8 +477,71 @@ void LiveObstacleLayer::recompute_row(int y, int x0, int x1) {
   }
 }
 
+struct LiveObstacleLayer::SnapshotPool {
+  static constexpr std::size_t kKept = 2;
+  struct Storage {
+    std::uint64_t version = 0;  // of the layer when its snapshot was made; 0: nothing in it yet
+    std::vector<std::uint64_t> mask;
+    std::vector<std::uint16_t> field;
+  };
+  std::mutex mutex;
+  std::vector<Storage> free;
+};
+
+LiveObstacleLayer::PoolHandle::PoolHandle() : pool(std::make_shared<SnapshotPool>()) {}
+LiveObstacleLayer::PoolHandle::PoolHandle(const PoolHandle&) : pool(std::make_shared<SnapshotPool>()) {}
+LiveObstacleLayer::PoolHandle& LiveObstacleLayer::PoolHandle::operator=(const PoolHandle&) {
+  pool = std::make_shared<SnapshotPool>();
+  return *this;
+}
+
 std::shared_ptr<const CollisionMap> LiveObstacleLayer::merged() const {
-  if (!snapshot_) snapshot_ = std::make_shared<const CollisionMap>(working_);
+  if (snapshot_) return snapshot_;
+  if (!pool_.pool) pool_.pool = std::make_shared<SnapshotPool>();  // moved from
+  SnapshotPool::Storage storage;
+  {
+    const std::lock_guard<std::mutex> lock(pool_.pool->mutex);
+    if (!pool_.pool->free.empty()) {
+      storage = std::move(pool_.pool->free.back());
+      pool_.pool->free.pop_back();
+    }
+  }
+  const std::vector<std::uint64_t>& mask = working_.mask_;
+  const std::vector<std::uint16_t>& field = working_.distance_.cells_;
+  if (storage.version == 0 || storage.mask.size() != mask.size() || storage.field.size() != field.size()) {
+    storage.mask = mask;
+    storage.field = field;
+  } else {
+    // Released storage: only the rows changed since its snapshot was made.
+    const std::size_t words = working_.words_per_row_, cells = static_cast<std::size_t>(width_);
+    for (int y = 0; y < height_; ++y) {
+      if (row_version_[y] <= storage.version) continue;
+      const std::size_t row = static_cast<std::size_t>(y);
+      std::copy_n(mask.begin() + row * words, words, storage.mask.begin() + row * words);
+      std::copy_n(field.begin() + row * cells, cells, storage.field.begin() + row * cells);
+    }
+  }
+  auto map = std::unique_ptr<CollisionMap>(new CollisionMap());
+  map->world_ = working_.world_;
+  map->words_per_row_ = working_.words_per_row_;
+  map->mask_ = std::move(storage.mask);
+  map->distance_.width_ = working_.distance_.width_;
+  map->distance_.height_ = working_.distance_.height_;
+  map->distance_.cells_ = std::move(storage.field);
+  // The map was made non-const, so the deleter may take its storage back for the pool, with the version it
+  // holds.
+  const std::weak_ptr<SnapshotPool> pool = pool_.pool;
+  const std::uint64_t version = version_;
+  // Should the shared_ptr fail to allocate, it calls the deleter on the map.
+  CollisionMap* const raw = map.release();
+  snapshot_ = std::shared_ptr<const CollisionMap>(raw, [pool, version](const CollisionMap* released) {
+    std::unique_ptr<CollisionMap> owned(const_cast<CollisionMap*>(released));
+    if (const std::shared_ptr<SnapshotPool> keeper = pool.lock()) {
+      const std::lock_guard<std::mutex> lock(keeper->mutex);
+      if (keeper->free.size() < SnapshotPool::kKept)
+        keeper->free.push_back({version, std::move(owned->mask_), std::move(owned->distance_.cells_)});
+    }
+  });
   return snapshot_;
 }
 

@@ -31,6 +31,14 @@ struct LiveLayerParams {
   double distance_cap = 1.0;
 };
 
+/// What the last integrate() or decay() changed, for diagnostics and benchmarks.
+struct LiveLayerUpdate {
+  int marked = 0;     // cells newly marked
+  int cleared = 0;    // marks cleared by the beams
+  int forgotten = 0;  // marks decayed
+  int changed = 0;    // cells whose merged state (static OR live) changed, each costing a window update
+};
+
 /// Throws InvalidArgument naming the field (`live.decay_time = -1: must be in [0, 3600] s`).
 void validate(const LiveLayerParams& params);
 
@@ -49,7 +57,7 @@ GridSegment beam_segment(const OccupancyGrid& grid, const RangeScan& scan, int i
 /// in order from `from` (an exact grid traversal, Amanatides & Woo 1987, with an error term instead of
 /// divisions). A segment through a cell's corner does not meet the two cells that only touch it there; one
 /// along a grid line meets neither cell beside it; the cells off the grid are left out. The ends within
-/// kMaxCoordinate of the origin (in cells), the segment at most 4e6 cells long.
+/// 1e12 cells of the grid's origin, |dx| + |dy| at most kMaxSegmentCells (4e6 cells).
 std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int width, int height);
 
 /// Issue 14 point 1: the obstacles that range scans see, kept on the static map's grid and merged with it for
@@ -65,19 +73,22 @@ std::vector<std::pair<int, int>> cells_crossed(const GridSegment& segment, int w
 /// - Decay: a mark last seen at t is forgotten at the first integrate() or decay() whose time is later than
 ///   t + decay_time.
 ///
-/// The merged map's distance field is kept up to date in the windows that changed, never rebuilt: a change
-/// of cell c rereads the column distances of c's column within 2 D cells of it and recomputes, with
-/// Felzenszwalb and Huttenlocher's lower envelope, the field in the cells within D of c (D = distance_cap in
-/// cells, rounded up). Every value is min(the exact value of DistanceField on the merged mask, 16 D), so it
-/// is exact below the cap and a lower bound everywhere, which is all that the collision check's fast path
-/// needs.
+/// The merged map's distance field is kept up to date in the windows that changed, never rebuilt (D =
+/// distance_cap in cells, rounded up): a change of cell c rereads the column distances of c's column within
+/// 2 D cells of it; a cell that stopped being an obstacle has the field in the cells within D of it
+/// recomputed with Felzenszwalb and Huttenlocher's lower envelope over those columns; a new obstacle lowers
+/// the field within D of it to its distance where that is less. Every value is min(the exact value of
+/// DistanceField on the merged mask, 16 D) sixteenths of a cell, so it is exact below the cap and a lower
+/// bound everywhere, which is all that the collision check's fast path needs; beyond the cap it holds the
+/// cap (16 D), whatever the true distance.
 ///
 /// Cost of integrate(): one step per cell that each beam crosses (at most 2 min(range_max, clearing_range) /
 /// resolution + 4 a beam; the scan's total is checked against kMaxScanRayCells before any work), plus the
-/// marks (each live mark visited once for decay), plus, for each cell whose merged state changed, about
-/// (2 D + 1) (4 D + 1) cells of the envelope and 4 D + 1 of its column. Memory: 10.1 bytes a cell of the map
-/// besides the static CollisionMap (2.1), 16 bytes a live mark, and each merged() snapshot's 2.1 bytes a
-/// cell.
+/// marks (each live mark visited once for decay), plus, for each cell whose merged state changed, 4 D + 1
+/// cells of its column and (2 D + 1)² of the field (a new obstacle) or about (2 D + 1) (4 D + 1) of the
+/// envelope (a removed one). Memory: 10.1 bytes a cell of the map besides the static CollisionMap (2.1), 16
+/// bytes a live mark, and each merged() snapshot's 2.1 bytes a cell (live, or released and kept for reuse:
+/// at most two of those).
 ///
 /// Not thread-safe: one thread integrates; the snapshots that merged() hands out are immutable and may be
 /// shared among threads.
@@ -86,6 +97,8 @@ class LiveObstacleLayer {
   /// Validates the world (see validate(World)) and the params, and that distance_cap is at most 256 cells
   /// of the map; builds the static CollisionMap (the same as CollisionMap(static_map) holds).
   LiveObstacleLayer(std::shared_ptr<const World> static_map, LiveLayerParams params = {});
+  /// The same on a static map already prepared (not null), so that runs on one map share its preparation.
+  LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_map, LiveLayerParams params = {});
 
   /// Marks, clears, decays up to scan.time (the layer's time becomes the later of the two), then updates the
   /// merged map. Validates the scan (see validate(RangeScan)) and throws InvalidArgument before any change
@@ -99,8 +112,10 @@ class LiveObstacleLayer {
   /// The static map plus the live marks, ready for a CollisionChecker or Planner (Planner::with_map): an
   /// immutable snapshot of the layer now, shared until the next change. Its world() is the static map's
   /// (grid values, shapes, boundaries); its obstacle() is the merged mask; its distance_field() holds
-  /// min(exact, 16 D) sixteenths of a cell (see the class comment). Costs a copy of the mask and the field
-  /// (2.1 bytes a cell) when the layer changed since the last call, nothing otherwise.
+  /// min(exact, 16 D) sixteenths of a cell (see the class comment). Costs nothing when the layer did not
+  /// change since the last call; else a copy of the mask and the field (2.1 bytes a cell), or, into the
+  /// storage of an earlier snapshot that every user has released (two are kept), of their rows changed since
+  /// that one was made. Snapshots may outlive the layer.
   std::shared_ptr<const CollisionMap> merged() const;
   /// The live marks alone: 100 where marked, 0 elsewhere, on the static map's grid (what the ROS node
   /// publishes).
@@ -114,6 +129,8 @@ class LiveObstacleLayer {
   std::size_t live_marks() const { return marks_.size(); }
   /// The distance cap in cells (D).
   int distance_cap_cells() const { return cap_; }
+  /// What the last integrate() or decay() changed.
+  const LiveLayerUpdate& last_update() const { return last_update_; }
 
  private:
   struct Mark {
@@ -147,11 +164,32 @@ class LiveObstacleLayer {
   // when there is none within D.
   std::vector<std::uint16_t> column_;
   std::vector<std::uint16_t> sixteenths_;  // floor(16 sqrt(n)) for n < D², the field's values
+  // The capped value at each offset (dx, dy) in [-D, D]² from a new obstacle, row by row.
+  std::vector<std::uint16_t> offset_sixteenths_;
   // Scratch for the row updates.
   std::vector<int> row_low_, row_high_;
   std::vector<double> envelope_f_, envelope_z_;
   std::vector<int> envelope_v_;
+  std::vector<std::pair<double, double>> directions_;  // of the scan's beams: cosine, sine
+  LiveLayerUpdate last_update_;
   mutable std::shared_ptr<const CollisionMap> snapshot_;  // null when the layer changed since
+  // The storage of snapshots that every user has released, for the next ones to reuse (fresh memory costs a
+  // page fault every 4 KB); shared with the snapshots' deleters, which may run on any thread.
+  // A snapshot's storage is patched from the rows changed since it was made, so a copy of the layer, whose
+  // history differs from then on, gets a pool of its own.
+  struct SnapshotPool;
+  struct PoolHandle {
+    std::shared_ptr<SnapshotPool> pool;
+    PoolHandle();
+    PoolHandle(const PoolHandle&);
+    PoolHandle& operator=(const PoolHandle&);
+    PoolHandle(PoolHandle&&) noexcept = default;
+    PoolHandle& operator=(PoolHandle&&) noexcept = default;
+    ~PoolHandle() = default;
+  };
+  mutable PoolHandle pool_;
+  std::uint64_t version_ = 1;               // counts the updates that changed the merged state
+  std::vector<std::uint64_t> row_version_;  // per row: the last update that changed its mask or field
 };
 
 }  // namespace tentacles
