@@ -171,8 +171,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const tentacles::Pose sensor{2.0, 2.0, 0.3};
         // What the node catches: the library's own refusal of a scan (validate(RangeScan), too many cells).
         try {
-          tentacles::LiveObstacleLayer layer(
-              std::shared_ptr<const tentacles::World>(room().map, &room().map->world()));
+          tentacles::LiveObstacleLayer layer(room().map);
           layer.integrate(range_scan(*in.value, sensor));
           step_from(room().planner.with_map(layer.merged()), {sensor, 0.0}, {5.0, 2.0});
         } catch (const tentacles::InvalidArgument&) {

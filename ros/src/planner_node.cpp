@@ -643,8 +643,7 @@ class PlannerNode {
       try {
         const tentacles::RangeScan scan = range_scan(*in.value, sensor.value->pose);
         if (!live_) {
-          live_ = std::make_unique<tentacles::LiveObstacleLayer>(
-              std::shared_ptr<const tentacles::World>(static_map_, &static_map_->world()), s_.live);
+          live_ = std::make_unique<tentacles::LiveObstacleLayer>(static_map_, s_.live);  // shares the map
           ROS_INFO("tentacles_planner: laser scans on %s: planning on the map and the live obstacle layer",
                    scan_sub_.getTopic().c_str());
         }

@@ -75,8 +75,8 @@ def run(ctx):
         return state_name.get(c.get_state()), c.get_goal_status_text()
 
     def send_until_active(c, x, y, **callbacks):
-        """The planner's odometry subscription may connect after ours: a goal aborted for no odometry is sent
-        again, for up to 20 s."""
+        """The planner's odometry subscription and tf listener may connect after ours: a goal aborted for no
+        odometry or no pose from tf is sent again, for up to 20 s."""
         end = time.monotonic() + 20.0
         while True:
             n = len(rec.status)
@@ -88,7 +88,7 @@ def run(ctx):
             if c.get_state() == GoalStatus.ACTIVE:
                 return
             text = c.get_goal_status_text()
-            if "no odometry" not in text or time.monotonic() > end:
+            if not ("no odometry" in text or "no pose from tf" in text) or time.monotonic() > end:
                 raise Failed(f"the goal ({x}, {y}) was not driven: {state_name.get(c.get_state())}: {text}")
             time.sleep(0.3)
 

@@ -313,16 +313,16 @@ class Goals:
         return n, self.rec.now()
 
     def drive(self, x, y, retry_for=20.0):
-        """Sends the goal until the planner drives it: its odometry subscription may connect after ours, and a
-        goal rejected for want of odometry is sent again, for up to `retry_for` seconds. Returns how many
-        statuses came before the goal that drives."""
+        """Sends the goal until the planner drives it: its odometry subscription and its tf listener may connect
+        after ours, and a goal rejected for want of odometry or of a pose from tf is sent again, for up to
+        `retry_for` seconds. Returns how many statuses came before the goal that drives."""
         deadline = time.monotonic() + retry_for
         while True:
             n, _ = self.send(x, y)
             s = self.next_status(n, ("driving", "rejected"), 10.0)
             if s.startswith("driving"):
                 return n
-            if "no odometry" not in s or time.monotonic() > deadline:
+            if not ("no odometry" in s or "no pose from tf" in s) or time.monotonic() > deadline:
                 raise Failed(f"the goal ({x}, {y}) was rejected: {s}")
             time.sleep(0.5)
 
