@@ -172,7 +172,8 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CollisionMap> map, Robo
     for (int i = 0; i < pieces; ++i) {
       const double along = (along_x ? x0 : y0) + (i + 0.5) * piece;
       const double across = along_x ? 0.5 * (y0 + y1) : 0.5 * (x0 + x1);
-      discs_.push_back({along_x ? Vec2{along, across} : Vec2{across, along}, radius});
+      const Vec2 centre = along_x ? Vec2{along, across} : Vec2{across, along};
+      discs_.push_back({centre, radius, norm(centre)});
     }
     // Points along the outline, at most 5 cm (and 2 cells) apart.
     outline_spacing_ = std::min(0.05, 2.0 * map_->grid().resolution());
@@ -329,9 +330,16 @@ Elimination CollisionChecker::verdict(const Pose& pose, const Footprint& footpri
   return hit ? Elimination::obstacle : Elimination::none;
 }
 
+struct CollisionChecker::PlacedFrame : GridFrame {
+  using GridFrame::GridFrame;
+};
+
 double CollisionChecker::outline_clearance(const Pose& pose) const {
+  return outline_clearance(pose, PlacedFrame(map_->grid(), pose));
+}
+
+double CollisionChecker::outline_clearance(const Pose& pose, const PlacedFrame& frame) const {
   const double resolution = map_->grid().resolution();
-  const GridFrame frame(map_->grid(), pose);
   // In cells until the end: the least room found, and where it stops being worth looking.
   const double enough = 0.5 * outline_spacing_ / resolution;
   // The true room is 1-Lipschitz and room_in_cells a lower bound on it, so every point of a chunk has at
@@ -362,13 +370,17 @@ double CollisionChecker::free_arc_length(const Pose& pose, double max_curvature)
   detail::require_coordinate("pose.y", pose.y);
   detail::require_finite("pose.theta", pose.theta);
   detail::require_non_negative("max_curvature", max_curvature);
+  return free_arc_length(pose, PlacedFrame(map_->grid(), pose), max_curvature);
+}
+
+double CollisionChecker::free_arc_length(const Pose& pose, const PlacedFrame& frame,
+                                         double max_curvature) const {
   const double resolution = map_->grid().resolution();
-  const GridFrame frame(map_->grid(), pose);
   double free = INFINITY;
   for (const Disc& disc : discs_) {
     const double room = room_in_cells(*map_, pose, frame, disc.centre) * resolution;
     // Driving Δs along a curve of curvature at most κ moves this centre by at most Δs (1 + |c| κ).
-    free = std::min(free, (room - disc.radius) / (1.0 + norm(disc.centre) * max_curvature));
+    free = std::min(free, (room - disc.radius) / (1.0 + disc.reach * max_curvature));
     if (free <= 0.0) return 0.0;  // also off the map, at -infinity
   }
   return free;
@@ -447,6 +459,46 @@ Elimination CollisionChecker::check_sample(const Tentacle& tentacle, double up_t
 }
 
 SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) const {
+  return sweep(tentacle, up_to, nullptr);
+}
+
+namespace {
+
+// Issue 13 point 7: the end of the proven stretch [from, to) that holds s, or s when none does.
+double proven_until(const std::vector<std::pair<double, double>>& proven, double s) {
+  auto after =
+      std::upper_bound(proven.begin(), proven.end(), s,
+                       [](double value, const std::pair<double, double>& p) { return value < p.first; });
+  if (after == proven.begin()) return s;
+  const auto& holder = *(after - 1);
+  return s < holder.second ? holder.second : s;
+}
+
+void add_proven(std::vector<std::pair<double, double>>& proven, double from, double to) {
+  if (!(from < to)) return;
+  auto at = std::lower_bound(proven.begin(), proven.end(), std::pair<double, double>{from, from});
+  // Merge with the stretch before when they meet, and with every one after that this reaches.
+  if (at != proven.begin() && (at - 1)->second >= from) {
+    --at;
+    at->second = std::max(at->second, to);
+  } else {
+    at = proven.insert(at, {from, to});
+  }
+  auto next = at + 1;
+  while (next != proven.end() && next->first <= at->second) {
+    at->second = std::max(at->second, next->second);
+    next = proven.erase(next);
+  }
+}
+
+}  // namespace
+
+SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to, SweepMemo* memo) const {
+  if (mode_ != CheckMode::fast) memo = nullptr;
+  if (memo) {
+    if (!memo->checker_) memo->checker_ = this;
+    if (memo->checker_ != this) throw InvalidArgument("sweep memo: must be of this checker");
+  }
   const Lattice samples = lattice(tentacle, up_to);
   const double end = samples.end, spacing = samples.spacing;
   const long last = samples.last;
@@ -455,19 +507,60 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
   SweepResult result;
   result.samples = static_cast<int>(last + 1);
   TentacleSample cursor{0.0, 0.0, tentacle.start()};
+  // Issue 13 point 7: the clothoid that this tentacle shares with the step's others, up to `shared`.
+  SweepMemo::Curve* curve = nullptr;
+  double shared = 0.0;  // [m]
+  if (memo && tentacle.method() == Method::modified && !tentacle.speed_transient() &&
+      tentacle.transient_length() > 0.0) {
+    const bool rising = tentacle.curvature() > tentacle.curvature_at(0.0);
+    const MotionState& start = tentacle.start();
+    for (SweepMemo::Curve& c : memo->curves_)
+      if (c.start.pose.x == start.pose.x && c.start.pose.y == start.pose.y &&
+          c.start.pose.theta == start.pose.theta && c.start.yaw_rate == start.yaw_rate &&
+          c.speed == tentacle.speed() && c.rotational_acceleration == tentacle.rotational_acceleration() &&
+          c.rising == rising)
+        curve = &c;
+    if (!curve) {
+      memo->curves_.push_back({start, tentacle.speed(), tentacle.rotational_acceleration(), rising, {}});
+      curve = &memo->curves_.back();
+    }
+    shared = tentacle.transient_length();
+  }
   long n = 0;
   while (n <= last) {
     const double s = samples.at(n);
     cursor = tentacle.step(cursor, s);
     ++result.visited;
+    // Issue 13 point 7: what the step's earlier sweeps proved here.
+    if (memo && n == 0 && memo->has_start_ && memo->start_.x == cursor.state.pose.x &&
+        memo->start_.y == cursor.state.pose.y && memo->start_.theta == cursor.state.pose.theta) {
+      if (memo->start_verdict_ != Elimination::none) {
+        result.reason = memo->start_verdict_;
+        result.arc_length = result.free_length = 0.0;
+        return result;
+      }
+      ++n;
+      continue;
+    }
+    if (curve && s < shared) {
+      const double until = std::min(shared, proven_until(curve->proven, s));
+      if (until > s) {
+        long next = std::max(n + 1, static_cast<long>(std::min(1e15, std::floor(until / spacing))));
+        if (next >= last) next = end < until ? last + 1 : last;
+        n = next;
+        continue;
+      }
+    }
     if (mode_ == CheckMode::fast) {
       // Far from everything, discs that hold the footprint prove it free; closer in, points along its outline
       // do, given that the previous sample was free: an obstacle square cannot get inside the footprint
       // between two samples less than a cell apart without touching the outline.
-      double radius = free_arc_length(cursor.state.pose, max_curvature);
+      const PlacedFrame frame(map_->grid(), cursor.state.pose);
+      double radius = free_arc_length(cursor.state.pose, frame, max_curvature);
       if (radius <= 0.0 && n > 0)
-        radius = outline_clearance(cursor.state.pose) / (1.0 + circumscribed_radius_ * max_curvature);
+        radius = outline_clearance(cursor.state.pose, frame) / (1.0 + circumscribed_radius_ * max_curvature);
       if (radius > 0.0) {
+        if (curve && s < shared) add_proven(curve->proven, s, std::min(shared, s + radius));
         // Every lattice sample closer than `radius` along the curve is proven free the same way: those before
         // floor((s + radius) / spacing) certainly are.
         long next = std::max(n + 1, static_cast<long>(std::min(1e15, std::floor((s + radius) / spacing))));
@@ -478,6 +571,11 @@ SweepResult CollisionChecker::sweep(const Tentacle& tentacle, double up_to) cons
     }
     ++result.exact_checks;
     const Elimination reason = verdict(cursor.state.pose, swept_);
+    if (memo && n == 0) {
+      memo->has_start_ = true;
+      memo->start_ = cursor.state.pose;
+      memo->start_verdict_ = reason;
+    }
     if (reason != Elimination::none) {
       result.reason = reason;
       result.arc_length = s;

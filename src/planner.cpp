@@ -375,6 +375,9 @@ StepResult Planner::step_at_set(const MotionState& state, Vec2 destination, doub
   // The heuristic needs no collision check, so it comes first: then the checks can go in order of cost.
   const std::shared_ptr<const RouteField> to_goal = route(destination);
   StepContext context{destination, travelled_length, set_.speed(), zoom, this, to_goal.get()};
+  // Issue 13 point 7: the candidates' sweeps share what they prove.
+  SweepMemo sweep_memo;
+  context.sweep_memo = &sweep_memo;
   // Method::dwa scores the distance to the route's part within twice a rollout's reach (dwa.hpp).
   std::vector<Vec2> dwa_path;
   if (config_.method == Method::dwa) {
@@ -394,7 +397,7 @@ StepResult Planner::step_at_set(const MotionState& state, Vec2 destination, doub
     verdict.arrives = arrival.has_value();
     verdict.checked_length = arrival.value_or(tentacle.length());
     if (partial) {
-      const SweepResult sweep = checker_.sweep(tentacle, verdict.checked_length);
+      const SweepResult sweep = checker_.sweep(tentacle, verdict.checked_length, &sweep_memo);
       ++result.work.sweeps;
       result.work.samples_visited += sweep.visited;
       if (sweep.reason != Elimination::none) {

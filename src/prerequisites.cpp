@@ -14,7 +14,8 @@ std::vector<EliminationReason> FootprintSweep::reasons() const {
 
 PrerequisiteVerdict FootprintSweep::check(const StepContext& context, const CandidateView& candidate,
                                           StepWork& work) const {
-  const SweepResult sweep = context.planner->checker().sweep(*candidate.tentacle, candidate.length);
+  const SweepResult sweep =
+      context.planner->checker().sweep(*candidate.tentacle, candidate.length, context.sweep_memo);
   ++work.sweeps;
   work.samples_visited += sweep.visited;
   if (sweep.reason == Elimination::none) return {};

@@ -317,3 +317,66 @@ TEST(CollisionChecker, CheckSampleGivesTheSweepsVerdictAtThatSample) {
 
 }  // namespace
 }  // namespace tentacles
+
+namespace tentacles {
+namespace {
+
+// Issue 13 point 7: the sweeps of one step share a SweepMemo (the sample at s = 0, the stretches of the
+// shared clothoids proven free). Over seeded random states close to obstacles, every tentacle of a
+// chair-sized pattern, in a random order, swept fast with one memo a state gives the reference's verdict,
+// where it fails and how far it is free; and the memo saves work.
+TEST(SweepMemo, SweepsThatShareAMemoAgreeWithTheReference) {
+  std::mt19937_64 rng(71);
+  PatternParams params;
+  params.length_scale = 0.1;
+  int states = 0, blocked_at_start = 0, eliminated = 0, free = 0;
+  long exact_with_memo = 0, exact_without = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    auto map = std::make_shared<const CollisionMap>(
+        std::make_shared<const World>(random_small_world(rng, 40.0, 0.05, 60)));
+    const Robot robot = trial % 2 ? norma() : padded_robot(jackal(), 0.05);
+    const CollisionChecker fast(map, robot, CheckMode::fast), reference(map, robot, CheckMode::reference);
+    for (int picked = 0, tries = 0; picked < 4 && tries < 400; ++tries) {
+      MotionState start = test::random_state_in_40m_world(rng);
+      start.yaw_rate = uniform(rng, -0.6, 0.6);
+      // In the clutter: free within 0.3 m of an obstacle, or (one in four) overlapping one already.
+      const bool overlaps = fast.check_pose(start.pose) != Elimination::none;
+      if (overlaps ? picked % 4 != 3 : fast.clearance(start.pose) >= 0.3) continue;
+      ++picked;
+      ++states;
+      blocked_at_start += overlaps;
+      std::vector<Tentacle> pattern =
+          make_pattern(params, robot.rotational_acceleration, Method::modified, start,
+                       std::uniform_int_distribution<int>(0, 6)(rng), uniform(rng, 0.4, 1.0));
+      std::shuffle(pattern.begin(), pattern.end(), rng);
+      SweepMemo memo;
+      for (const Tentacle& t : pattern) {
+        const SweepResult a = fast.sweep(t, t.length(), &memo), b = reference.sweep(t, t.length());
+        const SweepResult c = fast.sweep(t, t.length());
+        ASSERT_EQ(a.reason, b.reason) << "trial " << trial << " tentacle " << t.index();
+        ASSERT_DOUBLE_EQ(a.arc_length, b.arc_length) << "trial " << trial << " tentacle " << t.index();
+        ASSERT_DOUBLE_EQ(a.free_length, b.free_length) << "trial " << trial << " tentacle " << t.index();
+        ASSERT_LE(a.visited, b.visited);
+        exact_with_memo += a.exact_checks;
+        exact_without += c.exact_checks;
+        (a.reason == Elimination::none ? free : eliminated)++;
+      }
+    }
+  }
+  EXPECT_GE(states, 80);
+  EXPECT_GE(blocked_at_start, 10);
+  EXPECT_GT(eliminated, 2000);
+  EXPECT_GT(free, 1000);
+  EXPECT_LT(exact_with_memo, exact_without);
+  // A memo is one checker's.
+  auto map = std::make_shared<const CollisionMap>(
+      std::make_shared<const World>(random_small_world(rng, 40.0, 0.05, 10)));
+  const CollisionChecker one(map, norma()), other(map, norma());
+  const Tentacle t(Method::modified, {{20.0, 20.0, 0.0}, 0.3}, {0, 1.0, 0.5, 2.0, 0.2});
+  SweepMemo memo;
+  one.sweep(t, 2.0, &memo);
+  EXPECT_THROW(other.sweep(t, 2.0, &memo), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace tentacles

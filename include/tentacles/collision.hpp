@@ -60,6 +60,34 @@ struct SweepResult {
   double free_length = 0.0;
 };
 
+class CollisionChecker;
+
+/// Issue 13 point 7 (the planning step in clutter): what the fast sweeps of one step's candidates proved,
+/// for the later ones. The candidates start at one state, so they share the sample at s = 0; and modified
+/// tentacles (without a speed transient) whose steady curvature lies on the same side of the start's ramp
+/// along one clothoid, each until its own transient ends, so a stretch of it proven free for one is free
+/// for every other on it. One memo serves one checker, one step, one thread; CheckMode::reference ignores
+/// it.
+class SweepMemo {
+ public:
+  SweepMemo() = default;
+
+ private:
+  friend class CollisionChecker;
+  struct Curve {
+    MotionState start;
+    double speed = 0.0;                             // [m/s]
+    double rotational_acceleration = 0.0;           // [rad/s^2]
+    bool rising = false;                            // the curvature ramps up (else down)
+    std::vector<std::pair<double, double>> proven;  // disjoint [from, to) arc lengths, in order [m]
+  };
+  const CollisionChecker* checker_ = nullptr;
+  bool has_start_ = false;
+  Pose start_;  // the sample at s = 0 that was checked cell by cell
+  Elimination start_verdict_ = Elimination::none;
+  std::vector<Curve> curves_;
+};
+
 /// Beyond the thesis (issue 13 point 5): a turn on the spot swept, the footprint rotated about the axle
 /// midpoint.
 struct RotationSweepResult {
@@ -101,6 +129,9 @@ class CollisionChecker {
   /// Sweeps the footprint along the tentacle from s = 0 to `up_to` (at most the tentacle's length). Throws
   /// InvalidArgument when the lattice would have more than kMaxSweepSamples samples.
   SweepResult sweep(const Tentacle& tentacle, double up_to) const;
+  /// Issue 13 point 7: the same sweep, the same result, reading and adding to what `memo` (null: none)
+  /// holds of the step's earlier sweeps; throws InvalidArgument for a memo of another checker.
+  SweepResult sweep(const Tentacle& tentacle, double up_to, SweepMemo* memo) const;
   /// The exact verdict at one sample of the lattice that sweep(tentacle, up_to) checks: the one nearest to
   /// `near_arc_length`. When it fails, so does that sweep (though perhaps earlier, and for another reason).
   Elimination check_sample(const Tentacle& tentacle, double up_to, double near_arc_length) const;
@@ -134,6 +165,7 @@ class CollisionChecker {
   struct Disc {
     Vec2 centre;    // in the body frame [m]
     double radius;  // [m]
+    double reach;   // |centre| [m]
   };
 
   /// The arc lengths that a sweep up to `up_to` checks: n * spacing for n < last, then `end`.
@@ -154,6 +186,11 @@ class CollisionChecker {
   /// distance field at points along the outline. Proves a pose free only when the previous sample was free
   /// (see sweep()).
   double outline_clearance(const Pose& pose) const;
+  // Issue 13 point 7 (the planning step): the pose in grid cells, placed once for both certificates of a
+  // sample.
+  struct PlacedFrame;
+  double free_arc_length(const Pose& pose, const PlacedFrame& frame, double max_curvature) const;
+  double outline_clearance(const Pose& pose, const PlacedFrame& frame) const;
 
   std::shared_ptr<const CollisionMap> map_;
   Robot robot_;

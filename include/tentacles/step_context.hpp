@@ -9,6 +9,7 @@ namespace tentacles {
 
 class Planner;
 class RouteField;
+class SweepMemo;
 
 /// What a step's critics and prerequisites know about the step being planned: one a step, passed with every
 /// call, so that they need no per-step state and one planner can serve several threads.
@@ -23,6 +24,9 @@ struct StepContext {
   // Method::dwa (issue 13, point 6's peer): the route's local part from the step's state (dwa.hpp's
   // local_path), which DwaPathCritic scores the distance to; null for the tentacle methods.
   const std::vector<Vec2>* local_path = nullptr;
+  // Issue 13 point 7 (the planning step): what the step's candidate sweeps proved so far, for the later
+  // ones (CollisionChecker::sweep); null for none.
+  SweepMemo* sweep_memo = nullptr;
 };
 
 /// One candidate: the tentacle and the part of it that counts (cut where it enters the arrival circle).
