@@ -72,6 +72,9 @@ add_library(tentacles
   src/safety.cpp
   src/nav_metrics.cpp
   src/crowd.cpp
+  # Issue 14 point 1: range scans and the live obstacle layer.
+  src/range_scan.cpp
+  src/live_layer.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC
