@@ -8,6 +8,7 @@ add_library(tentacles_cli_commands STATIC
   model_options.cpp
   planning_options.cpp
   loop_options.cpp
+  crowd_options.cpp
   work_bounds.cpp
   simulate_command.cpp
   demo_command.cpp

@@ -199,6 +199,7 @@ struct NavRun {
   ClosedLoopResult result;
   NavMetrics metrics;
   std::vector<Vec2> driven;  // the axle midpoint at each tick
+  bool crowd = false;        // issue 14 point 2: among people; `collided` then counts contacts while moving
 };
 
 std::string status_of(const NavRun& run) {
@@ -210,7 +211,7 @@ std::string status_of(const NavRun& run) {
 }
 
 NavRun run_task(const io::NavTask& task, const std::shared_ptr<const CollisionMap>& map, const NavSettings& s,
-                std::uint64_t noise_seed) {
+                std::uint64_t noise_seed, const CrowdOptions& crowd) {
   NavRun run;
   run.task = &task;
   const CollisionChecker truth(map, s.robot);
@@ -228,6 +229,11 @@ NavRun run_task(const io::NavTask& task, const std::shared_ptr<const CollisionMa
   rules.time_limit = run.time_limit;
   RobotModelParams model = s.model;
   model.noise_seed = noise_seed;
+  // Issue 14 point 2: the task's crowd, seeded as its noise is.
+  if (crowd.wanted())
+    loop.crowd = crowd_loop_params(
+        crowd, *map, crowd_route(map, s.robot, {task.start.x, task.start.y}, task.goal), noise_seed, s.robot);
+  run.crowd = loop.crowd.has_value();
   std::vector<LoopTick> trace;
   run.result = drive_closed_loop(planner, truth, {task.start, 0.0}, task.goal, model, loop, &trace);
   run.metrics = nav_metrics(run.result, trace, task.goal, check.shortest_length, rules);
@@ -275,6 +281,15 @@ nlohmann::json run_json(const NavRun& run) {
                {"committed_steps", run.result.committed_steps},
                {"vetoed", run.result.vetoed},
                {"outcome", std::string(to_string(run.result.outcome))}});
+  if (run.crowd) {
+    json.update({{"rest_contact", run.result.rest_contact.has_value()},
+                 {"scans", run.result.scans},
+                 {"yield_steps", run.result.yield_steps}});
+    for (const auto& [name, contact] : {std::pair{"moving_contact", &run.result.moving_contact},
+                                        std::pair{"first_rest_contact", &run.result.rest_contact}})
+      if (*contact)
+        json[name] = {{"time", (*contact)->time}, {"x", (*contact)->pose.x}, {"y", (*contact)->pose.y}};
+  }
   return json;
 }
 
@@ -304,6 +319,12 @@ std::string run_csv(const NavRun& run) {
       1e3 * m.planning_time_mean, 1e3 * m.planning_time_max, m.planning_cycles, m.speed_change_rate,
       m.yaw_rate_change_rate, run.result.steps, run.result.stops, run.result.committed_steps,
       run.result.vetoed, to_string(run.result.outcome));
+}
+
+// Issue 14 point 2: among people, runs.csv's columns go on with the contacts at rest.
+std::string with_rest_contact(std::string line, const NavRun& run) {
+  line.pop_back();  // the newline
+  return line + "," + (run.valid ? (run.result.rest_contact ? "true" : "false") : "") + "\n";
 }
 
 // The worst failures first: collisions, then the furthest from the goal at the end.
@@ -407,6 +428,9 @@ std::filesystem::path suite_directory(const BenchNavOptions& o) {
 void run_bench_nav(const BenchNavOptions& o, Context& context) {
   naming_option("--method", [&] { parse_method(o.method); });
   naming_option("--heuristic", [&] { parse_heuristic(o.heuristic); });
+  if ((o.crowd.slow_distance || o.crowd.yield_distance) && !o.crowd.wanted())
+    throw UsageError(std::string(o.crowd.slow_distance ? "--slow-distance" : "--yield-distance") +
+                     " needs --people or --unmapped");
   const io::NavSuite suite = io::read_nav_suite(suite_directory(o));
   std::vector<int> selected;
   const int count = static_cast<int>(suite.tasks.size());
@@ -441,7 +465,7 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
         const int k = selected[static_cast<std::size_t>(i)];
         const io::NavTask& task = suite.tasks[static_cast<std::size_t>(k)];
         runs[static_cast<std::size_t>(i)] =
-            run_task(task, maps.at(task.map), settings, sweep_map_seed(o.seed, k));
+            run_task(task, maps.at(task.map), settings, sweep_map_seed(o.seed, k), o.crowd);
       },
       std::ref(progress), nullptr);
   const double seconds = progress.finish();
@@ -451,15 +475,19 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
   std::map<std::string, int> statuses;
   nlohmann::json runs_json = nlohmann::json::array();
   std::string csv = kCsvHeader;
+  const bool crowd = o.crowd.wanted();
+  if (crowd) csv = csv.substr(0, csv.size() - 1) + ",rest_contact\n";
+  int rest_contacts = 0;
   for (const NavRun& run : runs) {
     ++statuses[status_of(run)];
     runs_json.push_back(run_json(run));
-    csv += run_csv(run);
+    csv += crowd ? with_rest_contact(run_csv(run), run) : run_csv(run);
     if (!run.valid) {
       ++invalid;
       continue;
     }
     ++valid;
+    rest_contacts += run.result.rest_contact.has_value();
     const NavMetrics& m = run.metrics;
     success += m.success, collided += m.collided, timeout += m.timeout;
     score += m.score, unsafe += m.unsafe_share;
@@ -488,6 +516,13 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
       {"jobs", jobs},
       {"seconds", seconds},
       {"runs", runs_json}};
+  if (crowd) {
+    json["people"] = o.crowd.people.value_or(0);
+    json["unmapped"] = o.crowd.unmapped.value_or(0);
+    json["collisions_counted"] =
+        "while the chair moves (its fastest footprint point above 0.05 m/s); contacts at rest apart";
+    json["rest_contact_rate"] = share(rest_contacts);
+  }
   const std::string title =
       fmt::format("bench-nav {}: {} tentacles, heuristic {}, {} robot, realistic model: worst failures",
                   suite_name, o.method, o.heuristic, settings.robot.name);
@@ -500,10 +535,11 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
     counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, status);
   print_line(
       context.out,
-      fmt::format("bench-nav {}: {} tasks ({} invalid): success {:.3f}, collision {:.3f}, timeout {:.3f}, "
+      fmt::format("bench-nav {}: {} tasks ({} invalid): success {:.3f}, collision {:.3f}{}, timeout {:.3f}, "
                   "mean score {:.3f}, planning {:.3f} ms a cycle; {}",
-                  suite_name, selected.size(), invalid, share(success), share(collided), share(timeout),
-                  share(score), cycles > 0 ? 1e3 * planning / cycles : 0.0, counts));
+                  suite_name, selected.size(), invalid, share(success), share(collided),
+                  crowd ? fmt::format(" (while moving; contact at rest {:.3f})", share(rest_contacts)) : "",
+                  share(timeout), share(score), cycles > 0 ? 1e3 * planning / cycles : 0.0, counts));
   print_line(context.out, fmt::format("bench-nav: {:.1f} s on {} threads; wrote summary.json, runs.csv and "
                                       "failures.png in {}/",
                                       seconds, jobs, out.directory().string()));
@@ -538,7 +574,11 @@ void add_bench_nav_command(CLI::App& app, Context& context) {
                            ->transform(whole_number_in("--limit", 1, io::kMaxNavTasks));
   cmd->add_option("--tasks", o->tasks, "Only these tasks: positions in tasks.csv from 0, and ranges (0-9,15)")
       ->excludes(limit);
-  add_seed_option(*cmd, o->seed, "Seed of the wheels' noise; task N uses its own seed drawn from it");
+  add_seed_option(
+      *cmd, o->seed,
+      "Seed of the wheels' noise (and of the crowd, with --people or --unmapped); task N uses its "
+      "own seed drawn from it");
+  add_crowd_options(*cmd, o->crowd);
   cmd->add_option("--set", o->planner_settings,
                   "KEY=VALUE: a planner setting by its scenario name (pivot_recovery=true, "
                   "faster_speed_set=1, ...), after the suite's defaults; repeatable")

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "crowd_options.hpp"
 #include "tentacles/closed_loop.hpp"
 #include "tentacles/io/nav_tasks.hpp"
 #include "tentacles/nav_metrics.hpp"
@@ -30,6 +31,7 @@ struct BenchNavOptions {
   std::uint64_t seed = 1;
   std::string out;
   std::vector<std::string> planner_settings;  // --set KEY=VALUE, PlannerConfig's fields by name
+  CrowdOptions crowd;  // issue 14 point 2: --people, --unmapped, seeded per task as the noise is
 };
 
 // Every setting of a benchmark run, in one place; summary.json writes all of them.

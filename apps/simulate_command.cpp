@@ -5,6 +5,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "crowd_options.hpp"
 #include "exit_codes.hpp"
 #include "loop_options.hpp"
 #include "model_options.hpp"
@@ -35,6 +36,7 @@ struct SimulateOptions {
   bool control_rate_given = false;  // --control-rate on the command line, not its default
   bool no_figures = false;
   LoopOptions loop;
+  CrowdOptions crowd;  // issue 14 point 2, with --loop receding
 };
 
 void add_simulation_figures(const io::Scenario& scenario, const World& world, const Planner& planner,
@@ -51,10 +53,12 @@ void add_simulation_figures(const io::Scenario& scenario, const World& world, co
 
 // --loop receding or replan-on-deviation: the session's loop instead of the open-loop drive.
 void simulate_in_loop(const io::Scenario& scenario, const std::shared_ptr<const World>& world,
-                      const RobotModelParams& model, const LoopParams& loop, const Quantisation& quantisation,
-                      bool figures, io::OutputSet& out, Context& context) {
+                      const RobotModelParams& model, LoopParams loop, const Quantisation& quantisation,
+                      bool figures, io::OutputSet& out, Context& context,
+                      const std::optional<CrowdLoopParams>& crowd) {
   const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
   check_scenario_start(planner, scenario);
+  loop.closed_loop.crowd = crowd;
   const LoopRun run = run_loop(planner, planner.checker(), scenario.start, scenario.destination, model, loop);
   nlohmann::json json = io::loop_run_to_json(run, planner, scenario.start, scenario.destination, model, loop);
   json["quantisation"] = quantisation_json(quantisation);
@@ -82,9 +86,21 @@ void simulate_in_loop(const io::Scenario& scenario, const std::shared_ptr<const 
                   run.replans.size(), run.replans_for(ReplanReason::deviation), run.driven_length, run.time,
                   run.max_deviation ? fmt::format(", biggest path error {:.4g} m", *run.max_deviation)
                                     : std::string(),
-                  run.collision ? fmt::format(", warning: the footprint collides at t = {:.2f} s ({})",
-                                              run.collision->time, to_string(run.collision->reason))
-                                : std::string(", the footprint is collision-free")));
+                  run.collision ? fmt::format(", warning: the footprint collides{} at t = {:.2f} s ({})",
+                                              run.crowd ? " while the chair moves" : "", run.collision->time,
+                                              to_string(run.collision->reason))
+                                : std::string(run.crowd ? ", no collision while the chair moves"
+                                                        : ", the footprint is collision-free")));
+  // Issue 14 point 2: a collision counts only while the chair moves; a contact at rest is said apart.
+  if (run.crowd)
+    print_line(context.err,
+               fmt::format("tentacles simulate: {} people, {} unmapped obstacles, {} scans; {}",
+                           loop.closed_loop.crowd->crowd.people.size(),
+                           loop.closed_loop.crowd->crowd.unmapped.size(), run.scans,
+                           run.rest_contact ? fmt::format("a contact at rest at t = {:.2f} s (not counted as "
+                                                          "a collision: the chair stood still)",
+                                                          run.rest_contact->time)
+                                            : std::string("no contact at rest")));
   print_line(context.err, "tentacles simulate: wrote " + out.path_of("run.json").string() +
                               (figures ? ", simulation.png and simulation.svg" : ""));
   context.exit_code = exit_code_for(run);
@@ -92,7 +108,14 @@ void simulate_in_loop(const io::Scenario& scenario, const std::shared_ptr<const 
 
 void run_simulate(const SimulateOptions& o, Context& context) {
   io::Scenario scenario = io::read_scenario(o.scenario);
-  apply_overrides(scenario, o.method, o.speed_set, o.seed);
+  // Issue 14 point 2: with a crowd, --seed seeds it (and the random map, when the scenario has one).
+  const bool crowd_wanted = o.crowd.wanted();
+  if ((o.crowd.slow_distance || o.crowd.yield_distance) && !crowd_wanted)
+    throw UsageError(std::string(o.crowd.slow_distance ? "--slow-distance" : "--yield-distance") +
+                     " needs --people or --unmapped");
+  const std::optional<std::uint64_t> map_seed =
+      crowd_wanted && scenario.map.source != io::MapSpec::Source::random ? std::nullopt : o.seed;
+  apply_overrides(scenario, o.method, o.speed_set, map_seed);
   const RobotModelParams model = robot_model(o.model);
   // Whole control periods per tentacle, so that the controller's ticks can drive each one exactly (spec §8);
   // the ticks at the rate that the lengths were rounded to.
@@ -109,9 +132,19 @@ void run_simulate(const SimulateOptions& o, Context& context) {
       world->grid.resolution(), scenario.path.string() + ": map resolution");
   check_run_size(scenario.planner, execution);
   const LoopParams loop = loop_params(o.loop, execution.control_rate);
+  if (crowd_wanted && loop.mode != LoopMode::receding)
+    throw UsageError(std::string(o.crowd.people ? "--people" : "--unmapped") + " needs --loop receding");
+  std::optional<CrowdLoopParams> crowd;
+  if (crowd_wanted) {
+    const auto map = std::make_shared<const CollisionMap>(world);
+    crowd = crowd_loop_params(o.crowd, *map,
+                              crowd_route(map, scenario.robot, {scenario.start.pose.x, scenario.start.pose.y},
+                                          scenario.destination),
+                              o.seed.value_or(1), scenario.robot);
+  }
   if (context.check_only()) return;
   if (loop.mode != LoopMode::open)
-    return simulate_in_loop(scenario, world, model, loop, quantisation, !o.no_figures, out, context);
+    return simulate_in_loop(scenario, world, model, loop, quantisation, !o.no_figures, out, context, crowd);
 
   scenario.planner.candidate_checks = CandidateChecks::all;  // the picture and the JSON show every candidate
   const Planner planner(std::make_shared<const CollisionMap>(world), scenario.robot, scenario.planner);
@@ -154,6 +187,7 @@ void add_simulate_command(CLI::App& app, Context& context) {
   cmd->add_option("--seed", o->seed, "Override the random map's seed")->transform(seed_number("--seed"));
   add_model_options(*cmd, o->model);
   add_loop_options(*cmd, o->loop);
+  add_crowd_options(*cmd, o->crowd);
   cmd->add_option("--out", o->out,
                   "Output directory (created if missing); run.json, simulation.png and "
                   "simulation.svg are written all together or not at all")

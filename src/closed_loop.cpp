@@ -61,6 +61,14 @@ void validate(const ClosedLoopParams& p) {
                           "time_limit x control_rate");
   detail::require_above("clearance_limit", p.clearance_limit, 0.0, kMaxClearanceLimit, "m");
   if (p.goal_yaw) detail::require_finite("goal_yaw", *p.goal_yaw);
+  if (p.crowd) {
+    validate(p.crowd->lidar);
+    validate(p.crowd->layer);
+    detail::require_in("moving_speed", p.crowd->moving_speed, 0.0, kMaxMovingSpeed, "m/s");
+    detail::require_in("slow_distance", p.crowd->slow_distance, 0.0, kMaxCrowdObstacleSize, "m");
+    detail::require_in("yield_distance", p.crowd->yield_distance, 0.0, kMaxCrowdObstacleSize, "m");
+    detail::require_in("yield_time", p.crowd->yield_time, 0.0, kMaxPause, "s");
+  }
 }
 
 namespace {
@@ -304,6 +312,62 @@ class Forecast {
   std::optional<DifferentialDriveSimulator> reference_, asked_reference_;
 };
 
+// Whether a live mark's cell centre lies within `distance` of the pose's position and not behind it.
+bool mark_ahead(const LiveObstacleLayer& layer, const Pose& pose, double distance) {
+  const OccupancyGrid& live = layer.live_grid();
+  const GridPoint g = live.to_grid(pose.x, pose.y);
+  const double r = distance / live.resolution();
+  const int x0 = std::max(0, static_cast<int>(std::floor(g.x - r))),
+            x1 = std::min(live.width() - 1, static_cast<int>(std::ceil(g.x + r)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(g.y - r))),
+            y1 = std::min(live.height() - 1, static_cast<int>(std::ceil(g.y + r)));
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      if (live.at(x, y) == 0) continue;
+      double cx, cy;
+      live.cell_centre(x, y, cx, cy);
+      const double dx = cx - pose.x, dy = cy - pose.y;
+      if (dx * dx + dy * dy <= distance * distance && c * dx + s * dy >= 0.0) return true;
+    }
+  return false;
+}
+
+// Whether a live mark within `distance` of the pose moved there: marked now, while two scans ago (`older`,
+// empty before) neither it nor any cell within kNear cells of it was marked, and no static obstacle lies
+// within kNear cells. The laser's noise makes the marks on a still surface flicker by a cell or two; a
+// pedestrian's front moves 0.1-0.28 m (5-14 cells of 2 cm) in two scans at 10 Hz.
+bool moved_mark_near(const LiveObstacleLayer& layer, const std::vector<std::int8_t>& older, const Pose& pose,
+                     double distance) {
+  if (older.empty()) return false;
+  constexpr int kNear = 2;
+  const OccupancyGrid& live = layer.live_grid();
+  const CollisionMap& fixed = *layer.static_map();
+  const GridPoint g = live.to_grid(pose.x, pose.y);
+  const double r = distance / live.resolution();
+  const int w = live.width(), h = live.height();
+  const int x0 = std::max(0, static_cast<int>(std::floor(g.x - r))),
+            x1 = std::min(w - 1, static_cast<int>(std::ceil(g.x + r)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(g.y - r))),
+            y1 = std::min(h - 1, static_cast<int>(std::ceil(g.y + r)));
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      if (live.at(x, y) == 0) continue;
+      double cx, cy;
+      live.cell_centre(x, y, cx, cy);
+      if ((cx - pose.x) * (cx - pose.x) + (cy - pose.y) * (cy - pose.y) > distance * distance) continue;
+      bool near_before = false;
+      for (int dy = -kNear; dy <= kNear && !near_before; ++dy)
+        for (int dx = -kNear; dx <= kNear && !near_before; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if (!live.contains_cell(nx, ny)) continue;
+          near_before = older[static_cast<std::size_t>(ny) * w + nx] != 0 || fixed.obstacle(nx, ny);
+        }
+      if (!near_before) return true;
+    }
+  return false;
+}
+
 }  // namespace
 
 ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecker& truth,
@@ -344,7 +408,22 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   const double reverse = config.pivot_recovery && config.reverse_distance > 0.0 ? config.reverse_speed : 0.0;
   const double reach =
       std::max(fastest, reverse) + noise + truth.robot().footprint.circumscribed_radius() * max_yaw_rate;
-  FootprintMonitor monitor(truth, params.clearance_limit, reach, result);
+  // Issue 14 points 2-3: among people, the truth holds the crowd, and the planner plans on what it sees.
+  const CrowdLoopParams* crowd = params.crowd ? &*params.crowd : nullptr;
+  detail::CrowdTruth crowd_truth;
+  std::shared_ptr<const World> seen_world;
+  std::optional<LiveObstacleLayer> layer;
+  std::optional<Planner> seeing;  // `planner` (or its slower set) on the merged map, replaced each step
+  if (crowd) {
+    crowd_truth.crowd = &crowd->crowd;
+    crowd_truth.moving_speed = crowd->moving_speed;
+    for (const Pedestrian& person : crowd->crowd.people)
+      crowd_truth.speed = std::max(crowd_truth.speed, person.speed);
+    seen_world = std::make_shared<const World>(planner.checker().map().world());
+    layer.emplace(seen_world, crowd->layer);
+    seeing.emplace(planner.with_map(layer->merged()));
+  }
+  FootprintMonitor monitor(truth, params.clearance_limit, reach, result, crowd_truth);
 
   DifferentialDriveSimulator simulator(robot, model);
   // The realistic model sets off from standing, as a chair does; the thesis model keeps the thesis's moving
@@ -368,7 +447,7 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   session_params.goal_yaw = params.goal_yaw;
   // Issue 13 point 4 (a): a command sent at a tick is the profile where the robot should be a tick later.
   session_params.command_lead = period;
-  PlanningSession session(planner, destination, start, session_params);
+  PlanningSession session(seeing ? *seeing : planner, destination, start, session_params);
   std::optional<VelocityCommand> command;  // what the session decided, while it drives
   Claim command_claim = Claim::chosen;
   bool finished = false;
@@ -398,7 +477,7 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     const SessionUpdate update = session.update(
         input,
         [&](const VelocityCommand& decision, const Tentacle& tentacle) {
-          return drives_free(state, tick, decision, planner.checker(), &tentacle);
+          return drives_free(state, tick, decision, session.planner().checker(), &tentacle);
         },
         // Issue 13 points 5 and 7: with the checker that the session checked the manoeuvre with.
         [&](const VelocityCommand& turn) {
@@ -457,6 +536,30 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     return update.status;
   };
 
+  // Issue 14 points 2-3: a scan from the true pose now, into the layer; the next step plans on the merged
+  // map, at the slower set while a live mark lies ahead within slow_distance.
+  std::vector<std::int8_t> old_marks, older_marks;  // the live grid one and two scans ago
+  double yield_until = -INFINITY;                   // [s]
+  auto see = [&](const RobotState& now) {
+    layer->integrate(simulate_scan(*seen_world, crowd->crowd, now.pose, now.time, crowd->lidar,
+                                   static_cast<std::uint64_t>(result.scans)));
+    ++result.scans;
+    const Planner* base = &planner;
+    if (crowd->slow_distance > 0.0 && planner.slower() &&
+        mark_ahead(*layer, now.pose, crowd->slow_distance)) {
+      base = planner.slower();
+      ++result.slow_steps;
+    }
+    *seeing = base->with_map(layer->merged());
+    // Point 3, yielding: a mark that moved (see moved_mark_near) near the chair makes it stand still a while.
+    if (crowd->yield_distance > 0.0) {
+      if (moved_mark_near(*layer, older_marks, now.pose, crowd->yield_distance))
+        yield_until = now.time + crowd->yield_time;
+      older_marks = std::move(old_marks);
+      old_marks = layer->live_grid().data();
+    }
+  };
+
   // The claim of each command sent, from when it takes effect at the robot.
   std::deque<std::pair<double, Claim>> pending;
   Claim in_effect = Claim::none;
@@ -475,10 +578,17 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     }
     if (finished && in_effect == Claim::stopping && at_rest(now)) break;
     const bool planning = !finished && tick % params.ticks_per_replan == 0;
-    if (!finished && replan(now, tick, planning) == SessionStatus::blocked && planning &&
+    if (crowd && planning) see(now);
+    // Among people a blocked chair waits for the way to clear (until no_progress ends the run).
+    if (!finished && replan(now, tick, planning) == SessionStatus::blocked && planning && !crowd &&
         in_effect == Claim::stopping && at_rest(now)) {
       result.outcome = LoopOutcome::blocked;
       break;
+    }
+    // Point 3: yielding, the decision is not sent; the next planning step plans from where the chair stops.
+    if (crowd && !finished && now.time < yield_until && command) {
+      command.reset();
+      if (planning) ++result.yield_steps;
     }
     const Forecast::Asked asked = forecast.next(tick, command);
     forecast.record(asked);

@@ -13,7 +13,8 @@ namespace tentacles {
 
 namespace {
 
-constexpr int kAttempts = 10000;  // draws per pedestrian and per obstacle before giving up
+constexpr int kAttempts = 10000;     // draws per pedestrian and per obstacle before giving up
+constexpr int kPassageChecks = 100;  // of them, the most whose passage (keep_passable) is searched
 
 // Uniforms drawn by hand from std::mt19937_64, which is specified bit for bit (the distributions are not).
 class Draw {
@@ -265,10 +266,25 @@ double polygon_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) 
 Vec2 position(const Pedestrian& p, double time) {
   const double length = norm(p.to - p.from);
   if (!(length > 0.0)) return p.from;
-  double s = std::fmod(p.phase + p.speed * time, 2.0 * length);
-  if (s < 0.0) s += 2.0 * length;
-  const double along = s <= length ? s : 2.0 * length - s;
-  return p.from + (along / length) * (p.to - p.from);
+  const double leg = length / p.speed;  // one way [s]
+  const double cycle = 2.0 * (leg + p.pause);
+  // The time into the cycle, which starts walking out from `from`; the phase is walked distance, so past
+  // `to` it stood there first.
+  double t = std::fmod(p.phase / p.speed, 2.0 * leg);
+  if (t < 0.0) t += 2.0 * leg;
+  t += t >= leg ? p.pause : 0.0;
+  t = std::fmod(t + time, cycle);
+  if (t < 0.0) t += cycle;
+  double along;  // from `from` [m]
+  if (t < leg)
+    along = t * p.speed;
+  else if (t < leg + p.pause)
+    along = length;
+  else if (t < 2.0 * leg + p.pause)
+    along = length - (t - leg - p.pause) * p.speed;
+  else
+    along = 0.0;
+  return p.from + (std::clamp(along, 0.0, length) / length) * (p.to - p.from);
 }
 
 void validate(const CrowdParams& p) {
@@ -280,6 +296,7 @@ void validate(const CrowdParams& p) {
   detail::require_in("crossing_share", p.crossing_share, 0.0, 1.0);
   detail::require_above("min_path_length", p.min_path_length, 0.0, kMaxCrowdDistance, "m");
   detail::require_in("max_path_length", p.max_path_length, p.min_path_length, kMaxCrowdDistance, "m");
+  detail::require_in("max_pause", p.max_pause, 0.0, kMaxPause, "s");
   detail::require_above("min_obstacle_size", p.min_obstacle_size, 0.0, kMaxCrowdObstacleSize, "m");
   detail::require_in("max_obstacle_size", p.max_obstacle_size, p.min_obstacle_size, kMaxCrowdObstacleSize,
                      "m");
@@ -343,6 +360,7 @@ Crowd make_crowd(const CrowdParams& p, const CollisionMap& map, const std::vecto
         person.to = person.from + length * Vec2{std::cos(heading), std::sin(heading)};
       }
       person.phase = draw.uniform(0.0, 2.0 * length);
+      if (p.max_pause > 0.0) person.pause = draw.uniform(0.0, p.max_pause);
       const double reach = p.keep_clear + person.radius;
       if (distance_to_segment(start, person.from, person.to) < reach ||
           distance_to_segment(goal, person.from, person.to) < reach)
@@ -357,7 +375,8 @@ Crowd make_crowd(const CrowdParams& p, const CollisionMap& map, const std::vecto
   }
   for (int i = 0; i < p.unmapped; ++i) {
     bool placed = false;
-    for (int attempt = 0; attempt < kAttempts && !placed; ++attempt) {
+    int searches = 0;
+    for (int attempt = 0; attempt < kAttempts && !placed && searches < kPassageChecks; ++attempt) {
       Vec2 along;
       const Vec2 on_route = line.at(draw.uniform(0.0, line.length()), along);
       const Vec2 normal{-along.y, along.x};
@@ -371,6 +390,7 @@ Crowd make_crowd(const CrowdParams& p, const CollisionMap& map, const std::vecto
                           draw.uniform(0.0, std::numbers::pi)};
       if (!clear_of_ends(shape) || !disc_free(map, centre, shape_radius(shape))) continue;
       if (p.keep_passable > 0.0) {
+        ++searches;
         std::vector<Shape> trial = crowd.unmapped;
         trial.push_back(shape);
         if (!passable(map, trial, start, goal, p.keep_passable)) continue;

@@ -9,17 +9,29 @@
 
 #include "tentacles/closed_loop.hpp"
 #include "tentacles/collision.hpp"
+#include "tentacles/crowd.hpp"
 #include "tentacles/simulator.hpp"
 
 namespace tentacles::detail {
+
+// Issue 14 point 2: what the map does not hold, checked too: the unmapped obstacles and the pedestrians at
+// each instant (`speed`, the fastest of them [m/s]). A contact counts as a collision (under its claim) only
+// while the chair moves, its fastest footprint point faster than `moving_speed` [m/s]; a contact at rest
+// (a pedestrian walking into the chair standing still) is recorded apart.
+struct CrowdTruth {
+  const Crowd* crowd = nullptr;
+  double speed = 0.0;
+  double moving_speed = 0.05;
+};
 
 // Watches the driven footprint between successive states of the simulator, and records per claim the
 // closest approach and the first collision.
 class FootprintMonitor {
  public:
   // `reach` bounds how fast any footprint point can move during the run [m/s].
-  FootprintMonitor(const CollisionChecker& truth, double limit, double reach, ClosedLoopResult& result)
-      : truth_(truth), limit_(limit), reach_(reach), result_(result) {
+  FootprintMonitor(const CollisionChecker& truth, double limit, double reach, ClosedLoopResult& result,
+                   CrowdTruth crowd = {})
+      : truth_(truth), limit_(limit), reach_(reach + crowd.speed), result_(result), crowd_(crowd) {
     radius_ = truth.robot().footprint.circumscribed_radius();
     result_.closest.fill(limit);
   }
@@ -58,6 +70,13 @@ class FootprintMonitor {
 
   void record_unproven(const RobotState& start, Claim claim) {
     const std::size_t c = static_cast<std::size_t>(claim);
+    if (crowd_.crowd && !moving(start)) {
+      if (!result_.rest_contact)
+        result_.rest_contact = LoopCollision{Elimination::none, start.time, start.pose};
+      return;
+    }
+    if (crowd_.crowd && !result_.moving_contact)
+      result_.moving_contact = LoopCollision{Elimination::none, start.time, start.pose};
     if (result_.collision[c]) return;
     result_.collision[c] = LoopCollision{Elimination::none, start.time, start.pose};
     result_.closest[c] = 0.0;
@@ -69,7 +88,7 @@ class FootprintMonitor {
   double travel_bound(const RobotState& a, const RobotState& b, double duration) const {
     return 2.0 * duration *
            (std::max(std::abs(a.speed), std::abs(b.speed)) +
-            radius_ * std::max(std::abs(a.yaw_rate), std::abs(b.yaw_rate)));
+            radius_ * std::max(std::abs(a.yaw_rate), std::abs(b.yaw_rate)) + crowd_.speed);
   }
 
   // The clearance is 1-Lipschitz in how far the footprint's points move, so it stays positive between two
@@ -104,7 +123,25 @@ class FootprintMonitor {
   // The clearance at a state, recorded under the claim; a pose in contact is checked for a collision.
   double look(const RobotState& state, Claim claim) {
     const std::size_t c = static_cast<std::size_t>(claim);
-    const double clearance = footprint_clearance(truth_, state.pose, limit_);
+    double clearance = footprint_clearance(truth_, state.pose, limit_);
+    if (crowd_.crowd) {
+      const double others = polygon_clearance(truth_.robot().footprint.at(state.pose),
+                                              crowd_shapes(*crowd_.crowd, state.time), limit_);
+      clearance = std::min(clearance, others);
+      result_.closest[c] = std::min(result_.closest[c], clearance);
+      if (clearance > 0.0) return clearance;
+      Elimination reason = truth_.check_pose(state.pose);
+      if (reason == Elimination::none && others <= 0.0) reason = Elimination::obstacle;
+      if (reason == Elimination::none) return clearance;
+      const LoopCollision contact{reason, state.time, state.pose};
+      if (!moving(state)) {
+        if (!result_.rest_contact) result_.rest_contact = contact;
+        return clearance;
+      }
+      if (!result_.moving_contact) result_.moving_contact = contact;
+      if (!result_.collision[c]) result_.collision[c] = contact;
+      return clearance;
+    }
     result_.closest[c] = std::min(result_.closest[c], clearance);
     if (clearance <= 0.0 && !result_.collision[c]) {
       const Elimination reason = truth_.check_pose(state.pose);
@@ -113,9 +150,14 @@ class FootprintMonitor {
     return clearance;
   }
 
+  bool moving(const RobotState& state) const {
+    return std::abs(state.speed) + radius_ * std::abs(state.yaw_rate) > crowd_.moving_speed;
+  }
+
   const CollisionChecker& truth_;
   double limit_, reach_, radius_;
   ClosedLoopResult& result_;
+  CrowdTruth crowd_;
   double clearance_ = 0.0;  // at the simulator's current state
 };
 

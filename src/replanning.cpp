@@ -229,6 +229,9 @@ LoopRun run_receding(const Planner& planner, const CollisionChecker& truth, cons
   }
   run.time = result.time;
   take_footprint(result, run);
+  run.crowd = params.closed_loop.crowd.has_value();
+  run.rest_contact = result.rest_contact;
+  run.scans = result.scans;
   return run;
 }
 

@@ -46,6 +46,8 @@ if(TENTACLES_BUILD_APPS)
     test_cli_loop.cpp
     test_cli_bench_nav.cpp
     test_cli_figures.cpp
+    # Issue 14 point 2: --people, --unmapped, --seed.
+    test_cli_crowd.cpp
   )
   # The real binary for most tests; the commands library for the in-process checks (check-only mode).
   target_link_libraries(tentacles_cli_tests PRIVATE tentacles::tentacles tentacles::io tentacles_cli_commands
@@ -93,6 +95,8 @@ if(TENTACLES_BUILD_APPS)
     test_map_server.cpp
     test_scenario.cpp
     test_closed_loop_corridor.cpp
+    # Issue 14 points 2-3: the chair among people, closed loop.
+    test_closed_loop_crowd.cpp
   )
   target_link_libraries(tentacles_io_tests PRIVATE tentacles::tentacles tentacles::io PkgConfig::PNG ZLIB::ZLIB
                         fmt::fmt

@@ -175,6 +175,15 @@ TEST(Pedestrian, WalksBackAndForthAtItsSpeed) {
   EXPECT_TRUE(near(position(p, 6.0), {1.8, 2.4}));   // on its way back, 2 m from `to`
   EXPECT_TRUE(near(position(p, 10.0), {0.6, 0.8}));  // a round trip is 10 s
   EXPECT_TRUE(near(position(p, -1.0), {0.0, 0.0}));  // before time 0 as well
+  // Standing 2 s at each end: at `to` from 4 s to 6 s, at `from` from 11 s to 13 s; a cycle of 14 s.
+  p.pause = 2.0;
+  EXPECT_TRUE(near(position(p, 5.9), {3.0, 4.0}));
+  EXPECT_TRUE(near(position(p, 6.5), {2.7, 3.6}));
+  EXPECT_TRUE(near(position(p, 12.5), {0.0, 0.0}));
+  EXPECT_TRUE(near(position(p, 14.0), {0.6, 0.8}));
+  // A phase past `to`: it stood there before walking back.
+  p.phase = 6.0;
+  EXPECT_TRUE(near(position(p, 0.0), {2.4, 3.2}));
 }
 
 // The corridor of scenarios/corridor.yaml: an L-shaped hallway 2 m wide.

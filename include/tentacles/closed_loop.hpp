@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "tentacles/collision.hpp"
+#include "tentacles/crowd.hpp"
+#include "tentacles/live_layer.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/simulator.hpp"
 
@@ -18,6 +20,34 @@ namespace tentacles {
 // tentacle, the veto) are a PlanningSession's (tentacles/session.hpp), as the ROS node's receding_horizon
 // mode's are: drive_closed_loop() is one session update a control tick, planning every ticks_per_replan
 // ticks from the Forecast's prediction, with the Forecast's drives_free as the session's `admissible`.
+
+/// Issue 14 points 2-3: the loop among people (ClosedLoopParams::crowd), opt-in. At each planning step the
+/// loop takes a scan (simulate_scan) from the true pose at that time, integrates it into a LiveObstacleLayer
+/// on the planner's map, and plans with Planner::with_map(layer.merged()): the tentacles, the braking
+/// distance (BrakingDistance), the veto of what the robot would drive (keep_stop_free) and the turns on the
+/// spot are all checked against what the laser saw. The truth checked along the driven path is then the map,
+/// the unmapped obstacles and the pedestrians where they are at each instant.
+struct CrowdLoopParams {
+  Crowd crowd;            // the pedestrians and unmapped obstacles (make_crowd)
+  LidarParams lidar;      // the chair's laser; scan k is seeded with its seed and k
+  LiveLayerParams layer;  // how the scans mark and clear the live layer
+  // A contact counts as a collision (ClosedLoopResult::collision, moving_contact) only while the chair moves:
+  // its fastest footprint point, |v| + R |ω| with R the footprint's circumscribed radius, faster than this
+  // [m/s], in [0, 10]. A contact at rest (the pedestrians walk blind, and may walk into a chair standing
+  // still) is rest_contact.
+  double moving_speed = 0.05;
+  // Point 3, slowing near people: while a live mark lies within this distance of the axle midpoint and in
+  // front of the axle (not behind it), plan with the planner's slower_speed_set (PlannerConfig), when it
+  // has one [m], in [0, 100]; 0: never.
+  double slow_distance = 0.0;
+  // Point 3, yielding to people: while a live mark that moved (marked now where, two scans before, nothing
+  // was marked within two cells, and no static obstacle lies within two cells) lies within this distance of
+  // the axle midpoint, and for yield_time after, the chair stands still: the loop sends stops instead of the
+  // session's decisions [m], in [0, 100]; 0: never. The pedestrians walk blind; a chair that keeps moving
+  // while one comes near is walked into while moving.
+  double yield_distance = 0.0;
+  double yield_time = 1.0;  // [s], in [0, 3600]
+};
 
 /// The loop's settings, with the node's defaults.
 struct ClosedLoopParams {
@@ -32,6 +62,8 @@ struct ClosedLoopParams {
   double clearance_limit = 0.2;  // the closest approach is measured up to this distance [m], in (0, 10]
   // Issue 13 point 5: the heading to reach at the destination (SessionParams::goal_yaw) [rad]; empty: none.
   std::optional<double> goal_yaw;
+  // Issue 14 points 2-3: among people, seen by a simulated laser; empty: the loop as it was (the map alone).
+  std::optional<CrowdLoopParams> crowd;
 };
 
 /// Throws InvalidArgument naming the field and the value.
@@ -93,6 +125,15 @@ struct ClosedLoopResult {
   double planning_time_total = 0.0;
   double planning_time_max = 0.0;
   int planning_cycles = 0;
+  // Issue 14 point 2, with ClosedLoopParams::crowd: contacts of the true footprint with the map, an unmapped
+  // obstacle or a pedestrian, split by whether the chair was moving (CrowdLoopParams::moving_speed). Only the
+  // moving ones count as collisions: `collision` (per claim) then holds them alone; `closest` counts every
+  // contact. A stretch that could not be proven free counts as a contact at its start.
+  std::optional<LoopCollision> moving_contact;  // the first while moving
+  std::optional<LoopCollision> rest_contact;    // the first at rest
+  int scans = 0;                                // laser scans integrated
+  int slow_steps = 0;                           // planning steps at the slower set near live marks
+  int yield_steps = 0;                          // planning steps whose decision was not sent: yielding
 };
 
 /// One control tick of a run, as it began.

@@ -16,16 +16,20 @@ namespace tentacles {
 // blind: they do not avoid the chair, so a chair at rest can be walked into (drive_closed_loop counts that
 // apart from a collision while the chair moves).
 
-/// A pedestrian: a disc walking from `from` to `to` and back, forever, at a constant speed.
+/// A pedestrian: a disc walking from `from` to `to` and back, forever, at a constant speed, standing still
+/// for `pause` at each end.
 struct Pedestrian {
   Vec2 from, to;               // the path's ends, distinct [m]
   double speed = 1.0;          // [m/s]
-  double phase = 0.0;          // where along the back-and-forth it is at time 0, in [0, 2 |to - from|) [m]
+  double phase = 0.0;          // how far it has walked along the back-and-forth at time 0 [m]
   double radius = 0.3;         // [m]
   bool crosses_route = false;  // its path was drawn across the route
+  double pause = 0.0;          // standing at `to`, then at `from`, before turning back [s]
 };
 
-/// Where the pedestrian's centre is at `time` [s] (any finite time, negative too).
+/// Where the pedestrian's centre is at `time` [s] (any finite time, negative too): at time phase / speed
+/// (without its pauses) it has walked from `from` to `to` and back, the cycle 2 |to - from| / speed + 2 pause
+/// long.
 Vec2 position(const Pedestrian& pedestrian, double time);
 
 struct Crowd {
@@ -36,15 +40,17 @@ struct Crowd {
 /// The seeded crowd's settings. Ranges beside each field; the same params, map and route give the same crowd
 /// on every machine (std::mt19937_64, uniforms drawn by hand as random_obstacle_world draws them).
 struct CrowdParams {
-  int people = 0;                  // pedestrians, in 0..1000
-  int unmapped = 0;                // unmapped static obstacles, in 0..1000
-  std::uint64_t seed = 1;          // any
-  double person_radius = 0.3;      // [m], in (0, 5]
-  double min_person_speed = 0.5;   // [m/s], in (0, 10]
-  double max_person_speed = 1.4;   // [m/s], in [min_person_speed, 10]
-  double crossing_share = 0.6;     // probability that a pedestrian's path crosses the route [-], in [0, 1]
-  double min_path_length = 2.0;    // of a pedestrian's path [m], in (0, 1000]
-  double max_path_length = 8.0;    // [m], in [min_path_length, 1000]
+  int people = 0;                 // pedestrians, in 0..1000
+  int unmapped = 0;               // unmapped static obstacles, in 0..1000
+  std::uint64_t seed = 1;         // any
+  double person_radius = 0.3;     // [m], in (0, 5]
+  double min_person_speed = 0.5;  // [m/s], in (0, 10]
+  double max_person_speed = 1.4;  // [m/s], in [min_person_speed, 10]
+  double crossing_share = 0.6;    // probability that a pedestrian's path crosses the route [-], in [0, 1]
+  double min_path_length = 2.0;   // of a pedestrian's path [m], in (0, 1000]
+  double max_path_length = 8.0;   // [m], in [min_path_length, 1000]
+  double max_pause = 0.0;  // each pedestrian stands at its path's ends for a time drawn in [0, this] [s], in
+                           // [0, 3600]; 0 draws nothing, so that the other draws stay as they were
   double min_obstacle_size = 0.3;  // smallest disc diameter and box side [m], in (0, 100]
   double max_obstacle_size = 0.6;  // largest [m], in [min_obstacle_size, 100]
   double route_offset = 0.6;  // an unmapped obstacle's centre lies at most this far from the route [m], in
@@ -64,8 +70,9 @@ void validate(const CrowdParams& params);
 
 /// A seeded crowd on `map`'s free space about `route` (a polyline from the chair's start to its goal, at
 /// least one point, each on the map; the straight segment from start to goal will do, or the route's path).
-/// What it guarantees, by rejecting draws (up to 10,000 per pedestrian and per obstacle; throws
-/// InvalidArgument naming the count when one cannot be placed):
+/// What it guarantees, by rejecting draws (up to 10,000 per pedestrian and per obstacle, of which at most 100
+/// an obstacle's passage is searched for, each search a distance field and a breadth-first search over the
+/// map's cells; throws InvalidArgument naming the count when one cannot be placed):
 ///  - a pedestrian's disc stays clear of every map obstacle cell (and on the map) along its whole path, so
 ///    it walks on free space, at a speed in [min_person_speed, max_person_speed]; a crossing one's path
 ///    crosses the route polyline (at a point drawn along it), the others' lie anywhere on the map;

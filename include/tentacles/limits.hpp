@@ -116,15 +116,16 @@ inline constexpr double kMaxGoalRadius = kMaxArrivalTolerance;    // NavRules::g
 inline constexpr double kMaxSafetyDistance = kMaxClearanceLimit;  // NavRules::safety_distance [m]
 
 // Issue 14 point 2: the simulator's crowd and laser (crowd.hpp).
-inline constexpr int kMaxCrowd = 1000;                 // CrowdParams::people, unmapped
-inline constexpr double kMaxPersonRadius = 5.0;        // [m]
-inline constexpr double kMaxPersonSpeed = 10.0;        // [m/s]
-inline constexpr double kMaxCrowdDistance = 1000.0;    // path lengths, keep_clear [m]
+inline constexpr int kMaxCrowd = 1000;                  // CrowdParams::people, unmapped
+inline constexpr double kMaxPersonRadius = 5.0;         // [m]
+inline constexpr double kMaxPersonSpeed = 10.0;         // [m/s]
+inline constexpr double kMaxCrowdDistance = 1000.0;     // path lengths, keep_clear [m]
 inline constexpr double kMaxCrowdObstacleSize = 100.0;  // obstacle sizes, route_offset, keep_passable [m]
 inline constexpr int kMaxLidarBeams = 100000;          // LidarParams::beams
 inline constexpr double kMaxLidarRange = 1000.0;       // range_max [m]
 inline constexpr double kMaxLidarNoise = 10.0;         // range_noise, a standard deviation [m]
 inline constexpr double kMaxMovingSpeed = 10.0;        // CrowdLoopParams::moving_speed [m/s]
+inline constexpr double kMaxPause = 3600.0;            // CrowdParams::max_pause, yield_time [s]
 // Issue 14 point 1: range scans and the live obstacle layer (range_scan.hpp, live_layer.hpp).
 inline constexpr int kMaxScanBeams = 100000;      // ranges of one RangeScan (a 0.0036° LIDAR over 360°)
 inline constexpr double kMaxScanRange = 1000.0;   // RangeScan::range_max, the layer's ranges [m]

@@ -108,6 +108,11 @@ struct LoopRun {
   std::optional<double> max_deviation;
   std::optional<LoopCollision> collision;  // the first of the true footprint along the driven path, gapless
   double closest = 0.0;  // the footprint's least clearance along the driven path, up to clearance_limit [m]
+  // Issue 14 point 2, receding among people (ClosedLoopParams::crowd): `collision` is then the first contact
+  // while the chair moved; a contact at rest is this one. ClosedLoopResult's.
+  bool crowd = false;
+  std::optional<LoopCollision> rest_contact;
+  int scans = 0;
 
   int replans_for(ReplanReason reason) const;
   /// Re-plans (of every reason, or of one) per 100 m driven; 0 when nothing was driven.

@@ -14,6 +14,42 @@ nlohmann::json loop_params_to_json(const LoopParams& p) {
   if (p.mode == LoopMode::receding)
     json["replan_rate"] = p.closed_loop.control_rate / p.closed_loop.ticks_per_replan;
   if (p.mode == LoopMode::replan_on_deviation) json["replan_deviation"] = p.replan_deviation;
+  if (const auto& c = p.closed_loop.crowd) {  // issue 14 point 2
+    nlohmann::json people = nlohmann::json::array(), unmapped = nlohmann::json::array();
+    for (const Pedestrian& person : c->crowd.people)
+      people.push_back({{"from", {person.from.x, person.from.y}},
+                        {"to", {person.to.x, person.to.y}},
+                        {"speed", person.speed},
+                        {"phase", person.phase},
+                        {"radius", person.radius},
+                        {"pause", person.pause},
+                        {"crosses_route", person.crosses_route}});
+    for (const Shape& shape : c->crowd.unmapped) {
+      if (const auto* circle = std::get_if<Circle>(&shape))
+        unmapped.push_back(
+            {{"circle", {{"x", circle->centre.x}, {"y", circle->centre.y}, {"radius", circle->radius}}}});
+      else {
+        const auto& r = std::get<Rectangle>(shape);
+        unmapped.push_back({{"rectangle",
+                             {{"x", r.centre.x},
+                              {"y", r.centre.y},
+                              {"length", r.length},
+                              {"width", r.width},
+                              {"yaw", r.yaw}}}});
+      }
+    }
+    json["crowd"] = {{"people", std::move(people)},
+                     {"unmapped", std::move(unmapped)},
+                     {"moving_speed", c->moving_speed},
+                     {"slow_distance", c->slow_distance},
+                     {"lidar",
+                      {{"beams", c->lidar.beams},
+                       {"field_of_view", c->lidar.field_of_view},
+                       {"range_min", c->lidar.range_min},
+                       {"range_max", c->lidar.range_max},
+                       {"range_noise", c->lidar.range_noise},
+                       {"seed", c->lidar.seed}}}};
+  }
   return json;
 }
 
@@ -35,6 +71,17 @@ nlohmann::json loop_metrics_to_json(const LoopRun& run) {
     metrics["collision"] = {{"reason", std::string(to_string(run.collision->reason))},
                             {"time", run.collision->time},
                             {"pose", to_json(run.collision->pose)}};
+  // Issue 14 point 2: among people, a collision is a contact while the chair moved; one at rest apart.
+  if (run.crowd) {
+    metrics["collisions_counted"] = "while moving";
+    metrics["moving_collisions"] = run.collision ? 1 : 0;
+    metrics["rest_contacts"] = run.rest_contact ? 1 : 0;
+    metrics["scans"] = run.scans;
+    if (run.rest_contact)
+      metrics["rest_contact"] = {{"reason", std::string(to_string(run.rest_contact->reason))},
+                                 {"time", run.rest_contact->time},
+                                 {"pose", to_json(run.rest_contact->pose)}};
+  }
   return metrics;
 }
 

@@ -1,0 +1,79 @@
+#include "crowd_options.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <string>
+
+#include "cli_common.hpp"
+#include "tentacles/error.hpp"
+#include "tentacles/nav_metrics.hpp"
+#include "tentacles/route.hpp"
+
+namespace tentacles::cli {
+
+std::vector<Vec2> crowd_route(const std::shared_ptr<const CollisionMap>& map, const Robot& robot, Vec2 start,
+                              Vec2 goal) {
+  RouteParams params;
+  params.inscribed_radius = inscribed_radius(robot.footprint);
+  const RouteField route(map, goal, params);
+  const std::vector<Vec2> path = route_path(route, start);
+  if (path.size() < 2) return {start, goal};
+  std::vector<Vec2> points;
+  for (std::size_t i = 0; i < path.size(); i += 10) points.push_back(path[i]);
+  if (points.size() < 2 || points.back().x != goal.x || points.back().y != goal.y) points.push_back(goal);
+  return points;
+}
+
+void add_crowd_options(CLI::App& command, CrowdOptions& o) {
+  command
+      .add_option("--people", o.people,
+                  "Pedestrians walking back and forth on the map's free space, some across the route, seen "
+                  "by a simulated laser (closed loop; --seed seeds them) (0..1000)")
+      ->transform(whole_number_in("--people", 0, kMaxCrowd));
+  command
+      .add_option("--unmapped", o.unmapped,
+                  "Static obstacles on or near the route that the map does not hold, seen by the laser "
+                  "(0..1000)")
+      ->transform(whole_number_in("--unmapped", 0, kMaxCrowd));
+  command
+      .add_option("--slow-distance", o.slow_distance,
+                  "With --people or --unmapped: plan at the planner's slower_speed_set while the laser's "
+                  "live marks lie ahead within this distance [m] (default 0: never)")
+      ->transform(number_in("--slow-distance", Range{0.0, kMaxCrowdObstacleSize, false, false, "m"}));
+  command
+      .add_option("--yield-distance", o.yield_distance,
+                  "With --people or --unmapped: stand still while a live mark that moved lies within this "
+                  "distance, and 1 s after [m] (default 0: never)")
+      ->transform(number_in("--yield-distance", Range{0.0, kMaxCrowdObstacleSize, false, false, "m"}));
+}
+
+CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map,
+                                  const std::vector<Vec2>& route, std::uint64_t seed, const Robot& robot) {
+  CrowdParams params;
+  params.people = o.people.value_or(0);
+  params.unmapped = o.unmapped.value_or(0);
+  params.seed = seed;
+  params.min_path_length = 1.0;  // a crossing of a 2 m hallway fits
+  // People stop now and then: 0-10 s at each end of their paths. Pacing without rest across a 2 m hallway,
+  // a pedestrian would be a moving wall that no chair passes.
+  params.max_pause = 10.0;
+  // The narrower half of the footprint, so that the chair can pass by the obstacles.
+  double half_width = 0.0;
+  for (const Vec2& v : robot.footprint.vertices) half_width = std::max(half_width, std::abs(v.y));
+  params.keep_passable = half_width;
+  CrowdLoopParams loop;
+  try {
+    loop.crowd = make_crowd(params, map, route);
+  } catch (const InvalidArgument& e) {
+    const std::string what = e.what();
+    const bool named = what.rfind("people", 0) == 0 || what.rfind("unmapped", 0) == 0;
+    throw UsageError((named ? "--" : "") + what);
+  }
+  loop.lidar.seed = seed;
+  if (o.slow_distance) loop.slow_distance = *o.slow_distance;
+  if (o.yield_distance) loop.yield_distance = *o.yield_distance;
+  return loop;
+}
+
+}  // namespace tentacles::cli

@@ -1,0 +1,41 @@
+#pragma once
+
+// Issue 14 point 2: --people N --unmapped N (and --slow-distance M), which the closed-loop runs (simulate
+// --loop receding) and bench-nav share; --seed seeds the crowd.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "tentacles/closed_loop.hpp"
+
+namespace tentacles::cli {
+
+struct CrowdOptions {
+  std::optional<int> people;
+  std::optional<int> unmapped;
+  std::optional<double> slow_distance;   // [m]
+  std::optional<double> yield_distance;  // [m]
+  bool wanted() const { return people.has_value() || unmapped.has_value(); }
+};
+
+/// The chair's way from `start` to `goal` for placing the crowd: the route's path on `map` for the robot's
+/// inscribed radius (route_path), every tenth point of it, or the straight segment where no route reaches
+/// the start.
+std::vector<Vec2> crowd_route(const std::shared_ptr<const CollisionMap>& map, const Robot& robot, Vec2 start,
+                              Vec2 goal);
+
+/// --people N, --unmapped N (each 0..1000), --slow-distance M.
+void add_crowd_options(CLI::App& command, CrowdOptions& options);
+
+/// The loop among people for one run on `map` along `route` (start first, goal last): make_crowd() with
+/// the simulator's pedestrians (0.3 m, 0.5-1.4 m/s, 6 in 10 across the route), its unmapped obstacles
+/// (0.3-0.6 m, within 0.6 m of the route, a way kept for a disc of the footprint's half width), nothing
+/// within 1.5 m of the route's ends; a 270-degree laser of 541 beams, 10 m, 1 cm noise, seeded with `seed`;
+/// the live layer's defaults. Throws UsageError naming --people or --unmapped when the crowd cannot be
+/// placed.
+CrowdLoopParams crowd_loop_params(const CrowdOptions& options, const CollisionMap& map,
+                                  const std::vector<Vec2>& route, std::uint64_t seed, const Robot& robot);
+
+}  // namespace tentacles::cli
