@@ -118,7 +118,8 @@ TEST(CrowdClosedLoop, AnEmptyCrowdDrivesAsTheMapAlone) {
 
 // A short seeded sweep in the corridor (scenarios/corridor.yaml) with 3 pedestrians and 2 unmapped
 // obstacles: no collision while the chair moves, on any seed. It need not arrive: pedestrians pacing without
-// rest across a 2 m hallway block it for good (measured: seeds 1-4 end no_progress after 0.6-5 m). (The
+// rest across a 2 m hallway block it for good (measured: seeds 1-4 end no_progress after 0.6-5 m). Two seeds,
+// to keep the suite fast; the sweep over more seeds, and with 5 people and 3 obstacles, is bench-nav's. (The
 // 200-run figures of issue 14 point 5 are measured with bench-nav, not here.)
 TEST(CrowdClosedLoop, InTheCorridorAmongPeopleNoSeedCollidesWhileMoving) {
   const io::Scenario scenario = io::read_scenario(kScenarios / "corridor.yaml");
@@ -127,7 +128,7 @@ TEST(CrowdClosedLoop, InTheCorridorAmongPeopleNoSeedCollidesWhileMoving) {
   ClosedLoopParams loop;
   loop.time_limit = 45.0;
   double longest = 0.0;  // [m]
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
     const RobotModelParams model = realistic(seed);
     const Planner planner = chair_planner(scenario, map, model, loop);
     CrowdParams params;

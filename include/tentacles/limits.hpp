@@ -121,11 +121,11 @@ inline constexpr double kMaxPersonRadius = 5.0;         // [m]
 inline constexpr double kMaxPersonSpeed = 10.0;         // [m/s]
 inline constexpr double kMaxCrowdDistance = 1000.0;     // path lengths, keep_clear [m]
 inline constexpr double kMaxCrowdObstacleSize = 100.0;  // obstacle sizes, route_offset, keep_passable [m]
-inline constexpr int kMaxLidarBeams = 100000;          // LidarParams::beams
-inline constexpr double kMaxLidarRange = 1000.0;       // range_max [m]
-inline constexpr double kMaxLidarNoise = 10.0;         // range_noise, a standard deviation [m]
-inline constexpr double kMaxMovingSpeed = 10.0;        // CrowdLoopParams::moving_speed [m/s]
-inline constexpr double kMaxPause = 3600.0;            // CrowdParams::max_pause, yield_time [s]
+inline constexpr int kMaxLidarBeams = 100000;           // LidarParams::beams
+inline constexpr double kMaxLidarRange = 1000.0;        // range_max [m]
+inline constexpr double kMaxLidarNoise = 10.0;          // range_noise, a standard deviation [m]
+inline constexpr double kMaxMovingSpeed = 10.0;         // CrowdLoopParams::moving_speed [m/s]
+inline constexpr double kMaxPause = 3600.0;             // CrowdParams::max_pause, yield_time [s]
 
 // Issue 14 point 1: range scans and the live obstacle layer (range_scan.hpp, live_layer.hpp).
 inline constexpr int kMaxScanBeams = 100000;      // ranges of one RangeScan (a 0.0036° LIDAR over 360°)
