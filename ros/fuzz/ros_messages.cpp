@@ -162,8 +162,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       break;
     }
     case 5: {
-      sensor_msgs::LaserScan m;
-      if (!deserialize(stream, m)) break;
+      // As the node takes a scan: its lengths checked before roscpp sizes the arrays (deserialize_scan).
+      const Checked<sensor_msgs::LaserScan> scan = deserialize_scan(buffer.data(), length);
+      if (!scan) break;
+      const sensor_msgs::LaserScan& m = *scan.value;
       const double stamp = static_cast<double>(m.header.stamp.sec) + 1e-9 * m.header.stamp.nsec;
       for (const double now : {kNow, stamp + 0.01}) {
         const Checked<ScanInput> in = check_scan(m, now, 0.5);

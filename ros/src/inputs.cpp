@@ -207,6 +207,52 @@ Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std
   return Result::accept(std::move(message));
 }
 
+Checked<sensor_msgs::LaserScan> deserialize_scan(const std::uint8_t* bytes, std::size_t size) {
+  using Result = Checked<sensor_msgs::LaserScan>;
+  // The layout of sensor_msgs/LaserScan: header (seq, stamp, frame_id), seven float32 (angle_min, angle_max,
+  // angle_increment, time_increment, scan_time, range_min, range_max), then ranges and intensities, float32
+  // arrays. frame_id, ranges and intensities carry a length.
+  const auto length_at = [&](std::size_t offset, std::uint32_t& length) {
+    if (offset + 4 > size) return false;
+    length = static_cast<std::uint32_t>(bytes[offset]) | static_cast<std::uint32_t>(bytes[offset + 1]) << 8 |
+             static_cast<std::uint32_t>(bytes[offset + 2]) << 16 |
+             static_cast<std::uint32_t>(bytes[offset + 3]) << 24;
+    return true;
+  };
+  if (size > std::numeric_limits<std::uint32_t>::max())
+    return Result::refuse("the message has " + std::to_string(size) +
+                          " bytes: ROS messages have at most 2^32 - 1");
+  std::uint32_t frame_length = 0, ranges_length = 0, intensities_length = 0;
+  const std::size_t frame_at = 4 + 8;  // seq, stamp
+  if (!length_at(frame_at, frame_length))
+    return Result::refuse("the message is truncated in header.frame_id");
+  std::size_t at = frame_at + 4 + std::size_t{frame_length};
+  if (at > size)
+    return Result::refuse("header.frame_id claims " + std::to_string(frame_length) +
+                          " bytes: the message has " + std::to_string(size - frame_at - 4));
+  at += 7 * 4;
+  if (!length_at(at, ranges_length)) return Result::refuse("the message is truncated before ranges");
+  at += 4;
+  if (std::size_t{ranges_length} * 4 > size - at)
+    return Result::refuse("ranges claims " + std::to_string(ranges_length) + " floats: the message has " +
+                          std::to_string(size - at) + " bytes for them");
+  at += std::size_t{ranges_length} * 4;
+  if (!length_at(at, intensities_length))
+    return Result::refuse("the message is truncated before intensities");
+  at += 4;
+  if (std::size_t{intensities_length} * 4 != size - at)
+    return Result::refuse("intensities claims " + std::to_string(intensities_length) +
+                          " floats: the message has " + std::to_string(size - at) + " bytes for them");
+  sensor_msgs::LaserScan message;
+  try {
+    ros::serialization::IStream stream(const_cast<std::uint8_t*>(bytes), static_cast<std::uint32_t>(size));
+    ros::serialization::deserialize(stream, message);
+  } catch (const ros::serialization::StreamOverrunException& e) {
+    return Result::refuse(std::string("the message is truncated: ") + e.what());
+  }
+  return Result::accept(std::move(message));
+}
+
 Checked<MapInput> check_map(const nav_msgs::OccupancyGrid& m, const InputLimits& limits,
                             const std::string& map_frame, double previous_stamp) {
   using Result = Checked<MapInput>;

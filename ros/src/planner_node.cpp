@@ -619,10 +619,14 @@ class PlannerNode {
   /// integrated into the live layer, and planned on at once. A scan that is refused (bad, stale, or without a
   /// transform) is dropped with a one-line error naming the field and its value, and counted; once scans have
   /// come, none for ~scan_timeout stops the robot (measured_state).
-  void on_scan(const sensor_msgs::LaserScan::ConstPtr& message) {
+  void on_scan(const SerializedScan::ConstPtr& serialized) {
     guarded("the scan callback", [&] {
       const auto arrived = std::chrono::steady_clock::now();
       const double now = ros::Time::now().toSec();
+      const Checked<sensor_msgs::LaserScan> deserialized =
+          deserialize_scan(serialized->bytes.data(), serialized->bytes.size());
+      if (!deserialized) return refuse_scan(deserialized.reason);
+      const sensor_msgs::LaserScan* const message = &*deserialized.value;
       const Checked<ScanInput> in = check_scan(*message, now, s_.scan_timeout);
       if (!in) return refuse_scan(in.reason);
       if (!static_map_) return;  // no map yet: nothing to merge it with

@@ -291,7 +291,8 @@ TEST(RosInputs, MapsAreCheckedBeforeTheyAreBuilt) {
   EXPECT_EQ(map_refusal(m), "header.frame_id = \"odom\": must be ~map_frame, \"map\"");
 }
 
-std::vector<std::uint8_t> serialized(const nav_msgs::OccupancyGrid& m) {
+template <class Message>
+std::vector<std::uint8_t> serialized(const Message& m) {
   std::vector<std::uint8_t> bytes(ros::serialization::serializationLength(m));
   ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
   ros::serialization::serialize(stream, m);
@@ -334,6 +335,49 @@ TEST(RosInputs, MapsAreDeserialisedOnlyWhenTheirLengthsFit) {
   // An empty message, even without a buffer (the fuzz target's first finding was a null buffer given to
   // roscpp's IStream; fuzz/regressions/ros_messages/empty-message): refused before any pointer moves.
   EXPECT_EQ(deserialize_grid(nullptr, 0).reason, "the message is truncated in header.frame_id");
+}
+
+// Issue 14 point 4: the fuzz target ros_messages found a 2 kB LaserScan whose ranges claimed 1.08e9 floats,
+// which roscpp sized (4.3 GB) before it found the message short
+// (fuzz/regressions/ros_messages/scan-claims-1e9-ranges).
+TEST(RosInputs, ScansAreDeserialisedOnlyWhenTheirLengthsFit) {
+  sensor_msgs::LaserScan m;
+  m.header.frame_id = "laser";
+  m.angle_min = -1.0f;
+  m.angle_increment = 0.5f;
+  m.range_max = 10.0f;
+  m.ranges = {1.0f, 2.0f, 3.0f};
+  m.intensities = {7.0f};
+  const std::vector<std::uint8_t> bytes = serialized(m);
+  const auto back = deserialize_scan(bytes.data(), bytes.size());
+  ASSERT_TRUE(back) << back.reason;
+  EXPECT_EQ(back.value->ranges, m.ranges);
+  EXPECT_EQ(back.value->intensities, m.intensities);
+  EXPECT_EQ(back.value->header.frame_id, "laser");
+  EXPECT_EQ(back.value->angle_increment, 0.5f);
+
+  // ranges' length sits after the header (12 + 4 + 5 bytes of "laser") and seven floats (28 bytes).
+  const std::size_t ranges_at = 12 + 4 + 5 + 28;
+  ASSERT_EQ(bytes.size(), ranges_at + 4 + 12 + 4 + 4);
+  std::vector<std::uint8_t> liar = bytes;
+  put_u32(liar, ranges_at, 1078607217u);
+  EXPECT_EQ(deserialize_scan(liar.data(), liar.size()).reason,
+            "ranges claims 1078607217 floats: the message has 20 bytes for them");
+  std::vector<std::uint8_t> intensities = bytes;
+  put_u32(intensities, ranges_at + 4 + 12, 2u);
+  EXPECT_EQ(deserialize_scan(intensities.data(), intensities.size()).reason,
+            "intensities claims 2 floats: the message has 4 bytes for them");
+  std::vector<std::uint8_t> longer = bytes;
+  longer.push_back(0);
+  EXPECT_FALSE(deserialize_scan(longer.data(), longer.size()));
+  std::vector<std::uint8_t> frame = bytes;
+  put_u32(frame, 12, 4294967295u);
+  EXPECT_EQ(
+      deserialize_scan(frame.data(), frame.size()).reason.rfind("header.frame_id claims 4294967295 bytes", 0),
+      0u);
+  for (std::size_t cut = 0; cut < bytes.size(); ++cut)
+    EXPECT_FALSE(deserialize_scan(bytes.data(), cut)) << cut;
+  EXPECT_EQ(deserialize_scan(nullptr, 0).reason, "the message is truncated in header.frame_id");
 }
 
 TEST(RosInputs, AnOlderMapThanTheOneInUseIsRefused) {

@@ -130,6 +130,19 @@ struct SerializedGrid {
 /// its last field ends); else why not.
 Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std::size_t size);
 
+/// A laser scan as it came off the wire (issue 14 point 4), for the reason SerializedGrid is: a LaserScan of
+/// 100 bytes whose ranges claim 1e9 floats would make roscpp allocate 4 GB before it found the message short
+/// (the fuzz target ros_messages found it). The node subscribes scans as this and deserialises them with
+/// deserialize_scan.
+struct SerializedScan {
+  std::vector<std::uint8_t> bytes;
+  typedef boost::shared_ptr<const SerializedScan> ConstPtr;
+};
+
+/// The sensor_msgs/LaserScan in `bytes`, once every length it claims (header.frame_id, ranges, intensities)
+/// fits in the bytes that are there and they end where intensities ends; else why not.
+Checked<sensor_msgs::LaserScan> deserialize_scan(const std::uint8_t* bytes, std::size_t size);
+
 /// header.frame_id empty or `map_frame`; width, height >= 1 with width * height == data.size() <=
 /// limits.max_map_cells; a finite resolution in [kMinResolution, kMaxResolution]; a finite origin within
 /// kMaxCoordinate, rotated about z only; every cell -1 or 0..100; a stamp (when set, and `previous_stamp` is)
@@ -194,8 +207,33 @@ template <>
 struct DataType<tentacles_ros::SerializedGrid> : DataType<nav_msgs::OccupancyGrid> {};
 template <>
 struct Definition<tentacles_ros::SerializedGrid> : Definition<nav_msgs::OccupancyGrid> {};
+template <>
+struct MD5Sum<tentacles_ros::SerializedScan> : MD5Sum<sensor_msgs::LaserScan> {};
+template <>
+struct DataType<tentacles_ros::SerializedScan> : DataType<sensor_msgs::LaserScan> {};
+template <>
+struct Definition<tentacles_ros::SerializedScan> : Definition<sensor_msgs::LaserScan> {};
 }  // namespace message_traits
 namespace serialization {
+// SerializedScan is sensor_msgs/LaserScan on the wire; its "deserialisation" keeps the bytes, as
+// SerializedGrid's.
+template <>
+struct Serializer<tentacles_ros::SerializedScan> {
+  template <typename Stream>
+  inline static void read(Stream& stream, tentacles_ros::SerializedScan& scan) {
+    const std::uint32_t size = stream.getLength();
+    const std::uint8_t* start = stream.advance(size);
+    scan.bytes.assign(start, start + size);
+  }
+  template <typename Stream>
+  inline static void write(Stream& stream, const tentacles_ros::SerializedScan& scan) {
+    if (!scan.bytes.empty())
+      std::copy(scan.bytes.begin(), scan.bytes.end(), stream.advance(scan.bytes.size()));
+  }
+  inline static std::uint32_t serializedLength(const tentacles_ros::SerializedScan& scan) {
+    return static_cast<std::uint32_t>(scan.bytes.size());
+  }
+};
 template <>
 struct Serializer<tentacles_ros::SerializedGrid> {
   template <typename Stream>
