@@ -167,17 +167,23 @@ Checked<GoalInput> check_goal(const geometry_msgs::PoseStamped& m) {
       {{m.pose.position.x, m.pose.position.y}, m.header.frame_id, yaw_of(m.pose.orientation)});
 }
 
+namespace {
+// The little-endian uint32 length that a serialised message stores at `offset`, when its 4 bytes are there.
+bool length_in(const std::uint8_t* bytes, std::size_t size, std::size_t offset, std::uint32_t& length) {
+  if (offset + 4 > size) return false;
+  length = static_cast<std::uint32_t>(bytes[offset]) | static_cast<std::uint32_t>(bytes[offset + 1]) << 8 |
+           static_cast<std::uint32_t>(bytes[offset + 2]) << 16 | static_cast<std::uint32_t>(bytes[offset + 3]) << 24;
+  return true;
+}
+}  // namespace
+
 Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std::size_t size) {
   using Result = Checked<nav_msgs::OccupancyGrid>;
   // The layout of nav_msgs/OccupancyGrid: header (seq, stamp, frame_id), info (map_load_time, resolution,
   // width, height, origin), then data, an int8 array. Only frame_id and data carry a length.
   std::size_t at = 0;
   const auto length_at = [&](std::size_t offset, std::uint32_t& length) {
-    if (offset + 4 > size) return false;
-    length = static_cast<std::uint32_t>(bytes[offset]) | static_cast<std::uint32_t>(bytes[offset + 1]) << 8 |
-             static_cast<std::uint32_t>(bytes[offset + 2]) << 16 |
-             static_cast<std::uint32_t>(bytes[offset + 3]) << 24;
-    return true;
+    return length_in(bytes, size, offset, length);
   };
   if (size > std::numeric_limits<std::uint32_t>::max())
     return Result::refuse("the message has " + std::to_string(size) +
@@ -213,11 +219,7 @@ Checked<sensor_msgs::LaserScan> deserialize_scan(const std::uint8_t* bytes, std:
   // angle_increment, time_increment, scan_time, range_min, range_max), then ranges and intensities, float32
   // arrays. frame_id, ranges and intensities carry a length.
   const auto length_at = [&](std::size_t offset, std::uint32_t& length) {
-    if (offset + 4 > size) return false;
-    length = static_cast<std::uint32_t>(bytes[offset]) | static_cast<std::uint32_t>(bytes[offset + 1]) << 8 |
-             static_cast<std::uint32_t>(bytes[offset + 2]) << 16 |
-             static_cast<std::uint32_t>(bytes[offset + 3]) << 24;
-    return true;
+    return length_in(bytes, size, offset, length);
   };
   if (size > std::numeric_limits<std::uint32_t>::max())
     return Result::refuse("the message has " + std::to_string(size) +

@@ -121,10 +121,12 @@ struct MapInput {
 /// claims before it reads the elements: an OccupancyGrid of 100 bytes that claims 4e9 cells would make it
 /// zero 4 GB. So the node subscribes the map as this and deserialises it with deserialize_grid, which checks
 /// the claim first.
-struct SerializedGrid {
+template <class Message>
+struct Serialized {
   std::vector<std::uint8_t> bytes;
-  typedef boost::shared_ptr<const SerializedGrid> ConstPtr;
+  typedef boost::shared_ptr<const Serialized> ConstPtr;
 };
+using SerializedGrid = Serialized<nav_msgs::OccupancyGrid>;
 
 /// The message in `bytes`, once every length it claims fits in the bytes that are there (and they end where
 /// its last field ends); else why not.
@@ -134,10 +136,7 @@ Checked<nav_msgs::OccupancyGrid> deserialize_grid(const std::uint8_t* bytes, std
 /// 100 bytes whose ranges claim 1e9 floats would make roscpp allocate 4 GB before it found the message short
 /// (the fuzz target ros_messages found it). The node subscribes scans as this and deserialises them with
 /// deserialize_scan.
-struct SerializedScan {
-  std::vector<std::uint8_t> bytes;
-  typedef boost::shared_ptr<const SerializedScan> ConstPtr;
-};
+using SerializedScan = Serialized<sensor_msgs::LaserScan>;
 
 /// The sensor_msgs/LaserScan in `bytes`, once every length it claims (header.frame_id, ranges, intensities)
 /// fits in the bytes that are there and they end where intensities ends; else why not.
@@ -197,58 +196,32 @@ std::string check_command(const tentacles::VelocityCommand& command, const Comma
 
 }  // namespace tentacles_ros
 
-// SerializedGrid is nav_msgs/OccupancyGrid to the master and the publishers; its "deserialisation" keeps the
-// bytes.
+// Serialized<M> is M to the master and the publishers; its "deserialisation" keeps the bytes.
 namespace ros {
 namespace message_traits {
-template <>
-struct MD5Sum<tentacles_ros::SerializedGrid> : MD5Sum<nav_msgs::OccupancyGrid> {};
-template <>
-struct DataType<tentacles_ros::SerializedGrid> : DataType<nav_msgs::OccupancyGrid> {};
-template <>
-struct Definition<tentacles_ros::SerializedGrid> : Definition<nav_msgs::OccupancyGrid> {};
-template <>
-struct MD5Sum<tentacles_ros::SerializedScan> : MD5Sum<sensor_msgs::LaserScan> {};
-template <>
-struct DataType<tentacles_ros::SerializedScan> : DataType<sensor_msgs::LaserScan> {};
-template <>
-struct Definition<tentacles_ros::SerializedScan> : Definition<sensor_msgs::LaserScan> {};
+template <class M>
+struct MD5Sum<tentacles_ros::Serialized<M>> : MD5Sum<M> {};
+template <class M>
+struct DataType<tentacles_ros::Serialized<M>> : DataType<M> {};
+template <class M>
+struct Definition<tentacles_ros::Serialized<M>> : Definition<M> {};
 }  // namespace message_traits
 namespace serialization {
-// SerializedScan is sensor_msgs/LaserScan on the wire; its "deserialisation" keeps the bytes, as
-// SerializedGrid's.
-template <>
-struct Serializer<tentacles_ros::SerializedScan> {
+template <class M>
+struct Serializer<tentacles_ros::Serialized<M>> {
   template <typename Stream>
-  inline static void read(Stream& stream, tentacles_ros::SerializedScan& scan) {
+  inline static void read(Stream& stream, tentacles_ros::Serialized<M>& message) {
     const std::uint32_t size = stream.getLength();
     const std::uint8_t* start = stream.advance(size);
-    scan.bytes.assign(start, start + size);
+    message.bytes.assign(start, start + size);
   }
   template <typename Stream>
-  inline static void write(Stream& stream, const tentacles_ros::SerializedScan& scan) {
-    if (!scan.bytes.empty())
-      std::copy(scan.bytes.begin(), scan.bytes.end(), stream.advance(scan.bytes.size()));
+  inline static void write(Stream& stream, const tentacles_ros::Serialized<M>& message) {
+    if (!message.bytes.empty())
+      std::copy(message.bytes.begin(), message.bytes.end(), stream.advance(message.bytes.size()));
   }
-  inline static std::uint32_t serializedLength(const tentacles_ros::SerializedScan& scan) {
-    return static_cast<std::uint32_t>(scan.bytes.size());
-  }
-};
-template <>
-struct Serializer<tentacles_ros::SerializedGrid> {
-  template <typename Stream>
-  inline static void read(Stream& stream, tentacles_ros::SerializedGrid& grid) {
-    const std::uint32_t size = stream.getLength();
-    const std::uint8_t* start = stream.advance(size);
-    grid.bytes.assign(start, start + size);
-  }
-  template <typename Stream>
-  inline static void write(Stream& stream, const tentacles_ros::SerializedGrid& grid) {
-    if (!grid.bytes.empty())
-      std::copy(grid.bytes.begin(), grid.bytes.end(), stream.advance(grid.bytes.size()));
-  }
-  inline static std::uint32_t serializedLength(const tentacles_ros::SerializedGrid& grid) {
-    return static_cast<std::uint32_t>(grid.bytes.size());
+  inline static std::uint32_t serializedLength(const tentacles_ros::Serialized<M>& message) {
+    return static_cast<std::uint32_t>(message.bytes.size());
   }
 };
 }  // namespace serialization
