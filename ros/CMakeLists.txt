@@ -89,6 +89,11 @@ if(TENTACLES_BUILD_TESTS)
   # The integration test: a real roscore on a free port, roslaunch of corridor.launch (both nodes), a goal on
   # /move_base_simple/goal; arrival, no collision, and a stop within 1 s of stale odometry. Real time, about a
   # minute each. rospy is Debian's, so prefer Debian's interpreter to one that another tool put first on PATH.
+  # Every integration test has a roscore of its own on a free port (ROS_MASTER_URI, ROS_HOME and ROS_LOG_DIR
+  # of its own, test/rosharness.py, which makes sure that the master it talks to is the one it started), so
+  # they run side by side under ctest -j: none shares a lock. Their bounds are on what a subscriber hears
+  # (cmd_vel gaps up to 0.25 s, stops within 0.2-0.7 s), loose enough for two at once on two cores and held
+  # over repeated parallel runs (ros/README.md, "Tests"); the soak's deadlines are in simulated time.
   find_program(TENTACLES_ROS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   if(NOT TENTACLES_ROS_PYTHON)
     find_program(TENTACLES_ROS_PYTHON NAMES python3 REQUIRED)
@@ -98,8 +103,7 @@ if(TENTACLES_BUILD_TESTS)
              COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/corridor_test.py
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --mode ${mode})
     # The script stops itself after 150 s; CTest's timeout is the backstop. A missing rospy or roscore fails it.
-    set_tests_properties(RosCorridor.${mode} PROPERTIES TIMEOUT 200 LABELS ros
-                         RESOURCE_LOCK ros_real_time)
+    set_tests_properties(RosCorridor.${mode} PROPERTIES TIMEOUT 200 LABELS ros)
   endforeach()
 
   # Faults injected between the simulator and the planner, one test each (test/fault_test.py lists what each
@@ -109,7 +113,7 @@ if(TENTACLES_BUILD_TESTS)
     add_test(NAME RosFault.${fault}
              COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/fault_test.py
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
-    set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros RESOURCE_LOCK ros_real_time)
+    set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros)
   endforeach()
 
   # Issue 14 point 4: move_base's action through actionlib's own client (an invalid goal aborted, feedback, a
@@ -118,7 +122,7 @@ if(TENTACLES_BUILD_TESTS)
   add_test(NAME RosAction.move_base
            COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/action_test.py
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(RosAction.move_base PROPERTIES TIMEOUT 130 LABELS ros RESOURCE_LOCK ros_real_time)
+  set_tests_properties(RosAction.move_base PROPERTIES TIMEOUT 130 LABELS ros)
 
   # Issue 14 point 4: Rviz with rviz/tentacles.rviz under xvfb-run while the robot drives: the config loads (every
   # display subscribed, no error), and the screenshot, the thesis's Fig. 7.2, is written to ros-test-output/.
@@ -127,7 +131,7 @@ if(TENTACLES_BUILD_TESTS)
            COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/rviz_test.py
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
                    --output ${CMAKE_BINARY_DIR}/ros-test-output)
-  set_tests_properties(RosRviz.fig7_2 PROPERTIES TIMEOUT 150 LABELS ros RESOURCE_LOCK ros_real_time)
+  set_tests_properties(RosRviz.fig7_2 PROPERTIES TIMEOUT 150 LABELS ros)
 
   # Issue 14 points 4-6: the corridor with a box in the simulator's world that only its laser sees: the robot
   # arrives or stops and never touches it; bad and stale scans refused; the latency from a scan to the cmd_vel
@@ -137,7 +141,7 @@ if(TENTACLES_BUILD_TESTS)
            COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/laser_test.py
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
                    --output ${CMAKE_BINARY_DIR}/ros-test-output)
-  set_tests_properties(RosLaser.unmapped_box PROPERTIES TIMEOUT 150 LABELS ros RESOURCE_LOCK ros_real_time)
+  set_tests_properties(RosLaser.unmapped_box PROPERTIES TIMEOUT 150 LABELS ros)
 
   # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
   # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
@@ -151,5 +155,5 @@ if(TENTACLES_BUILD_TESTS)
            COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/soak.py
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --robot-seconds 60
                    --time-scale ${soak_time_scale})
-  set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 480 LABELS ros RESOURCE_LOCK ros_real_time)
+  set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 480 LABELS ros)
 endif()

@@ -8,16 +8,19 @@
 #   scripts/fuzz.sh                        # every target, 60 s each
 #   scripts/fuzz.sh --time 600 map_yaml    # one target for ten minutes
 #   scripts/fuzz.sh --list
+#   scripts/fuzz.sh --build-only           # only build them (.ci/run does, in the background)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=60
 targets=()
 list=0
+build_only=0
 while (($#)); do
   case "$1" in
     --time) seconds=${2:?--time needs a number of seconds}; shift 2 ;;
     --list) list=1; shift ;;
-    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
+    --build-only) build_only=1; shift ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -40,6 +43,7 @@ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILE
   -DTENTACLES_BUILD_FUZZERS=ON -DTENTACLES_BUILD_BENCHMARKS=OFF >"$build_dir.configure.log" 2>&1 ||
   { cat "$build_dir.configure.log"; exit 1; }
 cmake --build "$build_dir" -j "${JOBS:-2}" --target fuzzers
+((build_only)) && exit 0
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:allocator_may_return_null=1
 export LSAN_OPTIONS=suppressions=$PWD/.ci/lsan.supp

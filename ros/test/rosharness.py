@@ -412,19 +412,33 @@ class Context:
             raise Failed(f"{path}: not built")
         return path
 
-    def start_master(self):
-        self.processes.start("roscore", ["roscore", "-p", str(self.args.port)])
+    def start_master(self, attempts=3):
+        """Starts this test's own roscore and waits for it. Tests run in parallel (ctest -j), each with its own
+        master on a port that free_port() found free a moment ago: another test's node may have taken that port
+        since, or another test's master may answer on it. A master counts only when its process is a
+        descendant of the roscore started here; otherwise the roscore is stopped and another port tried."""
         import rosgraph
-        master = rosgraph.Master("/rosharness")
+        for attempt in range(attempts):
+            if attempt:
+                self.args.port = free_port()
+                os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{self.args.port}"
+            roscore = self.processes.start("roscore", ["roscore", "-p", str(self.args.port)])
+            master = rosgraph.Master("/rosharness", master_uri=os.environ["ROS_MASTER_URI"])
 
-        def master_up():
-            try:
-                master.getPid()
-                return True
-            except Exception:
-                return False
-        wait_for("roscore to answer", master_up, 20.0)
-        return master
+            def master_up():
+                if roscore.poll() is not None:
+                    return "exited"
+                try:
+                    pid = master.getPid()
+                except Exception:
+                    return False
+                return "ours" if pid == roscore.pid or pid in children_of([roscore.pid]) else "another"
+            verdict = wait_for("roscore to answer", master_up, 20.0)
+            if verdict == "ours":
+                return master
+            self.processes.stop(only=roscore)
+        raise Failed(f"no roscore of this test's own came up on {attempts} free ports (the last on "
+                     f"{self.args.port}: {verdict}); its log: {self.processes.log('roscore')[-300:]!r}")
 
     def init_node(self, name, sim_time=False):
         import rospy
