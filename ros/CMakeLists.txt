@@ -143,6 +143,16 @@ if(TENTACLES_BUILD_TESTS)
                    --output ${CMAKE_BINARY_DIR}/ros-test-output)
   set_tests_properties(RosLaser.unmapped_box PROPERTIES TIMEOUT 150 LABELS ros)
 
+  # Issue 13 points 5 and 7 on ROS: the session's reverse, in a dead end of the test's own map, once with the way
+  # back free (it backs out and arrives) and once with a wall behind (nothing backwards is ever sent). 20-40 s
+  # each in real time; the script stops itself after 120 s.
+  foreach(case dead_end wall_behind)
+    add_test(NAME RosReverse.${case}
+             COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/reverse_test.py
+                     --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --case ${case})
+    set_tests_properties(RosReverse.${case} PROPERTIES TIMEOUT 150 LABELS ros)
+  endforeach()
+
   # The soak run, short: a minute of robot time in the corridor and in an MRPB office, four times faster than
   # real time (scripts/soak.sh --hours 1 runs the long one). The office map is read where the benchmarks are.
   # Under the sanitizers a step takes about three times as long, so simulated time runs only twice as fast:

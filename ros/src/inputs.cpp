@@ -384,9 +384,11 @@ std::string check_command(const tentacles::VelocityCommand& c, const CommandLimi
   if (!std::isfinite(c.yaw_rate)) return must("angular.z", c.yaw_rate, "finite");
   // A relative margin: v_k and the bounds are computed the same way but not by the same expressions.
   const double speed_bound = limits.max_speed * (1.0 + 1e-9), yaw_bound = limits.max_yaw_rate * (1.0 + 1e-9);
-  if (!(std::abs(c.speed) <= speed_bound))
+  const double reverse_bound = limits.max_reverse_speed * (1.0 + 1e-9);
+  if (!(c.speed <= speed_bound && c.speed >= -reverse_bound))
     return must("linear.x", c.speed,
-                "in [-" + number(limits.max_speed) + ", " + number(limits.max_speed) + "] m/s");
+                "in [" + (limits.max_reverse_speed > 0.0 ? "-" + number(limits.max_reverse_speed) : "0") +
+                    ", " + number(limits.max_speed) + "] m/s");
   if (!(std::abs(c.yaw_rate) <= yaw_bound))
     return must("angular.z", c.yaw_rate,
                 "in [-" + number(limits.max_yaw_rate) + ", " + number(limits.max_yaw_rate) + "] rad/s");

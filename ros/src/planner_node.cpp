@@ -99,6 +99,7 @@ struct Settings {
   int marker_points = 40;            // LINE_STRIP vertices per tentacle marker
   bool ramp_yaw_rate = true;         // cmd_vel's yaw rate moves toward omega_j at no more than alpha
   bool goal_heading = false;         // issue 13 point 5: after arrival, turn to the goal's heading
+  bool turns_on_the_spot = false;    // issue 13 point 5: the session may command (0, omega)
   std::string map_frame = "map", odom_frame = "odom", base_frame = "base_link";
   InputLimits limits;      // what the topics may carry
   CommandLimits commands;  // what cmd_vel may carry
@@ -195,6 +196,11 @@ Settings read_settings(ParamReader& p) {
   const bool turns = s.mode == Mode::receding_horizon &&
                      (s.planner.pivot_recovery || s.planner.final_approach_distance > 0.0 || s.goal_heading);
   if (turns) step_yaw_rate = std::max(step_yaw_rate, s.planner.pivot_yaw_rate);
+  s.turns_on_the_spot = turns;
+  // Issue 13 points 5 and 7: the session's straight reverse, (-reverse_speed, 0), part of its recovery
+  // (pivot_recovery) and off unless reverse_distance is set; the thesis mode only follows its chain forward.
+  if (s.mode == Mode::receding_horizon && s.planner.pivot_recovery && s.planner.reverse_distance > 0.0)
+    s.commands.max_reverse_speed = s.planner.reverse_speed;
   validated([&] { tentacles::validate(s.session); });
   s.commands.max_yaw_rate =
       step_yaw_rate +
@@ -296,8 +302,11 @@ class PlannerNode {
       std::lock_guard<std::mutex> lock(mutex_);
       set_status("idle", "waiting for a map, odometry and a goal");
     }
-    const std::string replanning =
+    std::string replanning =
         s_.mode == Mode::receding_horizon ? format(", re-planning at %g Hz", s_.replan_rate) : "";
+    if (s_.commands.max_reverse_speed > 0.0)
+      replanning += format(", recovery reverses up to %g m at %g m/s", s_.planner.reverse_distance,
+                           s_.planner.reverse_speed);
     ROS_INFO(
         "tentacles_planner: %s mode, %s tentacles, speed set %d (%.3f m/s), alpha %g rad/s^2, robot %s "
         "padded by %g m, control at %g Hz%s; odometry accepted up to %g m/s and %g rad/s",
@@ -352,6 +361,7 @@ class PlannerNode {
     std::map<std::string, Refusals> refused;  // per input: odometry, transform, map, goal
     std::uint64_t jumps = 0, missed_deadlines = 0, late_results = 0, bad_commands = 0, callback_errors = 0;
     std::uint64_t steps = 0, plans = 0, control_ticks = 0;
+    std::uint64_t reverse_commands = 0;  // cmd_vel messages of the recovery's reverse
     double max_step_ms = 0.0, total_step_ms = 0.0;
     double max_command_gap = 0.0;  // the longest ROS-time gap between two cmd_vel messages [s]
     // Issue 14 points 4 and 5: scans integrated, the time it took [ms], the live marks, and from a scan's
@@ -908,8 +918,9 @@ class PlannerNode {
         return set_status("driving", update.message);
       case tentacles::SessionStatus::recovering:  // issue 13 point 5: a turn on the spot, (0, ω), or a stop
       case tentacles::SessionStatus::turning:
-        // (0, ω), or a stop (never ramped) before the turn
-        if (update.command.yaw_rate != 0.0)
+        // (0, ω), the straight reverse (-reverse_speed, 0) swept free behind the measured pose by this very
+        // update, or a stop (never ramped) before either
+        if (update.command.yaw_rate != 0.0 || update.command.speed < 0.0)
           command_ = update.command;
         else
           command_.reset();
@@ -1156,7 +1167,12 @@ class PlannerNode {
         command_.reset();
     }
     if (!command_) return publish_zero();
-    const double max_age = std::max(3.0 / s_.replan_rate, 0.5);
+    double max_age = std::max(3.0 / s_.replan_rate, 0.5);
+    // The session swept the reverse only kReverseStopAllowance past what it has left: without a planning
+    // update that sweeps it again from where the robot is, it goes on for at most half that allowance.
+    if (command_->speed < 0.0)
+      max_age = std::min(2.0 / s_.replan_rate,
+                         0.5 * tentacles::kReverseStopAllowance / s_.commands.max_reverse_speed);
     const double age = (now - command_time_).toSec();
     if (age > max_age) {
       ROS_WARN_THROTTLE(1.0, "tentacles_planner: stopping: the last plan is %.2f s old", age);
@@ -1200,7 +1216,9 @@ class PlannerNode {
   /// wide of the tentacle. A command that is not finite or beyond what the node may command is never sent:
   /// zero instead.
   void drive(tentacles::VelocityCommand command, double measured_yaw_rate) {
-    if (s_.ramp_yaw_rate)
+    // The recovery's reverse is swept as a straight line: its yaw rate is 0, not a ramp toward it (a yaw rate
+    // left from before the stop is the base's to slew away, and the next update sweeps from where it went).
+    if (s_.ramp_yaw_rate && command.speed >= 0.0)
       command.yaw_rate = ramp_yaw_rate(command.yaw_rate, last_yaw_rate_, measured_yaw_rate,
                                        s_.robot.rotational_acceleration / s_.control_rate);
     if (const std::string bad = check_command(command, s_.commands); !bad.empty()) {
@@ -1210,6 +1228,7 @@ class PlannerNode {
       return publish_zero();
     }
     last_yaw_rate_ = command.yaw_rate;
+    if (command.speed < 0.0) ++stats_.reverse_commands;
     publish(twist_of(command));
   }
 
@@ -1314,6 +1333,9 @@ class PlannerNode {
     add("max cmd_vel gap at [s]", format("%.3f", stats_.max_command_gap_at.toSec()));
     add("max command speed [m/s]", format("%.6g", s_.commands.max_speed));
     add("max command yaw rate [rad/s]", format("%.6g", s_.commands.max_yaw_rate));
+    add("max command reverse speed [m/s]", format("%.6g", s_.commands.max_reverse_speed));
+    add("turns on the spot", s_.turns_on_the_spot ? "yes" : "no");
+    add("reverse commands", count(stats_.reverse_commands));
     add("status", last_status_);
     const std::uint64_t troubles = refused + stats_.missed_deadlines + stats_.bad_commands;
     if (stats_.callback_errors > 0) {

@@ -343,7 +343,9 @@ def check_cmd_vel(ctx, rec, since):
     ctx.summary["planner's own longest cmd_vel gap [s]"] = rec.diagnostic("max cmd_vel gap [s]")
     ctx.check(rec.diagnostics_count > 0, "the planner published nothing on /diagnostics")
     bound = float(rec.diagnostic("max command yaw rate [rad/s]", "inf"))
-    faults = command_faults(heard, max_yaw_rate=bound)
+    reverse = float(rec.diagnostic("max command reverse speed [m/s]", "0"))
+    pivots = rec.diagnostic("turns on the spot") == "yes"
+    faults = command_faults(heard, max_yaw_rate=bound, reverse_speed=reverse or None, turns_on_the_spot=pivots)
     ctx.check(not faults, f"cmd_vel was not safe and continuous ({len(faults)} faults), e.g. {faults[:3]}")
 
 
@@ -357,11 +359,14 @@ def wait_for(what, predicate, timeout, step=0.02, clock=time.monotonic):
     raise Failed(f"timed out after {timeout:.0f} s waiting for {what}")
 
 
-def command_faults(commands, max_gap=MAX_CMD_GAP, speed=SPEED, alpha=ALPHA, rate=CONTROL_RATE, max_yaw_rate=None):
+def command_faults(commands, max_gap=MAX_CMD_GAP, speed=SPEED, alpha=ALPHA, rate=CONTROL_RATE, max_yaw_rate=None,
+                   reverse_speed=None, turns_on_the_spot=False):
     """Why the commands a subscriber heard are not safe and continuous, one line each (empty: they are):
-    finite; v either 0 or v_k; a stop is total (v = 0 with omega = 0); |omega| within `max_yaw_rate` (the node's
-    bound, from /diagnostics) when given; the yaw rate ramps by at most alpha per control period between two
-    driving commands (a stop is never ramped; the first command after one starts from the measured yaw rate,
+    finite; v either 0 or v_k, or -reverse_speed straight (omega = 0) when the node reverses (`reverse_speed`,
+    its bound from /diagnostics); a stop is total (v = 0 with omega = 0), unless the node turns on the spot
+    (`turns_on_the_spot`, the recovery's and the goal's turns, from /diagnostics); |omega| within `max_yaw_rate` (the
+    node's bound, from /diagnostics) when given; the yaw rate ramps by at most alpha per control period between
+    two driving commands (a stop is never ramped; the first command after one starts from the measured yaw rate,
     which a subscriber does not hear); no gap over max_gap."""
     faults = []
     step = alpha / rate * (1 + 1e-6) + 1e-12
@@ -370,9 +375,13 @@ def command_faults(commands, max_gap=MAX_CMD_GAP, speed=SPEED, alpha=ALPHA, rate
         where = f"at t = {t:.3f} s: (v, omega) = ({v!r}, {w!r})"
         if not (math.isfinite(v) and math.isfinite(w)):
             faults.append(f"cmd_vel not finite {where}")
+        elif v < 0.0 and reverse_speed is not None and math.isclose(v, -reverse_speed, rel_tol=1e-9):
+            if w != 0.0:
+                faults.append(f"cmd_vel reverses while turning {where}")
         elif v not in (0.0, speed) and not math.isclose(v, speed, rel_tol=1e-9):
-            faults.append(f"cmd_vel speed is neither 0 nor v_k = {speed} m/s {where}")
-        elif v == 0.0 and w != 0.0:
+            reverse = f", nor -{reverse_speed} m/s (the reverse)" if reverse_speed is not None else ""
+            faults.append(f"cmd_vel speed is neither 0 nor v_k = {speed} m/s{reverse} {where}")
+        elif v == 0.0 and w != 0.0 and not turns_on_the_spot:
             faults.append(f"cmd_vel turns without driving {where}")
         elif max_yaw_rate is not None and abs(w) > max_yaw_rate * (1 + 1e-9):
             faults.append(f"cmd_vel yaw rate beyond {max_yaw_rate} rad/s {where}")

@@ -530,12 +530,23 @@ TEST(RosInputs, BadScansAreRefusedNamingTheFieldAndTheValue) {
 TEST(RosInputs, CommandsBeyondWhatTheNodeMayCommandAreRefused) {
   const CommandLimits limits{0.25, 1.5};
   EXPECT_EQ(check_command({0.25, 1.5}, limits), "");
-  EXPECT_EQ(check_command({-0.25, -1.5}, limits), "");
+  EXPECT_EQ(check_command({0.25, -1.5}, limits), "");
   EXPECT_EQ(check_command({0.0, 0.0}, limits), "");
   EXPECT_EQ(check_command({kNaN, 0.0}, limits), "linear.x = nan: must be finite");
   EXPECT_EQ(check_command({0.25, kInf}, limits), "angular.z = inf: must be finite");
-  EXPECT_EQ(check_command({0.3, 0.0}, limits), "linear.x = 0.3: must be in [-0.25, 0.25] m/s");
+  EXPECT_EQ(check_command({0.3, 0.0}, limits), "linear.x = 0.3: must be in [0, 0.25] m/s");
   EXPECT_EQ(check_command({0.25, -1.6}, limits), "angular.z = -1.6: must be in [-1.5, 1.5] rad/s");
+  // The tentacles only go forward: without the recovery's reverse nothing backwards is sent.
+  EXPECT_EQ(check_command({-0.1, 0.0}, limits), "linear.x = -0.1: must be in [0, 0.25] m/s");
+}
+
+TEST(RosInputs, TheRecoverysReverseIsBoundedByItsOwnSpeed) {
+  const CommandLimits limits{0.25, 1.5, 0.1};
+  EXPECT_EQ(check_command({-0.1, 0.0}, limits), "");
+  EXPECT_EQ(check_command({-0.05, 0.0}, limits), "");
+  EXPECT_EQ(check_command({-0.11, 0.0}, limits), "linear.x = -0.11: must be in [-0.1, 0.25] m/s");
+  EXPECT_EQ(check_command({-0.25, 0.0}, limits), "linear.x = -0.25: must be in [-0.1, 0.25] m/s");
+  EXPECT_EQ(check_command({0.25, 0.0}, limits), "");
 }
 
 }  // namespace

@@ -189,6 +189,9 @@ class PoseTracker {
 struct CommandLimits {
   double max_speed = 0.0;     // the speed set's v_k: nothing commands faster [m/s]
   double max_yaw_rate = 0.0;  // ~max_yaw_rate [rad/s]
+  // The recovery's reverse speed (~reverse_speed, when the node reverses): linear.x may go down to minus
+  // this [m/s]; 0: never backwards, as the tentacles only go forward.
+  double max_reverse_speed = 0.0;
 };
 
 /// "" when the command is finite and within the limits, else why not (the node then publishes zero).
