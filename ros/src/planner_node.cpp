@@ -1170,12 +1170,14 @@ class PlannerNode {
     double max_age = std::max(3.0 / s_.replan_rate, 0.5);
     // The session swept the reverse only kReverseStopAllowance past what it has left: without a planning
     // update that sweeps it again from where the robot is, it goes on for at most half that allowance.
-    if (command_->speed < 0.0)
+    const bool reversing = command_->speed < 0.0 && s_.commands.max_reverse_speed > 0.0;
+    if (reversing)
       max_age = std::min(2.0 / s_.replan_rate,
                          0.5 * tentacles::kReverseStopAllowance / s_.commands.max_reverse_speed);
     const double age = (now - command_time_).toSec();
     if (age > max_age) {
-      ROS_WARN_THROTTLE(1.0, "tentacles_planner: stopping: the last plan is %.2f s old", age);
+      ROS_WARN_THROTTLE(1.0, "tentacles_planner: stopping: the last %s is %.2f s old (at most %.2f s)",
+                        reversing ? "sweep of the reverse" : "plan", age, max_age);
       return publish_zero();
     }
     drive(*command_, state->yaw_rate);

@@ -37,6 +37,8 @@ BOX = (3.5, 1.0, 3.8, 1.7)
 TOLERANCE = 0.5  # [m], ros/config/norma_corridor.yaml's arrival_tolerance
 RING = 0.9  # [m]: the injected scan's every range
 DRIVE_BOUND = 60.0  # [s] from the goal to its end (about 22 s of driving)
+# --recovery: the planner's further parameters (reverse_test.py's).
+RECOVERY = {"pivot_recovery": True, "reverse_distance": 0.3, "reverse_speed": 0.1}
 
 
 def run(ctx):
@@ -70,8 +72,13 @@ def run(ctx):
         (m.pose.pose.position.x, m.pose.pose.position.y, rosharness.yaw_of(m.pose.pose.orientation))), queue_size=50)
 
     box = "[[%g, %g, %g, %g]]" % BOX
+    extra = {}
+    if ctx.args.recovery:  # the session's recovery: turns on the spot, and the straight reverse
+        extra["extra_config"] = os.path.join(ctx.tmp, "recovery.yaml")
+        with open(extra["extra_config"], "w") as f:
+            f.write("".join(f"{k}: {str(v).lower()}\n" for k, v in RECOVERY.items()))
     launch = ctx.launch(scan_rate=10, unmapped_boxes=box, robot_model="realistic", command_latency=0.05,
-                        motor_time_constant=0.1, wheel_speed_noise=0.005, planner_scan="/relay/scan")
+                        motor_time_constant=0.1, wheel_speed_noise=0.005, planner_scan="/relay/scan", **extra)
     wait_for("odometry from tentacles_sim", lambda: rec.odom_count > 10, 30.0)
     wait_for("the planner to prepare the map", lambda: any("map of 600 x 500 cells" in m for _, m in rec.infos), 20.0)
     wait_for("laser scans", lambda: len(scans) >= 3, 10.0)
@@ -150,6 +157,7 @@ def run(ctx):
         return None
     end = wait_for("the goal to end, or the robot to stop", ended, DRIVE_BOUND - (time.monotonic() - sent_wall))
     ctx.summary["planner"] = end
+    ctx.summary["reverse commands heard"] = sum(1 for c in rec.commands(since=sent) if c[1] < 0.0)
     time.sleep(0.5)
     x, y = rec.odom[1], rec.odom[2]
     distance = math.hypot(GOAL[0] - x, GOAL[1] - y)
@@ -195,6 +203,8 @@ def run(ctx):
 
 def add_arguments(parser):
     parser.add_argument("--output", required=True, help="where scan_latency.txt goes")
+    parser.add_argument("--recovery", action="store_true",
+                        help="with the session's recovery (turns on the spot, the reverse): RECOVERY")
 
 
 if __name__ == "__main__":
