@@ -142,6 +142,13 @@ if(TENTACLES_BUILD_TESTS)
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
                    --output ${CMAKE_BINARY_DIR}/ros-test-output)
   set_tests_properties(RosLaser.unmapped_box PROPERTIES TIMEOUT 150 LABELS ros)
+  # Issue 13 point 5 on ROS: the same box with the session's recovery (a turn on the spot, or the reverse): the
+  # robot gets round it and arrives. About 40 s.
+  add_test(NAME RosLaser.unmapped_box_recovery
+           COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/laser_test.py
+                   --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
+                   --output ${CMAKE_BINARY_DIR}/ros-test-output/recovery --recovery --no-ring)
+  set_tests_properties(RosLaser.unmapped_box_recovery PROPERTIES TIMEOUT 150 LABELS ros)
 
   # Issue 13 points 5 and 7 on ROS: the session's reverse, in a dead end of the test's own map, once with the way
   # back free (it backs out and arrives) and once with a wall behind (nothing backwards is ever sent). 20-40 s

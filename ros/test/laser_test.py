@@ -20,6 +20,11 @@ sends in their place, for 1 s, scans whose every beam ends 0.9 m from the laser 
 tentacle), and times from sending the first to the first zero cmd_vel it hears.
 The figures are printed and written to --output/scan_latency.txt. Real time, about 40 s; a hard deadline
 after 120 s.
+
+--recovery adds the session's recovery (RECOVERY: pivot_recovery, and the reverse) and asserts arrival: where the
+plain planner stops 7-8 cm before the box, blocked, the recovery turns on the spot and the robot goes round it.
+--no-ring leaves out the ring (and the end-to-end latency), whose 1 s of blocking scans would start a recovery
+of its own (CTest: RosLaser.unmapped_box_recovery runs both).
 """
 
 import math
@@ -123,27 +128,31 @@ def run(ctx):
     n = goals.drive(*GOAL)
 
     # End to end: a ring of returns 0.9 m from the laser, while the robot drives straight before the box.
-    wait_for("the robot to pass x = 1.6 m", lambda: rec.odom[1] > 1.6, 20.0)
-    wait_for("a driving command", lambda: any(v > 0.0 for _, v, _ in rec.commands(since=rec.now() - 0.1)), 5.0)
-    ring = scan_like(rospy.Time.now() - rospy.Duration(0.03), ranges=[RING] * len(template.ranges))
-    sent = rec.now()
-    sent_wall = time.monotonic()
-    fake.publish(ring)
-    relay["ring"] = ring  # and in the place of the simulator's scans, for 1 s
-    try:
-        zero_at = wait_for("zero cmd_vel after the ring", lambda: rosharness.first_zero_after(rec.commands(), sent),
-                           3.0)
-    except Failed:
-        with rec.lock:
-            after = [c for c in rec.cmd if c[0] >= sent - 0.1][:8]
-            statuses = [(round(t - sent, 3), s) for t, s in rec.status if t >= sent - 1.0]
-        raise Failed(f"no zero cmd_vel within 3 s of the ring scan; cmd_vel from 0.1 s before it {after}, "
-                     f"statuses {statuses}")
-    end_to_end = zero_at - sent
-    time.sleep(max(0.0, 1.0 - (time.monotonic() - sent_wall)))
-    relay["ring"] = None
-    check(any(s.startswith("blocked") for t, s in rec.status if t >= sent),
-          "the ring did not block the planner (no blocked status)")
+    end_to_end = None
+    if ctx.args.no_ring:  # only the box: what the recovery makes of it
+        sent, sent_wall = rec.now(), time.monotonic()
+    else:
+        wait_for("the robot to pass x = 1.6 m", lambda: rec.odom[1] > 1.6, 20.0)
+        wait_for("a driving command", lambda: any(v > 0.0 for _, v, _ in rec.commands(since=rec.now() - 0.1)), 5.0)
+        ring = scan_like(rospy.Time.now() - rospy.Duration(0.03), ranges=[RING] * len(template.ranges))
+        sent = rec.now()
+        sent_wall = time.monotonic()
+        fake.publish(ring)
+        relay["ring"] = ring  # and in the place of the simulator's scans, for 1 s
+        try:
+            zero_at = wait_for("zero cmd_vel after the ring", lambda: rosharness.first_zero_after(rec.commands(), sent),
+                               3.0)
+        except Failed:
+            with rec.lock:
+                after = [c for c in rec.cmd if c[0] >= sent - 0.1][:8]
+                statuses = [(round(t - sent, 3), s) for t, s in rec.status if t >= sent - 1.0]
+            raise Failed(f"no zero cmd_vel within 3 s of the ring scan; cmd_vel from 0.1 s before it {after}, "
+                         f"statuses {statuses}")
+        end_to_end = zero_at - sent
+        time.sleep(max(0.0, 1.0 - (time.monotonic() - sent_wall)))
+        relay["ring"] = None
+        check(any(s.startswith("blocked") for t, s in rec.status if t >= sent),
+              "the ring did not block the planner (no blocked status)")
 
     # On to the goal, or a stop; the footprint never touches the box.
     def ended():
@@ -163,6 +172,8 @@ def run(ctx):
     distance = math.hypot(GOAL[0] - x, GOAL[1] - y)
     ctx.summary["final distance to the goal [m]"] = round(distance, 3)
     check(end.startswith("arrived") or abs(rec.odom[4]) < 0.01, f"the run ended without arriving or stopping: {end}")
+    if ctx.args.recovery:  # without it the robot stops 7-8 cm before the box; with it, it turns and goes round
+        check(end.startswith("arrived"), f"with the recovery the robot did not get round the box: {end}")
     if end.startswith("arrived"):
         check(distance <= TOLERANCE, f"arrived {distance:.3f} m from the goal")
     gaps = [rosharness.polygon_box_gap(rosharness.footprint_at(*p), BOX) for p in list(poses)]
@@ -193,7 +204,8 @@ def run(ctx):
     internal = {k: rec.diagnostic(k) for k in keys}
     check(int(internal["scan to cmd_vel count"] or 0) > 0, "the planner measured no scan-to-cmd_vel latency")
     lines = [f"scan arrival -> next cmd_vel that reflects it (issue 14 point 5, target <= 100 ms)",
-             f"end to end (this test publishes a blocking scan, hears the first zero cmd_vel): {end_to_end * 1000:.1f} ms"]
+             "end to end (this test publishes a blocking scan, hears the first zero cmd_vel): " +
+             ("not measured (--no-ring)" if end_to_end is None else f"{end_to_end * 1000:.1f} ms")]
     lines += [f"planner's /diagnostics: {k}: {v}" for k, v in internal.items()]
     ctx.summary["latency"] = lines
     os.makedirs(ctx.args.output, exist_ok=True)
@@ -203,6 +215,7 @@ def run(ctx):
 
 def add_arguments(parser):
     parser.add_argument("--output", required=True, help="where scan_latency.txt goes")
+    parser.add_argument("--no-ring", action="store_true", help="without the ring scan (and its latency)")
     parser.add_argument("--recovery", action="store_true",
                         help="with the session's recovery (turns on the spot, the reverse): RECOVERY")
 
