@@ -437,12 +437,19 @@ class Context:
             def master_up():
                 if roscore.poll() is not None:
                     return "exited"
+                previous = socket.getdefaulttimeout()
+                socket.setdefaulttimeout(2.0)  # something on the port that accepts and never answers
                 try:
                     pid = master.getPid()
                 except Exception:
                     return False
+                finally:
+                    socket.setdefaulttimeout(previous)
                 return "ours" if pid == roscore.pid or pid in children_of([roscore.pid]) else "another"
-            verdict = wait_for("roscore to answer", master_up, 20.0)
+            try:
+                verdict = wait_for("roscore to answer", master_up, 20.0)
+            except Failed:
+                verdict = "no answer within 20 s"
             if verdict == "ours":
                 return master
             self.processes.stop(only=roscore)
