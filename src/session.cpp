@@ -189,7 +189,7 @@ SessionUpdate PlanningSession::advance(const SessionInput& input, const Admissib
         committed_.reset();
         arriving_ = false;
         turn_ = Turn{TurnKind::heading, *params_.goal_yaw, error > 0.0 ? 1 : -1, {}};
-        manoeuvre_checker_ = nullptr;
+        manoeuvre_with_recovery_ = false;
         if (input.plan) {
           if (std::optional<SessionUpdate> turning = drive_turn(input, admissible_turn)) return *turning;
         } else {
@@ -307,7 +307,7 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
         approach_turns_ < kMaxApproachTurns) {
       ++approach_turns_;
       turn_ = Turn{TurnKind::approach, input.measured.pose.theta + bearing, bearing > 0.0 ? 1 : -1, {}};
-      manoeuvre_checker_ = nullptr;
+      manoeuvre_with_recovery_ = false;
       committed_.reset();
       arriving_ = false;
       if (std::optional<SessionUpdate> turning = drive_turn(input, admissible_turn)) {
@@ -387,10 +387,10 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
       // Issue 13 points 5 and 7: where the planner's footprint overlaps something already, every way out
       // would fail at its start: the recovery's own margin, if there is one.
       const Pose& pose = input.measured.pose;
-      manoeuvre_checker_ = nullptr;
+      manoeuvre_with_recovery_ = false;
       if (planner_->recovery_checker() &&
           planner_->checker().sweep_rotation(pose, 0.0).reason != Elimination::none) {
-        manoeuvre_checker_ = planner_->recovery_checker();
+        manoeuvre_with_recovery_ = true;
         why += fmt::format("; the footprint padded by {} m overlaps here: the recovery checks with {} m",
                            config.footprint_margin, config.recovery_margin);
       }

@@ -462,6 +462,39 @@ TEST(RecoveryMargin, GetsThePaddedFootprintOffAWallItOverlaps) {
   }
 }
 
+// The ROS node replaces its GoalSession's planner in place on every new live map (Planner::with_map), and
+// its checkers with it. A manoeuvre under way with the recovery's margin must go on being checked with the
+// new planner's recovery_checker(), never the old one's: the session once kept a pointer to the old, freed
+// checker (AddressSanitizer found it in the node: heap-use-after-free in sweep_rotation during a turn).
+TEST(RecoveryMargin, FollowsAPlannerReplacedInPlace) {
+  const Robot robot = jackal();
+  const auto map = prepare(
+      with_shapes(empty_world(6.0, 6.0, 0.02), {Rectangle{{3.0 + 0.21 + 0.06 + 0.25, 3.0}, 0.5, 1.2}}));
+  PlannerConfig config = indoor_recovery();
+  config.heuristic = Heuristic::euclidean;
+  config.footprint_margin = 0.08;
+  config.recovery_margin = 0.03;
+  config.reverse_distance = 0.3;
+  const MotionState start{{3.0, 3.0, 0.0}, 0.0};
+  Planner planner(map, robot, config);
+  SessionParams params;
+  params.progress_timeout = 30.0;
+  PlanningSession session(planner, {5.0, 3.0}, start, params);
+  SessionInput input;
+  input.measured = start;
+  SessionUpdate u = session.update(input);
+  ASSERT_EQ(u.status, SessionStatus::recovering) << u.message;
+  ASSERT_EQ(&session.manoeuvre_checker(), planner.recovery_checker());
+  const CollisionChecker* const old = planner.recovery_checker();
+  planner = Planner(map, robot, config);  // as GoalSession::planner = planner_->with_map(merged)
+  ASSERT_NE(planner.recovery_checker(), old);
+  EXPECT_EQ(&session.manoeuvre_checker(), planner.recovery_checker());
+  input.time = 0.1;
+  u = session.update(input);
+  EXPECT_EQ(u.status, SessionStatus::recovering) << u.message;
+  EXPECT_EQ(&session.manoeuvre_checker(), planner.recovery_checker());
+}
+
 TEST(RecoveryMargin, IsRefusedAboveTheFootprintMarginAndTheReverseOutOfRange) {
   const auto map = prepare(empty_world(4.0, 4.0, 0.05));
   PlannerConfig config = indoor_recovery();

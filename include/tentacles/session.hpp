@@ -206,7 +206,8 @@ class PlanningSession {
   /// planner's, or its recovery_checker() where the planner's footprint overlaps something at the measured
   /// pose); a caller's AdmissibleTurn vets the manoeuvre with it.
   const CollisionChecker& manoeuvre_checker() const {
-    return manoeuvre_checker_ ? *manoeuvre_checker_ : planner_->checker();
+    const CollisionChecker* recovery = manoeuvre_with_recovery_ ? planner_->recovery_checker() : nullptr;
+    return recovery ? *recovery : planner_->checker();
   }
 
  private:
@@ -272,7 +273,10 @@ class PlanningSession {
   // Issue 13 point 4 (a): when the tentacle in force was decided (its profile's time 0) [s].
   double decided_time_ = 0.0;
   // Issue 13 points 5 and 7.
-  const CollisionChecker* manoeuvre_checker_ = nullptr;  // null: the planner's
+  // The turn or reverse in progress is checked with the planner's recovery_checker() (else its checker()): a
+  // flag, not a pointer, because the planner may be replaced in place between two updates (the ROS node's
+  // GoalSession on every new live map) and its checkers with it.
+  bool manoeuvre_with_recovery_ = false;
   int recoveries_ = 0;                                   // recovery manoeuvres since the last chosen tentacle
 };
 
