@@ -91,7 +91,8 @@ if(TENTACLES_BUILD_TESTS)
   # minute each. rospy is Debian's, so prefer Debian's interpreter to one that another tool put first on PATH.
   # Every integration test has a roscore of its own on a free port (ROS_MASTER_URI, ROS_HOME and ROS_LOG_DIR
   # of its own, test/rosharness.py, which makes sure that the master it talks to is the one it started), so
-  # they run side by side under ctest -j: none shares a lock. Their bounds are on what a subscriber hears
+  # they run side by side under ctest -j: none shares a lock, and only two run alone (RUN_SERIAL, below:
+  # RosFault.map_huge, and RosSoak.short under the sanitizers). Their bounds are on what a subscriber hears
   # (cmd_vel gaps up to 0.25 s, stops within 0.2-0.7 s), loose enough for two at once on two cores and held
   # over repeated parallel runs (ros/README.md, "Tests"); the soak's deadlines are in simulated time.
   find_program(TENTACLES_ROS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -115,6 +116,11 @@ if(TENTACLES_BUILD_TESTS)
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
     set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros)
   endforeach()
+  # A test that runs alone: map_huge sends a 6000 x 6000 map (36 MB a message, relayed by the test's
+  # Python, 290 MB of peak memory in the planner) and asserts that cmd_vel never pauses over 0.25 s meanwhile;
+  # copying it competes for the cores and the memory bandwidth with whatever else runs (beside other tests it
+  # paused cmd_vel for 0.63-0.71 s on the loaded machine, as it did once alone).
+  set_tests_properties(RosFault.map_huge PROPERTIES RUN_SERIAL ON)
 
   # Issue 14 point 4: move_base's action through actionlib's own client (an invalid goal aborted, feedback, a
   # cancel, preemption by a second goal and by a simple goal, arrival), launched with record:=true, and the bag
@@ -173,4 +179,10 @@ if(TENTACLES_BUILD_TESTS)
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --robot-seconds 60
                    --time-scale ${soak_time_scale})
   set_tests_properties(RosSoak.short PROPERTIES TIMEOUT 480 LABELS ros)
+  # Under the sanitizers the soak runs alone too: its step deadline is in simulated time, which runs twice as
+  # fast as the wall clock, and beside the other tests a step three times slower than in the release build
+  # missed it 9 times in 761 steps (the bound is 10 in 10,000); in the release build it passes beside them.
+  if(TENTACLES_SANITIZE)
+    set_tests_properties(RosSoak.short PROPERTIES RUN_SERIAL ON)
+  endif()
 endif()

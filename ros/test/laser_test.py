@@ -43,7 +43,11 @@ TOLERANCE = 0.5  # [m], ros/config/norma_corridor.yaml's arrival_tolerance
 RING = 0.9  # [m]: the injected scan's every range
 DRIVE_BOUND = 60.0  # [s] from the goal to its end (about 22 s of driving)
 # --recovery: the planner's further parameters (reverse_test.py's).
-RECOVERY = {"pivot_recovery": True, "reverse_distance": 0.3, "reverse_speed": 0.1}
+# The 5 cm of padding as the library's footprint_margin (not the node's footprint_padding), so that the
+# recovery can check its turns and reverses with 3 cm (recovery_margin) where the padded footprint already
+# touches the box's marks.
+RECOVERY = {"pivot_recovery": True, "reverse_distance": 0.3, "reverse_speed": 0.1, "footprint_padding": 0.0,
+            "footprint_margin": 0.05, "recovery_margin": 0.03}
 
 
 def run(ctx):
