@@ -91,8 +91,8 @@ if(TENTACLES_BUILD_TESTS)
   # minute each. rospy is Debian's, so prefer Debian's interpreter to one that another tool put first on PATH.
   # Every integration test has a roscore of its own on a free port (ROS_MASTER_URI, ROS_HOME and ROS_LOG_DIR
   # of its own, test/rosharness.py, which makes sure that the master it talks to is the one it started), so
-  # they run side by side under ctest -j: none shares a lock, and only two run alone (RUN_SERIAL, below:
-  # RosFault.map_huge, and RosSoak.short under the sanitizers). Their bounds are on what a subscriber hears
+  # they run side by side under ctest -j: none shares a lock, and three run alone (RUN_SERIAL, below:
+  # RosCorridor.receding_horizon, RosFault.map_huge, and RosSoak.short under the sanitizers). Their bounds are on what a subscriber hears
   # (cmd_vel gaps up to 0.25 s, stops within 0.2-0.7 s), loose enough for two at once on two cores and held
   # over repeated parallel runs (ros/README.md, "Tests"); the soak's deadlines are in simulated time.
   find_program(TENTACLES_ROS_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -116,6 +116,10 @@ if(TENTACLES_BUILD_TESTS)
                      --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR} --fault ${fault})
     set_tests_properties(RosFault.${fault} PROPERTIES TIMEOUT 120 LABELS ros)
   endforeach()
+  # The receding horizon's corridor runs alone: its greedy drive ends where the timing takes it, and beside
+  # other tests it stopped no_progress (blocked against the padding, 1.1 m and 4.5 m before the goal) in 2 of 5
+  # parallel runs on the loaded machine; alone it arrives (its thesis-mode twin did in all 5 beside others).
+  set_tests_properties(RosCorridor.receding_horizon PROPERTIES RUN_SERIAL ON)
   # A test that runs alone: map_huge sends a 6000 x 6000 map (36 MB a message, relayed by the test's
   # Python, 290 MB of peak memory in the planner) and asserts that cmd_vel never pauses over 0.25 s meanwhile;
   # copying it competes for the cores and the memory bandwidth with whatever else runs (beside other tests it
