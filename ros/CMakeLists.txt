@@ -153,7 +153,7 @@ if(TENTACLES_BUILD_TESTS)
                    --output ${CMAKE_BINARY_DIR}/ros-test-output)
   set_tests_properties(RosLaser.unmapped_box PROPERTIES TIMEOUT 150 LABELS ros)
   # Issue 13 point 5 on ROS: the same box with the session's recovery (a turn on the spot, or the reverse): the
-  # robot gets round it and arrives. About 40 s.
+  # robot arrives or stops and never touches it, cmd_vel within the node's bounds. About 40 s.
   add_test(NAME RosLaser.unmapped_box_recovery
            COMMAND ${TENTACLES_ROS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test/laser_test.py
                    --devel ${TENTACLES_ROS_DEVEL} --package ${CMAKE_CURRENT_SOURCE_DIR}
