@@ -122,6 +122,8 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
     s.planner.pattern.length_scale = 0.04;
   }
   for (const std::string& setting : o.planner_settings) apply_planner_setting(s.planner, setting);
+  s.reachability = o.reachability.value_or(layout == io::NavSuiteLayout::mrpb);
+  s.reachability_params.goal_radius = s.rules.goal_radius;
   s.loop.time_limit = s.rules.time_limit;
   s.loop.clearance_limit = std::max(s.loop.clearance_limit, s.rules.safety_distance);
   s.model = documented_realistic_model();
@@ -152,6 +154,16 @@ double task_time_limit(const NavSettings& s, double shortest_length, double spee
   return std::max(s.rules.time_limit, NavSettings::kSlackTimes * shortest_length / speed);
 }
 
+nlohmann::json reachability_json(const ReachabilityParams& p, double circumscribed_radius) {
+  return {{"position_step", p.position_step},
+          {"headings", p.headings},
+          {"goal_radius", p.goal_radius},
+          {"sweep_margin", p.sweep_margin},
+          {"max_states", p.max_states},
+          {"relaxation_margin", relaxation_margin(p, circumscribed_radius)},
+          {"motions", "forward and backward, straight and along arcs, and turns on the spot"}};
+}
+
 nlohmann::json settings_json(const NavSettings& s, const BenchNavOptions& o, double speed) {
   nlohmann::json planner;
   visit_planner_fields(s.planner, [&](std::string_view name, const auto& field) {
@@ -164,29 +176,33 @@ nlohmann::json settings_json(const NavSettings& s, const BenchNavOptions& o, dou
   planner["speed"] = speed;
   nlohmann::json footprint = nlohmann::json::array();
   for (const Vec2& v : s.robot.footprint.vertices) footprint.push_back({v.x, v.y});
-  return {{"robot",
-           {{"name", s.robot.name},
-            {"footprint", footprint},
-            {"track_width", s.robot.track_width},
-            {"top_speed", s.robot.top_speed},
-            {"rotational_acceleration", s.robot.rotational_acceleration},
-            {"planner_padding", s.padding}}},
-          {"planner", planner},
-          {"loop",
-           {{"control_rate", s.loop.control_rate},
-            {"replan_rate", s.loop.control_rate / s.loop.ticks_per_replan},
-            {"progress_timeout", s.loop.progress_timeout},
-            {"clearance_limit", s.loop.clearance_limit}}},
-          {"robot_model", io::robot_model_to_json(s.model)},
-          {"noise_seed", o.seed},
-          {"rules",
-           {{"goal_radius", s.rules.goal_radius},
-            {"time_limit", s.barn_time_limit ? nlohmann::json(s.rules.time_limit)
-                                             : nlohmann::json(fmt::format(
-                                                   "max({} s, {} x shortest route / {} m/s)",
-                                                   s.rules.time_limit, NavSettings::kSlackTimes, speed))},
-            {"optimal_speed", s.rules.optimal_speed},
-            {"safety_distance", s.rules.safety_distance}}}};
+  nlohmann::json json = {
+      {"robot",
+       {{"name", s.robot.name},
+        {"footprint", footprint},
+        {"track_width", s.robot.track_width},
+        {"top_speed", s.robot.top_speed},
+        {"rotational_acceleration", s.robot.rotational_acceleration},
+        {"planner_padding", s.padding}}},
+      {"planner", planner},
+      {"loop",
+       {{"control_rate", s.loop.control_rate},
+        {"replan_rate", s.loop.control_rate / s.loop.ticks_per_replan},
+        {"progress_timeout", s.loop.progress_timeout},
+        {"clearance_limit", s.loop.clearance_limit}}},
+      {"robot_model", io::robot_model_to_json(s.model)},
+      {"noise_seed", o.seed},
+      {"rules",
+       {{"goal_radius", s.rules.goal_radius},
+        {"time_limit", s.barn_time_limit ? nlohmann::json(s.rules.time_limit)
+                                         : nlohmann::json(fmt::format(
+                                               "max({} s, {} x shortest route / {} m/s)", s.rules.time_limit,
+                                               NavSettings::kSlackTimes, speed))},
+        {"optimal_speed", s.rules.optimal_speed},
+        {"safety_distance", s.rules.safety_distance}}}};
+  if (s.reachability)
+    json["reachability"] = reachability_json(s.reachability_params, s.robot.footprint.circumscribed_radius());
+  return json;
 }
 
 // One task's run, or why it is invalid.
@@ -200,10 +216,18 @@ struct NavRun {
   NavMetrics metrics;
   std::vector<Vec2> driven;  // the axle midpoint at each tick
   bool crowd = false;        // issue 14 point 2: among people; `collided` then counts contacts while moving
+  // Issue 13 point 7: whether the footprint can reach the goal at all, when asked; a valid task proven
+  // unreachable is not driven.
+  std::optional<ReachabilityResult> reachability;
+  bool unreachable() const {
+    return valid && reachability && reachability->verdict == Reachability::unreachable;
+  }
+  bool was_run() const { return valid && !unreachable(); }
 };
 
 std::string status_of(const NavRun& run) {
   if (!run.valid) return "invalid";
+  if (run.unreachable()) return "unreachable";
   if (run.metrics.success) return "success";
   if (run.metrics.collided) return "collision";
   if (run.result.outcome == LoopOutcome::arrived) return "late";
@@ -222,6 +246,14 @@ NavRun run_task(const io::NavTask& task, const std::shared_ptr<const CollisionMa
     return run;
   }
   run.shortest_length = check.shortest_length;
+  if (s.reachability) {
+    run.reachability =
+        footprint_reachability(map, s.robot.footprint, task.start, task.goal, s.reachability_params);
+    if (run.unreachable()) {
+      run.reason = "the footprint cannot reach the goal: " + run.reachability->reason;
+      return run;
+    }
+  }
   const Planner planner(map, s.planned, s.planner);
   ClosedLoopParams loop = s.loop;
   run.time_limit = loop.time_limit = task_time_limit(s, check.shortest_length, planner.speed_set().speed());
@@ -246,10 +278,28 @@ nlohmann::json optional_number(const std::optional<double>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
+nlohmann::json pose_json(const Pose& pose) {
+  return {{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}};
+}
+
+nlohmann::json reachability_json(const ReachabilityResult& r) {
+  nlohmann::json json = {
+      {"verdict", std::string(to_string(r.verdict))}, {"reason", r.reason}, {"path_states", r.path.states}};
+  if (r.verdict == Reachability::reachable)
+    json.update({{"path_motions", r.path.poses.size() - 1},
+                 {"tightest", pose_json(r.tightest)},
+                 {"tightest_clearance", r.tightest_clearance}});
+  json.update({{"relaxed_states", r.relaxed.states},
+               {"closest", pose_json(r.relaxed.closest)},
+               {"closest_distance", r.relaxed.closest_distance}});
+  return json;
+}
+
 nlohmann::json run_json(const NavRun& run) {
   const NavMetrics& m = run.metrics;
   nlohmann::json json = {{"task", run.task->name}, {"status", status_of(run)}};
-  if (!run.valid) {
+  if (run.reachability) json["reachability"] = reachability_json(*run.reachability);
+  if (!run.was_run()) {
     // Not a run: neither a success nor a failure of the planner.
     json.update({{"success", false},
                  {"collided", false},
@@ -307,8 +357,8 @@ std::string csv_field(const std::string& text) {
 
 std::string run_csv(const NavRun& run) {
   const NavMetrics& m = run.metrics;
-  if (!run.valid)
-    return fmt::format("{},invalid,,,,,,,,,,,,,,,,,,,,,,,{}\n", csv_field(run.task->name),
+  if (!run.was_run())
+    return fmt::format("{},{},,,,,,,,,,,,,,,,,,,,,,,{}\n", csv_field(run.task->name), status_of(run),
                        csv_field(run.reason));
   return fmt::format(
       "{},{},{},{},{},{:.4f},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.6f},{:.6f},{:.4f},{:.4f},{},"
@@ -324,14 +374,20 @@ std::string run_csv(const NavRun& run) {
 // Issue 14 point 2: among people, runs.csv's columns go on with the contacts at rest.
 std::string with_rest_contact(std::string line, const NavRun& run) {
   line.pop_back();  // the newline
-  return line + "," + (run.valid ? (run.result.rest_contact ? "true" : "false") : "") + "\n";
+  return line + "," + (run.was_run() ? (run.result.rest_contact ? "true" : "false") : "") + "\n";
+}
+
+// Issue 13 point 7: with --reachability, the verdict in a last column.
+std::string with_reachability(std::string line, const NavRun& run) {
+  line.pop_back();  // the newline
+  return line + "," + (run.reachability ? std::string(to_string(run.reachability->verdict)) : "") + "\n";
 }
 
 // The worst failures first: collisions, then the furthest from the goal at the end.
 std::vector<const NavRun*> worst_failures(const std::vector<NavRun>& runs) {
   std::vector<const NavRun*> failed;
   for (const NavRun& run : runs)
-    if (run.valid && !run.metrics.success) failed.push_back(&run);
+    if (run.was_run() && !run.metrics.success) failed.push_back(&run);
   std::stable_sort(failed.begin(), failed.end(), [](const NavRun* a, const NavRun* b) {
     if (a->metrics.collided != b->metrics.collided) return a->metrics.collided;
     return a->metrics.final_distance > b->metrics.final_distance;
@@ -470,20 +526,26 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
       std::ref(progress), nullptr);
   const double seconds = progress.finish();
 
-  int valid = 0, success = 0, collided = 0, timeout = 0, invalid = 0, cycles = 0;
+  int valid = 0, success = 0, collided = 0, timeout = 0, invalid = 0, unreachable = 0, cycles = 0;
   double score = 0.0, time_to_goal = 0.0, planning = 0.0, planning_max = 0.0, unsafe = 0.0;
   std::map<std::string, int> statuses;
   nlohmann::json runs_json = nlohmann::json::array();
   std::string csv = kCsvHeader;
   const bool crowd = o.crowd.wanted();
   if (crowd) csv = csv.substr(0, csv.size() - 1) + ",rest_contact\n";
+  if (settings.reachability) csv = csv.substr(0, csv.size() - 1) + ",reachability\n";
   int rest_contacts = 0;
   for (const NavRun& run : runs) {
     ++statuses[status_of(run)];
     runs_json.push_back(run_json(run));
-    csv += crowd ? with_rest_contact(run_csv(run), run) : run_csv(run);
+    const std::string line = crowd ? with_rest_contact(run_csv(run), run) : run_csv(run);
+    csv += settings.reachability ? with_reachability(line, run) : line;
     if (!run.valid) {
       ++invalid;
+      continue;
+    }
+    if (run.unreachable()) {
+      ++unreachable;
       continue;
     }
     ++valid;
@@ -516,6 +578,9 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
       {"jobs", jobs},
       {"seconds", seconds},
       {"runs", runs_json}};
+  // Issue 13 point 7: tasks that the footprint provably cannot reach, counted apart from `valid` (the rates'
+  // base) and from `invalid`.
+  if (settings.reachability) json["unreachable"] = unreachable;
   if (crowd) {
     json["people"] = o.crowd.people.value_or(0);
     json["unmapped"] = o.crowd.unmapped.value_or(0);
@@ -533,13 +598,15 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
   std::string counts;
   for (const auto& [status, n] : statuses)
     counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, status);
-  print_line(
-      context.out,
-      fmt::format("bench-nav {}: {} tasks ({} invalid): success {:.3f}, collision {:.3f}{}, timeout {:.3f}, "
-                  "mean score {:.3f}, planning {:.3f} ms a cycle; {}",
-                  suite_name, selected.size(), invalid, share(success), share(collided),
-                  crowd ? fmt::format(" (while moving; contact at rest {:.3f})", share(rest_contacts)) : "",
-                  share(timeout), share(score), cycles > 0 ? 1e3 * planning / cycles : 0.0, counts));
+  print_line(context.out,
+             fmt::format(
+                 "bench-nav {}: {} tasks ({} invalid{}): success {:.3f}, collision {:.3f}{}, timeout {:.3f}, "
+                 "mean score {:.3f}, planning {:.3f} ms a cycle; {}",
+                 suite_name, selected.size(), invalid,
+                 settings.reachability ? fmt::format(", {} unreachable", unreachable) : "", share(success),
+                 share(collided),
+                 crowd ? fmt::format(" (while moving; contact at rest {:.3f})", share(rest_contacts)) : "",
+                 share(timeout), share(score), cycles > 0 ? 1e3 * planning / cycles : 0.0, counts));
   print_line(context.out, fmt::format("bench-nav: {:.1f} s on {} threads; wrote summary.json, runs.csv and "
                                       "failures.png in {}/",
                                       seconds, jobs, out.directory().string()));
@@ -579,6 +646,12 @@ void add_bench_nav_command(CLI::App& app, Context& context) {
       "Seed of the wheels' noise (and of the crowd, with --people or --unmapped); task N uses its "
       "own seed drawn from it");
   add_crowd_options(*cmd, o->crowd);
+  cmd->add_option_function<std::string>(
+         "--reachability", [o](const std::string& value) { o->reachability = value == "on"; },
+         "on: before driving a task, prove whether the robot's footprint can reach the goal at all (a "
+         "search over x, y and heading); one proven unreachable is not driven and counts as unreachable "
+         "(default: on for mrpb, off elsewhere)")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--set", o->planner_settings,
                   "KEY=VALUE: a planner setting by its scenario name (pivot_recovery=true, "
                   "faster_speed_set=1, ...), after the suite's defaults; repeatable")

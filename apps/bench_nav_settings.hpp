@@ -11,6 +11,7 @@
 
 #include "crowd_options.hpp"
 #include "tentacles/closed_loop.hpp"
+#include "tentacles/footprint_reachability.hpp"
 #include "tentacles/io/nav_tasks.hpp"
 #include "tentacles/nav_metrics.hpp"
 #include "tentacles/planner_config.hpp"
@@ -32,6 +33,7 @@ struct BenchNavOptions {
   std::string out;
   std::vector<std::string> planner_settings;  // --set KEY=VALUE, PlannerConfig's fields by name
   CrowdOptions crowd;  // issue 14 point 2: --people, --unmapped, seeded per task as the noise is
+  std::optional<bool> reachability;  // issue 13 point 7: --reachability on|off (default: on for mrpb)
 };
 
 // Every setting of a benchmark run, in one place; summary.json writes all of them.
@@ -47,6 +49,11 @@ struct NavSettings {
   // kSlackTimes the shortest route driven at the speed set's speed.
   bool barn_time_limit = true;
   static constexpr double kSlackTimes = 4.0;
+  // Issue 13 point 7 (MRPB): before a valid task is driven, whether the robot's own footprint can reach the
+  // goal at all (footprint_reachability.hpp, within the rules' goal radius); one proven unreachable is not
+  // driven and counts apart, as `unreachable`. On for mrpb, off elsewhere (--reachability).
+  bool reachability = false;
+  ReachabilityParams reachability_params;
 };
 
 /// The settings of a run of `o` on a suite of `layout`: the robot (o.robot, else the Jackal on BARN and Norma

@@ -25,6 +25,8 @@ add_executable(tentacles_tests
   # Issue 13 point 4 (a): the speed transient.
   test_speed_transient.cpp
   test_mrpb.cpp
+  # Issue 13 point 7: whether the footprint can reach the goal at all.
+  test_footprint_reachability.cpp
   # Issue 14 point 2: pedestrians, unmapped obstacles, the simulated laser.
   test_crowd.cpp
   # Issue 14 points 1 and 6: the live obstacle layer.
