@@ -124,6 +124,9 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   for (const std::string& setting : o.planner_settings) apply_planner_setting(s.planner, setting);
   s.reachability = o.reachability.value_or(layout == io::NavSuiteLayout::mrpb);
   s.reachability_params.goal_radius = s.rules.goal_radius;
+  // MRPB's reachable tasks need at most 20 000 states of the path search (5 cm, 5°); one that the search
+  // cannot settle would take minutes and gigabytes to 1e7 states.
+  s.reachability_params.max_states = 2'000'000;
   s.loop.time_limit = s.rules.time_limit;
   s.loop.clearance_limit = std::max(s.loop.clearance_limit, s.rules.safety_distance);
   s.model = documented_realistic_model();

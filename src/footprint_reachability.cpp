@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <queue>
+#include <unordered_set>
 
 #include "check.hpp"
 #include "tentacles/angles.hpp"
@@ -260,7 +261,7 @@ FootprintPath find_footprint_path(std::shared_ptr<const CollisionMap> map, const
     const double straight = std::hypot(pose.x - goal.x, pose.y - goal.y);
     return std::max(0.0, (std::isfinite(cost) ? cost : 1e3 + straight) - params.goal_radius);
   };
-  // Long enough that a straight drive always leaves its lattice cell (whose diagonal is step·√2).
+  // Long enough that a straight drive always leaves its cell.
   const double length = 1.5 * params.position_step;
 
   struct Node {
@@ -271,14 +272,32 @@ FootprintPath find_footprint_path(std::shared_ptr<const CollisionMap> map, const
     int8_t grown_free = -1;  // whether the footprint grown by sweep_margin is free there (-1: not known)
   };
   std::vector<Node> nodes;
-  std::vector<std::uint8_t> kept(static_cast<std::size_t>(lattice.size()), 0);
+  // One pose kept a cell of the heading's own frame: `position_step` along the heading, a quarter of it
+  // across. Cells of the map's frame would let the first pose in each cell (often one turned on the spot
+  // from a neighbouring heading) shadow the poses that creep sideways while they drive, which a chair
+  // needs to line up in a narrow corridor.
+  struct Cell {
+    std::int64_t along, across;
+    int heading;
+    bool operator==(const Cell&) const = default;
+  };
+  struct CellHash {
+    std::size_t operator()(const Cell& c) const {
+      return std::hash<std::int64_t>()(c.along * 1000003 + c.across * 7919 + c.heading);
+    }
+  };
+  std::unordered_set<Cell, CellHash> kept;
+  auto cell_of = [&](const Pose& pose, int heading) {
+    const double theta = lattice.heading(heading);
+    const double along = pose.x * std::cos(theta) + pose.y * std::sin(theta);
+    const double across = -pose.x * std::sin(theta) + pose.y * std::cos(theta);
+    return Cell{static_cast<std::int64_t>(std::floor(along / params.position_step)),
+                static_cast<std::int64_t>(std::floor(across / (0.25 * params.position_step))), heading};
+  };
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   auto keep = [&](const Pose& pose, int heading, int parent, double cost, int8_t grown_free) {
-    std::uint8_t& k = kept[static_cast<std::size_t>(
-        lattice.index(lattice.nearest_i(pose.x), lattice.nearest_j(pose.y), heading))];
-    if (k) return false;
-    k = 1;
+    if (!kept.insert(cell_of(pose, heading)).second) return false;
     ++result.states;
     nodes.push_back({pose, heading, parent, cost, grown_free});
     open.push({cost + 2.0 * to_go(pose), static_cast<int>(nodes.size()) - 1});
@@ -307,9 +326,7 @@ FootprintPath find_footprint_path(std::shared_ptr<const CollisionMap> map, const
       if (turn != 0) motion.turn = wrap_angle(lattice.heading(heading) - node.pose.theta);
       Pose end = motion.at(node.pose, 1.0);
       if (motion.turn != 0.0) end.theta = lattice.heading(heading);
-      if (kept[static_cast<std::size_t>(
-              lattice.index(lattice.nearest_i(end.x), lattice.nearest_j(end.y), heading))])
-        continue;
+      if (kept.count(cell_of(end, heading))) continue;
       const double travel = motion.travel(radius);
       int8_t end_grown_free = -1;
       if (!(clearance > travel)) {

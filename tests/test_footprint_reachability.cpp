@@ -216,11 +216,15 @@ TEST(FootprintReachability, VerdictsHoldOnRandomWorlds) {
       ReachabilityParams finer = params;
       finer.position_step = 0.05;
       finer.headings = 72;
+      finer.max_states = 200'000;  // the worlds are 5 m: a search that gives up has searched their free poses
       EXPECT_FALSE(find_footprint_path(map, robot.footprint, start, goal, finer).found) << n;
     } else {
       ++unknown;
     }
   }
+  RecordProperty("reachable", reachable);
+  RecordProperty("unreachable", unreachable);
+  RecordProperty("unknown", unknown);
   EXPECT_GE(reachable, 8) << unreachable << " unreachable, " << unknown << " unknown";
   EXPECT_GE(unreachable, 3) << reachable << " reachable, " << unknown << " unknown";
 }

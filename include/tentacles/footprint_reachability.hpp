@@ -19,7 +19,7 @@ namespace tentacles {
 // lattice answer it, each sound for its own verdict:
 //  - reachable: a path of such motions, each swept with the whole footprint (no gap between checks), found
 //    by a best-first search guided by a route's cost-to-go (a hybrid-A* search: poses exact, one kept a
-//    lattice cell);
+//    cell of position_step along its heading and a quarter of it across, and heading_step);
 //  - unreachable: a relaxation that holds every real motion. Each pose maps to its nearest lattice pose, no
 //    footprint point moving more than δ = step·√2/2 + 2R·sin(heading_step/4) (R the footprint's
 //    circumscribed radius); so wherever the footprint is free, the footprint shrunk by δ is free at the
@@ -42,10 +42,10 @@ struct ReachabilityParams {
   // The path search checks each motion on samples so close that no footprint point moves more than twice
   // this between two, each with the footprint grown by it [m], in [0.0005, 0.05].
   double sweep_margin = 0.002;
-  // Each search gives up (unknown) after this many lattice states, in 1..4e9 (the path search keeps about
-  // 60 bytes a state, the relaxed one 9); the lattice itself (a byte a state) must have at most
+  // Each search gives up (unknown) after this many states, in 1..4e9 (the path search keeps about 120 bytes
+  // a state, the relaxed one 9); the relaxed search's lattice (a byte a state) must have at most
   // kMaxReachabilityStates states.
-  std::int64_t max_states = 20'000'000;
+  std::int64_t max_states = 10'000'000;
 };
 
 /// The most lattice states (cells x cells x headings) a search is built on: 1e9 (a byte each).
