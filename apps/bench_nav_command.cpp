@@ -127,6 +127,8 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
   // MRPB's reachable tasks need at most 20 000 states of the path search (5 cm, 5°); one that the search
   // cannot settle would take minutes and gigabytes to 1e7 states.
   s.reachability_params.max_states = 2'000'000;
+  if (o.reachability_step) s.reachability_params.position_step = *o.reachability_step;
+  if (o.reachability_headings) s.reachability_params.headings = *o.reachability_headings;
   s.loop.time_limit = s.rules.time_limit;
   s.loop.clearance_limit = std::max(s.loop.clearance_limit, s.rules.safety_distance);
   s.model = documented_realistic_model();
@@ -288,6 +290,8 @@ nlohmann::json pose_json(const Pose& pose) {
 nlohmann::json reachability_json(const ReachabilityResult& r) {
   nlohmann::json json = {
       {"verdict", std::string(to_string(r.verdict))}, {"reason", r.reason}, {"path_states", r.path.states}};
+  if (r.verdict == Reachability::unknown && r.relaxed.goal_reached)
+    json.update({{"path_closest", pose_json(r.path.closest)}, {"path_closest_distance", r.path.closest_distance}});
   if (r.verdict == Reachability::reachable)
     json.update({{"path_motions", r.path.poses.size() - 1},
                  {"tightest", pose_json(r.tightest)},
@@ -655,6 +659,13 @@ void add_bench_nav_command(CLI::App& app, Context& context) {
          "search over x, y and heading); one proven unreachable is not driven and counts as unreachable "
          "(default: on for mrpb, off elsewhere)")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--reachability-step", o->reachability_step,
+                  "The reachability lattice's step in x and y [m], in [0.005, 1] (default 0.05): finer proves "
+                  "more, at a cost")
+      ->check(number_in("--reachability-step", Range{0.005, 1.0, false, false, "m"}));
+  cmd->add_option("--reachability-headings", o->reachability_headings,
+                  "The reachability lattice's headings over a turn, 8..1440 (default 72, 5 degrees apart)")
+      ->transform(whole_number_in("--reachability-headings", 8, 1440));
   cmd->add_option("--set", o->planner_settings,
                   "KEY=VALUE: a planner setting by its scenario name (pivot_recovery=true, "
                   "faster_speed_set=1, ...), after the suite's defaults; repeatable")

@@ -34,6 +34,8 @@ struct BenchNavOptions {
   std::vector<std::string> planner_settings;  // --set KEY=VALUE, PlannerConfig's fields by name
   CrowdOptions crowd;  // issue 14 point 2: --people, --unmapped, seeded per task as the noise is
   std::optional<bool> reachability;  // issue 13 point 7: --reachability on|off (default: on for mrpb)
+  std::optional<double> reachability_step;   // --reachability-step [m]
+  std::optional<int> reachability_headings;  // --reachability-headings
 };
 
 // Every setting of a benchmark run, in one place; summary.json writes all of them.

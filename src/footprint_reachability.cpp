@@ -299,6 +299,8 @@ FootprintPath find_footprint_path(std::shared_ptr<const CollisionMap> map, const
   auto keep = [&](const Pose& pose, int heading, int parent, double cost, int8_t grown_free) {
     if (!kept.insert(cell_of(pose, heading)).second) return false;
     ++result.states;
+    const double distance = std::hypot(pose.x - goal.x, pose.y - goal.y);
+    if (nodes.empty() || distance < result.closest_distance) result.closest = pose, result.closest_distance = distance;
     nodes.push_back({pose, heading, parent, cost, grown_free});
     open.push({cost + 2.0 * to_go(pose), static_cast<int>(nodes.size()) - 1});
     return true;

@@ -95,6 +95,57 @@ TEST(CliBenchNav, WritesRunsSummaryAndFigureTheSameForAnyNumberOfJobs) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 13 point 7: an L-corner between corridors 0.70 m wide (0.05 m cells), which the inscribed disc's
+// route passes but Norma's 0.635 x 0.915 m rectangle cannot turn (it needs 0.7725 m: L <= 2 (a √2 - w)):
+// with --reachability on, the task beyond the corner is proven unreachable (on a 2 cm, 2° lattice), not
+// driven, and counted apart; the short one before the corner is proven reachable and driven.
+TEST(CliBenchNav, ATaskTheFootprintCannotReachIsUnreachable) {
+  const auto dir = test::fresh_directory("bench-nav-unreachable");
+  const int cells = 70;  // 3.5 m
+  std::string pixels(cells * cells, static_cast<char>(0));
+  auto carve = [&](double x0, double y0, double x1, double y1) {
+    for (int j = static_cast<int>(std::lround(y0 / 0.05)); j < std::lround(y1 / 0.05); ++j)
+      for (int i = static_cast<int>(std::lround(x0 / 0.05)); i < std::lround(x1 / 0.05); ++i)
+        pixels[static_cast<std::size_t>((cells - 1 - j) * cells + i)] = static_cast<char>(254);
+  };
+  carve(0.25, 0.5, 2.7, 1.2);  // the horizontal leg
+  carve(2.0, 0.5, 2.7, 3.4);   // the vertical leg
+  std::ofstream(dir / "corner.pgm", std::ios::binary) << "P5\n" << cells << " " << cells << "\n255\n" << pixels;
+  std::ofstream(dir / "corner.yaml") << "image: corner.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
+                                        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  std::ofstream(dir / "tasks.csv") << "map,start_x,start_y,start_yaw,goal_x,goal_y\n"
+                                      "corner,0.9,0.85,0,2.35,3.0\ncorner,0.9,0.85,0,2.0,0.85\n";
+  const auto r = run_tentacles({"bench-nav", "--suite", dir.string(), "--reachability", "on",
+                                "--reachability-step", "0.02", "--reachability-headings", "180", "--out",
+                                (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(0 invalid, 1 unreachable)"), std::string::npos) << r.out;
+  const auto json = read_json(dir / "out" / "summary.json");
+  EXPECT_EQ(json["unreachable"], 1);
+  EXPECT_EQ(json["invalid"], 0);
+  EXPECT_EQ(json["valid"], 1);
+  const auto& runs = json["runs"];
+  EXPECT_EQ(runs[0]["status"], "unreachable") << runs[0];
+  EXPECT_EQ(runs[0]["reachability"]["verdict"], "unreachable");
+  EXPECT_EQ(runs[0]["time"], nullptr);
+  EXPECT_NE(runs[0]["reason"].get<std::string>().find("the footprint cannot reach the goal"), std::string::npos);
+  EXPECT_EQ(runs[1]["reachability"]["verdict"], "reachable") << runs[1];
+  EXPECT_NE(runs[1]["status"], "unreachable");
+  EXPECT_GT(runs[1]["planning_cycles"].get<int>(), 0);
+  EXPECT_EQ(json["settings"]["reachability"]["headings"], 180);
+  const std::string csv = read_text(dir / "out" / "runs.csv");
+  EXPECT_NE(csv.find(",reachability\n"), std::string::npos);
+  EXPECT_NE(csv.find("corner:1,unreachable,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",reachable\n"), std::string::npos) << csv;
+  // Off, the default for a folder: nothing says reachability.
+  const auto off = run_tentacles({"bench-nav", "--suite", dir.string(), "--tasks", "1", "--out", (dir / "off").string()});
+  ASSERT_EQ(off.exit_code, 0) << off.err;
+  const auto plain = read_json(dir / "off" / "summary.json");
+  EXPECT_FALSE(plain.contains("unreachable"));
+  EXPECT_FALSE(plain["runs"][0].contains("reachability"));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliBenchNav, RejectsBadTaskFilesInOneLineAndWritesNothing) {
   const auto dir = test::fresh_directory("bench-nav-bad");
   const auto out = dir / "out";

@@ -72,6 +72,10 @@ struct FootprintPath {
   std::vector<Pose> poses;
   std::int64_t states = 0;  // lattice cells the search kept a pose in
   bool exhausted = false;   // every pose that its motions reach was searched (the search is not complete)
+  // The kept pose whose axle midpoint came nearest to the goal, and that distance [m]: where a search that
+  // found nothing got stuck.
+  Pose closest;
+  double closest_distance = 0.0;
 };
 
 /// The relaxed search's result.
