@@ -122,7 +122,7 @@ NavSettings nav_settings(const BenchNavOptions& o, io::NavSuiteLayout layout) {
     s.planner.pattern.length_scale = 0.04;
   }
   for (const std::string& setting : o.planner_settings) apply_planner_setting(s.planner, setting);
-  s.reachability = o.reachability.value_or(layout == io::NavSuiteLayout::mrpb);
+  s.reachability = o.reachability.value_or(false);
   s.reachability_params.goal_radius = s.rules.goal_radius;
   // MRPB's reachable tasks need at most 20 000 states of the path search (5 cm, 5°); one that the search
   // cannot settle would take minutes and gigabytes to 1e7 states.
@@ -657,7 +657,7 @@ void add_bench_nav_command(CLI::App& app, Context& context) {
          "--reachability", [o](const std::string& value) { o->reachability = value == "on"; },
          "on: before driving a task, prove whether the robot's footprint can reach the goal at all (a "
          "search over x, y and heading); one proven unreachable is not driven and counts as unreachable "
-         "(default: on for mrpb, off elsewhere)")
+         "(default: off; it changes no MRPB outcome at the default lattice and costs up to a minute a task)")
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--reachability-step", o->reachability_step,
                   "The reachability lattice's step in x and y [m], in [0.005, 1] (default 0.05): finer proves "

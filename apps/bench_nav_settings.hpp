@@ -33,7 +33,7 @@ struct BenchNavOptions {
   std::string out;
   std::vector<std::string> planner_settings;  // --set KEY=VALUE, PlannerConfig's fields by name
   CrowdOptions crowd;  // issue 14 point 2: --people, --unmapped, seeded per task as the noise is
-  std::optional<bool> reachability;  // issue 13 point 7: --reachability on|off (default: on for mrpb)
+  std::optional<bool> reachability;  // issue 13 point 7: --reachability on|off (default: off)
   std::optional<double> reachability_step;   // --reachability-step [m]
   std::optional<int> reachability_headings;  // --reachability-headings
 };
@@ -53,7 +53,7 @@ struct NavSettings {
   static constexpr double kSlackTimes = 4.0;
   // Issue 13 point 7 (MRPB): before a valid task is driven, whether the robot's own footprint can reach the
   // goal at all (footprint_reachability.hpp, within the rules' goal radius); one proven unreachable is not
-  // driven and counts apart, as `unreachable`. On for mrpb, off elsewhere (--reachability).
+  // driven and counts apart, as `unreachable`. Off unless asked for (--reachability on).
   bool reachability = false;
   ReachabilityParams reachability_params;
 };
