@@ -75,6 +75,7 @@ add_library(tentacles
   # Issue 14 point 1: range scans and the live obstacle layer.
   src/range_scan.cpp
   src/live_layer.cpp
+  src/moving_obstacles.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC

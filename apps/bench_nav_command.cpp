@@ -200,6 +200,7 @@ struct NavRun {
   NavMetrics metrics;
   std::vector<Vec2> driven;  // the axle midpoint at each tick
   bool crowd = false;        // issue 14 point 2: among people; `collided` then counts contacts while moving
+  bool predict = false;      // issue 14 point 3: with CrowdLoopParams::predict
 };
 
 std::string status_of(const NavRun& run) {
@@ -234,6 +235,7 @@ NavRun run_task(const io::NavTask& task, const std::shared_ptr<const CollisionMa
     loop.crowd = crowd_loop_params(
         crowd, *map, crowd_route(map, s.robot, {task.start.x, task.start.y}, task.goal), noise_seed, s.robot);
   run.crowd = loop.crowd.has_value();
+  run.predict = run.crowd && loop.crowd->predict;
   std::vector<LoopTick> trace;
   run.result = drive_closed_loop(planner, truth, {task.start, 0.0}, task.goal, model, loop, &trace);
   run.metrics = nav_metrics(run.result, trace, task.goal, check.shortest_length, rules);
@@ -285,6 +287,9 @@ nlohmann::json run_json(const NavRun& run) {
     json.update({{"rest_contact", run.result.rest_contact.has_value()},
                  {"scans", run.result.scans},
                  {"yield_steps", run.result.yield_steps}});
+    if (run.predict)
+      json.update({{"predicted_steps", run.result.predicted_steps},
+                   {"predicted_vetoes", run.result.predicted_vetoes}});
     for (const auto& [name, contact] : {std::pair{"moving_contact", &run.result.moving_contact},
                                         std::pair{"first_rest_contact", &run.result.rest_contact}})
       if (*contact)
@@ -428,9 +433,7 @@ std::filesystem::path suite_directory(const BenchNavOptions& o) {
 void run_bench_nav(const BenchNavOptions& o, Context& context) {
   naming_option("--method", [&] { parse_method(o.method); });
   naming_option("--heuristic", [&] { parse_heuristic(o.heuristic); });
-  if ((o.crowd.slow_distance || o.crowd.yield_distance) && !o.crowd.wanted())
-    throw UsageError(std::string(o.crowd.slow_distance ? "--slow-distance" : "--yield-distance") +
-                     " needs --people or --unmapped");
+  require_crowd_for_options(o.crowd);
   const io::NavSuite suite = io::read_nav_suite(suite_directory(o));
   std::vector<int> selected;
   const int count = static_cast<int>(suite.tasks.size());

@@ -46,6 +46,16 @@ void add_crowd_options(CLI::App& command, CrowdOptions& o) {
                   "With --people or --unmapped: stand still while a live mark that moved lies within this "
                   "distance, and 1 s after [m] (default 0: never)")
       ->transform(number_in("--yield-distance", Range{0.0, kMaxCrowdObstacleSize, false, false, "m"}));
+  command.add_flag("--predict", o.predict,
+                   "With --people or --unmapped: track what moves in the laser's returns and keep the "
+                   "candidates clear of where it will be (predicted_contact)");
+}
+
+void require_crowd_for_options(const CrowdOptions& o) {
+  if (o.wanted()) return;
+  if (o.slow_distance) throw UsageError("--slow-distance needs --people or --unmapped");
+  if (o.yield_distance) throw UsageError("--yield-distance needs --people or --unmapped");
+  if (o.predict) throw UsageError("--predict needs --people or --unmapped");
 }
 
 CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map,
@@ -73,6 +83,7 @@ CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map
   loop.lidar.seed = seed;
   if (o.slow_distance) loop.slow_distance = *o.slow_distance;
   if (o.yield_distance) loop.yield_distance = *o.yield_distance;
+  loop.predict = o.predict;
   return loop;
 }
 

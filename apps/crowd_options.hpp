@@ -1,6 +1,7 @@
 #pragma once
 
-// Issue 14 point 2: --people N --unmapped N (and --slow-distance M), which the closed-loop runs (simulate
+// Issue 14 points 2-3: --people N --unmapped N (and --slow-distance M, --yield-distance M, --predict), which
+// the closed-loop runs (simulate
 // --loop receding) and bench-nav share; --seed seeds the crowd.
 
 #include <CLI/CLI.hpp>
@@ -17,8 +18,13 @@ struct CrowdOptions {
   std::optional<int> unmapped;
   std::optional<double> slow_distance;   // [m]
   std::optional<double> yield_distance;  // [m]
+  bool predict = false;                  // CrowdLoopParams::predict
   bool wanted() const { return people.has_value() || unmapped.has_value(); }
 };
+
+/// Throws UsageError naming --slow-distance, --yield-distance or --predict when one is given without a crowd
+/// (--people or --unmapped).
+void require_crowd_for_options(const CrowdOptions& options);
 
 /// The chair's way from `start` to `goal` for placing the crowd: the route's path on `map` for the robot's
 /// inscribed radius (route_path), every tenth point of it, or the straight segment where no route reaches

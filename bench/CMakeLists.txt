@@ -6,6 +6,8 @@ add_executable(tentacles_bench
   bench_route.cpp
   # Issue 14 point 1: the live obstacle layer.
   bench_live_layer.cpp
+  # Issue 14 point 3: the tracker and the prediction.
+  bench_moving_obstacles.cpp
 )
 target_link_libraries(tentacles_bench PRIVATE tentacles::tentacles benchmark::benchmark benchmark::benchmark_main)
 

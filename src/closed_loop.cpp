@@ -68,6 +68,8 @@ void validate(const ClosedLoopParams& p) {
     detail::require_in("slow_distance", p.crowd->slow_distance, 0.0, kMaxCrowdObstacleSize, "m");
     detail::require_in("yield_distance", p.crowd->yield_distance, 0.0, kMaxCrowdObstacleSize, "m");
     detail::require_in("yield_time", p.crowd->yield_time, 0.0, kMaxPause, "s");
+    validate(p.crowd->tracker);
+    validate(p.crowd->prediction);
   }
 }
 
@@ -198,6 +200,9 @@ class Forecast {
   }
 
   double latency() const { return latency_; }
+  /// How late the robot answers a command: the latency and the motor lag; the state that a planning step
+  /// plans from is predicted this far ahead [s].
+  double delay() const { return delay_; }
 
   /// What to send at `tick` under a decision (none: stop). The yaw rate ramps at α from the last one sent to
   /// a moving robot, or after a stop from the yaw rate that the robot is asked for (the node ramps from the
@@ -414,6 +419,8 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   std::shared_ptr<const World> seen_world;
   std::optional<LiveObstacleLayer> layer;
   std::optional<Planner> seeing;  // `planner` (or its slower set) on the merged map, replaced each step
+  std::optional<MovingObstacleTracker> tracker;        // with CrowdLoopParams::predict
+  std::shared_ptr<const PredictedContact> prediction;  // the latest step's
   if (crowd) {
     crowd_truth.crowd = &crowd->crowd;
     crowd_truth.moving_speed = crowd->moving_speed;
@@ -422,6 +429,7 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     seen_world = std::make_shared<const World>(planner.checker().map().world());
     layer.emplace(seen_world, crowd->layer);
     seeing.emplace(planner.with_map(layer->merged()));
+    if (crowd->predict) tracker.emplace(layer->static_map(), crowd->tracker);
   }
   FootprintMonitor monitor(truth, params.clearance_limit, reach, result, crowd_truth);
 
@@ -477,7 +485,19 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     const SessionUpdate update = session.update(
         input,
         [&](const VelocityCommand& decision, const Tentacle& tentacle) {
-          return drives_free(state, tick, decision, session.planner().checker(), &tentacle);
+          if (!drives_free(state, tick, decision, session.planner().checker(), &tentacle)) return false;
+          // Point 3: what the robot drives until the next decision takes effect, and the stop after it.
+          if (prediction) {
+            const double horizon = params.ticks_per_replan * period + forecast.delay();
+            const double until = std::min(tentacle.length(), tentacle.speed() * horizon);
+            const Planner& p = session.planner();
+            if (!prediction->check_tentacle(tentacle, until, p.checker().robot().footprint, p.config())
+                     .passed()) {
+              ++result.predicted_vetoes;
+              return false;
+            }
+          }
+          return true;
         },
         // Issue 13 points 5 and 7: with the checker that the session checked the manoeuvre with.
         [&](const VelocityCommand& turn) {
@@ -541,8 +561,9 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   std::vector<std::int8_t> old_marks, older_marks;  // the live grid one and two scans ago
   double yield_until = -INFINITY;                   // [s]
   auto see = [&](const RobotState& now) {
-    layer->integrate(simulate_scan(*seen_world, crowd->crowd, now.pose, now.time, crowd->lidar,
-                                   static_cast<std::uint64_t>(result.scans)));
+    const RangeScan scan = simulate_scan(*seen_world, crowd->crowd, now.pose, now.time, crowd->lidar,
+                                         static_cast<std::uint64_t>(result.scans));
+    layer->integrate(scan);
     ++result.scans;
     const Planner* base = &planner;
     if (crowd->slow_distance > 0.0 && planner.slower() &&
@@ -551,6 +572,14 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
       ++result.slow_steps;
     }
     *seeing = base->with_map(layer->merged());
+    if (tracker) {
+      tracker->update(scan);
+      std::vector<Track> moving = tracker->moving(crowd->prediction.min_speed);
+      if (!moving.empty()) ++result.predicted_steps;
+      prediction = std::make_shared<const PredictedContact>(std::move(moving), now.time,
+                                                            now.time + forecast.delay(), crowd->prediction);
+      *seeing = seeing->with_prerequisite(prediction);
+    }
     // Point 3, yielding: a mark that moved (see moved_mark_near) near the chair makes it stand still a while.
     if (crowd->yield_distance > 0.0) {
       if (moved_mark_near(*layer, older_marks, now.pose, crowd->yield_distance))

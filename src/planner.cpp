@@ -276,6 +276,47 @@ Planner Planner::with_map(std::shared_ptr<const CollisionMap> map) const {
   return planner;
 }
 
+Planner Planner::with_prerequisite(std::shared_ptr<const Prerequisite> prerequisite) const {
+  if (!prerequisite) throw InvalidArgument("prerequisite: must not be null");
+  Planner planner = *this;
+  auto& stage =
+      prerequisite->stage() == SelectionStage::prerequisite ? planner.prerequisites_ : planner.look_aheads_;
+  const auto same = std::find_if(stage.begin(), stage.end(),
+                                 [&](const auto& p) { return p->name() == prerequisite->name(); });
+  std::vector<EliminationReason> reasons = prerequisite->reasons();
+  if (same != stage.end()) {
+    const std::vector<EliminationReason> replaced = (*same)->reasons();
+    const bool alike = std::equal(reasons.begin(), reasons.end(), replaced.begin(), replaced.end(),
+                                  [](const auto& x, const auto& y) { return x.name == y.name; });
+    if (!alike)
+      throw InvalidArgument(fmt::format("prerequisite {}: its reasons must be those of the one it replaces",
+                                        prerequisite->name()));
+    *same = prerequisite;
+  } else {
+    for (std::size_t j = 0; j < reasons.size(); ++j) {
+      const std::string field = fmt::format("prerequisite {}: reasons[{}]", prerequisite->name(), j);
+      validate(reasons[j], field);
+      if (std::any_of(planner.empty_tally_.reasons.begin(), planner.empty_tally_.reasons.end(),
+                      [&](const ReasonCount& r) { return r.reason.name == reasons[j].name; }))
+        throw InvalidArgument(fmt::format("{}.name = \"{}\": must be unique: another prerequisite gives it",
+                                          field, reasons[j].name));
+    }
+    // The tally lists the reasons stage by stage, in the prerequisites' order: the new ones after the last of
+    // their stage.
+    auto& tally = planner.empty_tally_.reasons;
+    auto at = tally.end();
+    if (prerequisite->stage() == SelectionStage::prerequisite)
+      at = std::find_if(tally.begin(), tally.end(),
+                        [](const ReasonCount& r) { return r.stage != SelectionStage::prerequisite; });
+    for (EliminationReason& reason : reasons)
+      at = std::next(tally.insert(at, {std::move(reason), prerequisite->stage(), 0}));
+    stage.push_back(prerequisite);
+  }
+  if (slower_) planner.slower_ = std::make_shared<const Planner>(slower_->with_prerequisite(prerequisite));
+  if (faster_) planner.faster_ = std::make_shared<const Planner>(faster_->with_prerequisite(prerequisite));
+  return planner;
+}
+
 std::shared_ptr<const RouteField> Planner::route(Vec2 destination) const {
   if (!routes_) return nullptr;
   return routes_->get(destination);

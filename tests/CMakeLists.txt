@@ -29,6 +29,8 @@ add_executable(tentacles_tests
   test_crowd.cpp
   # Issue 14 points 1 and 6: the live obstacle layer.
   test_live_layer.cpp
+  # Issue 14 point 3: moving obstacles tracked and predicted.
+  test_moving_obstacles.cpp
 )
 target_link_libraries(tentacles_tests PRIVATE tentacles::tentacles GTest::gtest GTest::gtest_main)
 gtest_discover_tests(tentacles_tests DISCOVERY_TIMEOUT 60)

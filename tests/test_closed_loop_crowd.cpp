@@ -62,6 +62,11 @@ struct SteppingIn {
   }
 };
 
+// The crossings of the prediction's test: where the walker crosses y = 5, and when.
+constexpr std::uint64_t kCrossingSeeds = 4;
+constexpr double kCrossingX[kCrossingSeeds] = {3.6, 3.8, 4.0, 4.2};  // [m]
+constexpr double kCrossingAt = 8.0;                                  // [s]
+
 // The pedestrian steps in 2 m ahead of the chair's axle: the blind control run drives into it while moving.
 // The chair that sees stops short of it, or steers round it, and never touches it while moving; then it goes
 // on and arrives.
@@ -148,6 +153,40 @@ TEST(CrowdClosedLoop, InTheCorridorAmongPeopleNoSeedCollidesWhileMoving) {
     longest = std::max(longest, r.driven_length);
   }
   EXPECT_GT(longest, 0.5);  // it drives among them
+}
+
+// Point 3, prediction (CrowdLoopParams::predict): a pedestrian crossing the chair's way at 1.4 m/s without
+// stopping, from (x, -7) north to (x, 17), timed to pass y = 5 when the chair's front is near x. The chair
+// that only sees the live layer (the control) is walked into while moving on some of the timings; the chair
+// that predicts is never touched while moving, on any of them, and still arrives.
+TEST(CrowdClosedLoop, APedestrianCrossingAt1_4MetresASecondNeverMeetsAPredictingChairWhileItMoves) {
+  const SteppingIn c;
+  ClosedLoopParams loop;
+  loop.time_limit = 90.0;
+  int control_contacts = 0;
+  for (std::uint64_t seed = 1; seed <= kCrossingSeeds; ++seed) {
+    const RobotModelParams model = realistic(seed);
+    const Planner planner = chair_planner(c.scenario, c.map, model, loop);
+    CrowdLoopParams crowd = c.crowd(0.0, 0.0, false);
+    Pedestrian& walker = crowd.crowd.people[0];
+    walker.pause = 0.0;
+    walker.from = {kCrossingX[seed - 1], -7.0};
+    walker.to = {kCrossingX[seed - 1], 17.0};
+    walker.phase = 12.0 - 1.4 * kCrossingAt;  // at y = 5 at kCrossingAt
+    crowd.lidar.seed = seed;
+    loop.crowd = crowd;
+    const ClosedLoopResult control = drive_closed_loop(planner, c.truth, c.start, c.goal, model, loop);
+    if (control.moving_contact) ++control_contacts;
+    loop.crowd->predict = true;
+    const ClosedLoopResult predicting = drive_closed_loop(planner, c.truth, c.start, c.goal, model, loop);
+    EXPECT_FALSE(predicting.moving_contact)
+        << "seed " << seed << " at t = " << predicting.moving_contact->time;
+    for (std::size_t claim = 0; claim < kClaimKinds; ++claim)
+      EXPECT_FALSE(predicting.collision[claim]) << seed;
+    EXPECT_GT(predicting.predicted_steps, 0) << seed;
+    EXPECT_EQ(predicting.outcome, LoopOutcome::arrived) << seed << ": " << to_string(predicting.outcome);
+  }
+  EXPECT_GT(control_contacts, 0) << "the crossing must reach a chair that does not predict";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "tentacles/collision.hpp"
 #include "tentacles/crowd.hpp"
 #include "tentacles/live_layer.hpp"
+#include "tentacles/moving_obstacles.hpp"
 #include "tentacles/planner.hpp"
 #include "tentacles/simulator.hpp"
 
@@ -47,6 +48,14 @@ struct CrowdLoopParams {
   // while one comes near is walked into while moving.
   double yield_distance = 0.0;
   double yield_time = 1.0;  // [s], in [0, 3600]
+  // Point 3, predicting people: each scan also goes to a MovingObstacleTracker on the planner's map, and each
+  // planning step keeps its candidates clear of where the confirmed moving tracks will be (PredictedContact,
+  // from the time its state is predicted for: the scan's plus the model's latency and motor lag), its
+  // eliminations counted as "predicted_contact"; the veto refuses a decision (chosen or committed) whose
+  // next replan period, and the stop after it, PredictedContact fails. false: no prediction.
+  bool predict = false;
+  TrackerParams tracker;
+  PredictionParams prediction;
 };
 
 /// The loop's settings, with the node's defaults.
@@ -134,6 +143,9 @@ struct ClosedLoopResult {
   int scans = 0;                                // laser scans integrated
   int slow_steps = 0;                           // planning steps at the slower set near live marks
   int yield_steps = 0;                          // planning steps whose decision was not sent: yielding
+  int predicted_steps =
+      0;  // planning steps with at least one confirmed moving track (CrowdLoopParams::predict)
+  int predicted_vetoes = 0;  // decisions that PredictedContact refused in the veto
 };
 
 /// One control tick of a run, as it began.

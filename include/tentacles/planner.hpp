@@ -60,6 +60,12 @@ class Planner {
   /// critics and prerequisites given to the constructor are shared as they are. Throws InvalidArgument for a
   /// null map or another grid.
   Planner with_map(std::shared_ptr<const CollisionMap> map) const;
+  /// Issue 14 point 3: this planner with `prerequisite` (not null) in place of its prerequisite of the same
+  /// name() and stage, or after the others of its stage when it has none; in its slower and faster planners
+  /// too. A prerequisite that holds one planning cycle's data (PredictedContact's tracks) is given so, each
+  /// cycle. Throws InvalidArgument for a null one, or one whose reasons another prerequisite already gives
+  /// (or that differ from those of the one it replaces).
+  Planner with_prerequisite(std::shared_ptr<const Prerequisite> prerequisite) const;
 
   const PlannerConfig& config() const { return config_; }
   const CollisionChecker& checker() const { return checker_; }
