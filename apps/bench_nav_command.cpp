@@ -294,6 +294,10 @@ nlohmann::json run_json(const NavRun& run) {
                                         std::pair{"first_rest_contact", &run.result.rest_contact}})
       if (*contact)
         json[name] = {{"time", (*contact)->time}, {"x", (*contact)->pose.x}, {"y", (*contact)->pose.y}};
+    // The claim of what the chair was driving under when it was first touched while moving.
+    for (std::size_t claim = 0; claim < kClaimKinds && run.result.moving_contact; ++claim)
+      if (run.result.collision[claim] && run.result.collision[claim]->time == run.result.moving_contact->time)
+        json["moving_contact"]["claim"] = std::string(to_string(static_cast<Claim>(claim)));
   }
   return json;
 }

@@ -501,7 +501,19 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
         },
         // Issue 13 points 5 and 7: with the checker that the session checked the manoeuvre with.
         [&](const VelocityCommand& turn) {
-          return drives_free(state, tick, turn, session.manoeuvre_checker());
+          if (!drives_free(state, tick, turn, session.manoeuvre_checker())) return false;
+          // Point 3: a turn on the spot sweeps the footprint's circumscribed disc until the next decision
+          // and its stop (at α) take effect; a chair standing still is no collision.
+          if (prediction && turn.yaw_rate != 0.0) {
+            const double lasts = params.ticks_per_replan * period + forecast.delay() +
+                                 std::abs(turn.yaw_rate) / robot.rotational_acceleration;
+            const double radius = session.manoeuvre_checker().robot().footprint.circumscribed_radius();
+            if (!prediction->disc_clear({state.pose.x, state.pose.y}, radius, state.time, state.time + lasts)) {
+              ++result.predicted_vetoes;
+              return false;
+            }
+          }
+          return true;
         });
     if (planning) {
       const double seconds =

@@ -282,6 +282,18 @@ PrerequisiteVerdict PredictedContact::check(const StepContext& context, const Ca
                         context.planner->config());
 }
 
+bool PredictedContact::disc_clear(Vec2 centre, double radius, double from, double to) const {
+  from = std::max(from, tracks_time_);
+  to = std::min(to, tracks_time_ + params_.horizon);
+  if (!(from <= to)) return true;
+  for (const Track& track : tracks_) {
+    const double needed =
+        radius + track.radius + params_.spread_sigmas * track.spread(to - track.time) + params_.clearance;
+    if (distance_to_segment(centre, track.at(from), track.at(to)) <= needed) return false;
+  }
+  return true;
+}
+
 PrerequisiteVerdict PredictedContact::check_tentacle(const Tentacle& tentacle, double length,
                                                      const Footprint& footprint,
                                                      const PlannerConfig& config) const {

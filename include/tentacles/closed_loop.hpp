@@ -52,7 +52,8 @@ struct CrowdLoopParams {
   // planning step keeps its candidates clear of where the confirmed moving tracks will be (PredictedContact,
   // from the time its state is predicted for: the scan's plus the model's latency and motor lag), its
   // eliminations counted as "predicted_contact"; the veto refuses a decision (chosen or committed) whose
-  // next replan period, and the stop after it, PredictedContact fails. false: no prediction.
+  // next replan period, and the stop after it, PredictedContact fails, and a turn on the spot whose swept disc
+  // a track's prediction comes near (PredictedContact::disc_clear). false: no prediction.
   bool predict = false;
   TrackerParams tracker;
   PredictionParams prediction;

@@ -200,6 +200,11 @@ class PredictedContact final : public Prerequisite {
   PrerequisiteVerdict check_tentacle(const Tentacle& tentacle, double length, const Footprint& footprint,
                                      const PlannerConfig& config) const;
 
+  /// Whether a disc of `radius` [m] about `centre` keeps more than clearance from each track's disc (radius
+  /// + spread_sigmas spread) over the times [from, to] (cut to the horizon) [s]: what a turn on the spot
+  /// sweeps, its footprint's circumscribed disc, while it lasts.
+  bool disc_clear(Vec2 centre, double radius, double from, double to) const;
+
   const std::vector<Track>& tracks() const { return tracks_; }
   const PredictionParams& params() const { return params_; }
 
