@@ -76,6 +76,7 @@ add_library(tentacles
   src/range_scan.cpp
   src/live_layer.cpp
   src/footprint_reachability.cpp
+  src/moving_obstacles.cpp
 )
 add_library(tentacles::tentacles ALIAS tentacles)
 target_include_directories(tentacles PUBLIC
