@@ -72,6 +72,7 @@ add_library(tentacles
   src/safety.cpp
   src/nav_metrics.cpp
   src/crowd.cpp
+  src/crowd_simulation.cpp
   # Issue 14 point 1: range scans and the live obstacle layer.
   src/range_scan.cpp
   src/live_layer.cpp

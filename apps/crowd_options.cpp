@@ -46,6 +46,24 @@ void add_crowd_options(CLI::App& command, CrowdOptions& o) {
                   "With --people or --unmapped: stand still while a live mark that moved lies within this "
                   "distance, and 1 s after [m] (default 0: never)")
       ->transform(number_in("--yield-distance", Range{0.0, kMaxCrowdObstacleSize, false, false, "m"}));
+  command.add_flag("--people-react", o.react,
+                   "With --people: the pedestrians avoid the chair, each other and the walls (Helbing & "
+                   "Molnar's social force model), noticing the chair only in front of them and 0.5-1.5 s "
+                   "late (default: they walk blind)");
+  command
+      .add_option("--turn-seen-within", o.turn_seen_within,
+                  "With --people or --unmapped: a turn on the spot may sweep only cells that the laser saw "
+                  "free within this time, or that the chair covers [s] (default: off)")
+      ->transform(number_in("--turn-seen-within", Range{0.0, kMaxPause, true, false, "s"}));
+}
+
+const char* CrowdOptions::needs_crowd() const {
+  if (wanted()) return nullptr;
+  if (slow_distance) return "--slow-distance";
+  if (yield_distance) return "--yield-distance";
+  if (react) return "--people-react";
+  if (turn_seen_within) return "--turn-seen-within";
+  return nullptr;
 }
 
 CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map,
@@ -62,6 +80,7 @@ CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map
   double half_width = 0.0;
   for (const Vec2& v : robot.footprint.vertices) half_width = std::max(half_width, std::abs(v.y));
   params.keep_passable = half_width;
+  if (o.react) params.reaction = PedestrianReaction::social_force;
   CrowdLoopParams loop;
   try {
     loop.crowd = make_crowd(params, map, route);
@@ -73,6 +92,7 @@ CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map
   loop.lidar.seed = seed;
   if (o.slow_distance) loop.slow_distance = *o.slow_distance;
   if (o.yield_distance) loop.yield_distance = *o.yield_distance;
+  if (o.turn_seen_within) loop.turn_seen_within = *o.turn_seen_within;
   return loop;
 }
 

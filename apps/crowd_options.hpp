@@ -1,7 +1,8 @@
 #pragma once
 
-// Issue 14 point 2: --people N --unmapped N (and --slow-distance M), which the closed-loop runs (simulate
-// --loop receding) and bench-nav share; --seed seeds the crowd.
+// Issue 14 point 2: --people N --unmapped N (and --slow-distance M, --yield-distance M, --people-react,
+// --turn-seen-within S), which the closed-loop runs (simulate --loop receding) and bench-nav share; --seed
+// seeds the crowd.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -17,7 +18,11 @@ struct CrowdOptions {
   std::optional<int> unmapped;
   std::optional<double> slow_distance;   // [m]
   std::optional<double> yield_distance;  // [m]
+  bool react = false;                    // --people-react: PedestrianReaction::social_force
+  std::optional<double> turn_seen_within;  // --turn-seen-within [s]
   bool wanted() const { return people.has_value() || unmapped.has_value(); }
+  /// The first option given that needs --people or --unmapped, or nullptr.
+  const char* needs_crowd() const;
 };
 
 /// The chair's way from `start` to `goal` for placing the crowd: the route's path on `map` for the robot's
@@ -26,7 +31,8 @@ struct CrowdOptions {
 std::vector<Vec2> crowd_route(const std::shared_ptr<const CollisionMap>& map, const Robot& robot, Vec2 start,
                               Vec2 goal);
 
-/// --people N, --unmapped N (each 0..1000), --slow-distance M.
+/// --people N, --unmapped N (each 0..1000), --slow-distance M, --yield-distance M, --people-react,
+/// --turn-seen-within S.
 void add_crowd_options(CLI::App& command, CrowdOptions& options);
 
 /// The loop among people for one run on `map` along `route` (start first, goal last): make_crowd() with

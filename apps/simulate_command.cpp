@@ -110,9 +110,8 @@ void run_simulate(const SimulateOptions& o, Context& context) {
   io::Scenario scenario = io::read_scenario(o.scenario);
   // Issue 14 point 2: with a crowd, --seed seeds it (and the random map, when the scenario has one).
   const bool crowd_wanted = o.crowd.wanted();
-  if ((o.crowd.slow_distance || o.crowd.yield_distance) && !crowd_wanted)
-    throw UsageError(std::string(o.crowd.slow_distance ? "--slow-distance" : "--yield-distance") +
-                     " needs --people or --unmapped");
+  if (const char* option = o.crowd.needs_crowd())
+    throw UsageError(std::string(option) + " needs --people or --unmapped");
   const std::optional<std::uint64_t> map_seed =
       crowd_wanted && scenario.map.source != io::MapSpec::Source::random ? std::nullopt : o.seed;
   apply_overrides(scenario, o.method, o.speed_set, map_seed);

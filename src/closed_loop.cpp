@@ -68,6 +68,7 @@ void validate(const ClosedLoopParams& p) {
     detail::require_in("slow_distance", p.crowd->slow_distance, 0.0, kMaxCrowdObstacleSize, "m");
     detail::require_in("yield_distance", p.crowd->yield_distance, 0.0, kMaxCrowdObstacleSize, "m");
     detail::require_in("yield_time", p.crowd->yield_time, 0.0, kMaxPause, "s");
+    detail::require_in("turn_seen_within", p.crowd->turn_seen_within, 0.0, kMaxPause, "s");
   }
 }
 
@@ -414,13 +415,21 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   std::shared_ptr<const World> seen_world;
   std::optional<LiveObstacleLayer> layer;
   std::optional<Planner> seeing;  // `planner` (or its slower set) on the merged map, replaced each step
+  std::optional<CrowdSimulation> people;  // pedestrians that react, stepped a tick at a time
   if (crowd) {
     crowd_truth.crowd = &crowd->crowd;
     crowd_truth.moving_speed = crowd->moving_speed;
     for (const Pedestrian& person : crowd->crowd.people)
       crowd_truth.speed = std::max(crowd_truth.speed, person.speed);
+    if (crowd->crowd.reaction == PedestrianReaction::social_force) {
+      people.emplace(crowd->crowd, truth.map(), 0.0);
+      crowd_truth.simulation = &*people;
+      crowd_truth.speed = people->speed_bound();
+    }
     seen_world = std::make_shared<const World>(planner.checker().map().world());
-    layer.emplace(seen_world, crowd->layer);
+    LiveLayerParams layer_params = crowd->layer;
+    if (crowd->turn_seen_within > 0.0) layer_params.track_observed = true;
+    layer.emplace(seen_world, layer_params);
     seeing.emplace(planner.with_map(layer->merged()));
   }
   FootprintMonitor monitor(truth, params.clearance_limit, reach, result, crowd_truth);
@@ -467,6 +476,10 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     input.measured = {state.pose, state.yaw_rate};
     input.measured_speed = state.speed;
     input.plan = planning;
+    if (crowd && crowd->turn_seen_within > 0.0)
+      input.seen_turn = [&, since = state.time - crowd->turn_seen_within](const Pose& pose, double turn) {
+        return observed_turn(*layer, session.manoeuvre_checker().robot().footprint, pose, turn, since);
+      };
     if (planning) {
       const Forecast::Ahead ahead = forecast.predict(state.pose, tick);
       input.plan_from = ahead.state;
@@ -541,8 +554,11 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   std::vector<std::int8_t> old_marks, older_marks;  // the live grid one and two scans ago
   double yield_until = -INFINITY;                   // [s]
   auto see = [&](const RobotState& now) {
-    layer->integrate(simulate_scan(*seen_world, crowd->crowd, now.pose, now.time, crowd->lidar,
-                                   static_cast<std::uint64_t>(result.scans)));
+    const auto scan_index = static_cast<std::uint64_t>(result.scans);
+    layer->integrate(
+        people ? simulate_scan(*seen_world, people->shapes(now.time), now.pose, now.time, crowd->lidar,
+                               scan_index)
+               : simulate_scan(*seen_world, crowd->crowd, now.pose, now.time, crowd->lidar, scan_index));
     ++result.scans;
     const Planner* base = &planner;
     if (crowd->slow_distance > 0.0 && planner.slower() &&
@@ -579,6 +595,10 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
     if (finished && in_effect == Claim::stopping && at_rest(now)) break;
     const bool planning = !finished && tick % params.ticks_per_replan == 0;
     if (crowd && planning) see(now);
+    // The pedestrians that react walk on to the tick's end seeing the chair where it is now.
+    if (people)
+      people->step(static_cast<double>(tick + 1) * period - people->time(),
+                   truth.robot().footprint.at(now.pose));
     // Among people a blocked chair waits for the way to clear (until no_progress ends the run).
     if (!finished && replan(now, tick, planning) == SessionStatus::blocked && planning && !crowd &&
         in_effect == Claim::stopping && at_rest(now)) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "check.hpp"
+#include "crowd_internal.hpp"
 
 namespace tentacles {
 
@@ -70,29 +71,14 @@ class Polyline {
   std::vector<double> lengths_;
 };
 
-// Whether a disc of `radius` about `point` lies on the map and clear of every obstacle cell's square,
-// judged conservatively from the distance field (between cell centres): the point lies within half a cell's
-// diagonal of its cell's centre, and an obstacle square within half a diagonal of its centre.
-bool disc_free(const CollisionMap& map, Vec2 point, double radius, double slack = 0.0) {
-  const OccupancyGrid& grid = map.grid();
-  const double res = grid.resolution();
-  const GridPoint g = grid.to_grid(point.x, point.y);
-  const double r = (radius + slack) / res;  // [cells]
-  if (!(g.x - r >= 0.0 && g.y - r >= 0.0 && g.x + r <= grid.width() && g.y + r <= grid.height()))
-    return false;
-  const int x = std::clamp(static_cast<int>(std::floor(g.x)), 0, grid.width() - 1);
-  const int y = std::clamp(static_cast<int>(std::floor(g.y)), 0, grid.height() - 1);
-  if (map.obstacle(x, y)) return false;
-  return map.distance_field().cells(x, y) - std::numbers::sqrt2 > r;
-}
-
 // The same along a segment: samples half a cell apart, each with the half-spacing slack.
 bool segment_free(const CollisionMap& map, Vec2 a, Vec2 b, double radius) {
   const double res = map.grid().resolution();
   const double length = norm(b - a);
   const int pieces = std::max(1, static_cast<int>(std::ceil(length / (0.5 * res))));
   for (int k = 0; k <= pieces; ++k)
-    if (!disc_free(map, a + (static_cast<double>(k) / pieces) * (b - a), radius, 0.25 * res)) return false;
+    if (!detail::disc_free(map, a + (static_cast<double>(k) / pieces) * (b - a), radius, 0.25 * res))
+      return false;
   return true;
 }
 
@@ -263,9 +249,41 @@ double polygon_distance(const std::vector<Vec2>& a, const std::vector<Vec2>& b) 
 
 }  // namespace
 
-Vec2 position(const Pedestrian& p, double time) {
+namespace detail {
+
+// Whether a disc of `radius` about `point` lies on the map and clear of every obstacle cell's square,
+// judged conservatively from the distance field (between cell centres): the point lies within half a cell's
+// diagonal of its cell's centre, and an obstacle square within half a diagonal of its centre.
+bool disc_free(const CollisionMap& map, Vec2 point, double radius, double slack) {
+  const OccupancyGrid& grid = map.grid();
+  const double res = grid.resolution();
+  const GridPoint g = grid.to_grid(point.x, point.y);
+  const double r = (radius + slack) / res;  // [cells]
+  if (!(g.x - r >= 0.0 && g.y - r >= 0.0 && g.x + r <= grid.width() && g.y + r <= grid.height()))
+    return false;
+  const int x = std::clamp(static_cast<int>(std::floor(g.x)), 0, grid.width() - 1);
+  const int y = std::clamp(static_cast<int>(std::floor(g.y)), 0, grid.height() - 1);
+  if (map.obstacle(x, y)) return false;
+  return map.distance_field().cells(x, y) - std::numbers::sqrt2 > r;
+}
+
+Vec2 nearest_point(const Shape& shape, Vec2 point) {
+  if (const auto* circle = std::get_if<Circle>(&shape)) {
+    const Vec2 d = point - circle->centre;
+    const double r = norm(d);
+    return r <= circle->radius ? point : circle->centre + (circle->radius / r) * d;
+  }
+  const auto& box = std::get<Rectangle>(shape);
+  const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+  const Vec2 d = point - box.centre;
+  const double u = std::clamp(c * d.x + s * d.y, -box.length / 2.0, box.length / 2.0);
+  const double v = std::clamp(-s * d.x + c * d.y, -box.width / 2.0, box.width / 2.0);
+  return box.centre + Vec2{c * u - s * v, s * u + c * v};
+}
+
+PathState path_state(const Pedestrian& p, double time) {
   const double length = norm(p.to - p.from);
-  if (!(length > 0.0)) return p.from;
+  if (!(length > 0.0)) return {};
   const double leg = length / p.speed;  // one way [s]
   const double cycle = 2.0 * (leg + p.pause);
   // The time into the cycle, which starts walking out from `from`; the phase is walked distance, so past
@@ -275,16 +293,30 @@ Vec2 position(const Pedestrian& p, double time) {
   t += t >= leg ? p.pause : 0.0;
   t = std::fmod(t + time, cycle);
   if (t < 0.0) t += cycle;
-  double along;  // from `from` [m]
-  if (t < leg)
-    along = t * p.speed;
-  else if (t < leg + p.pause)
-    along = length;
-  else if (t < 2.0 * leg + p.pause)
-    along = length - (t - leg - p.pause) * p.speed;
-  else
-    along = 0.0;
-  return p.from + (std::clamp(along, 0.0, length) / length) * (p.to - p.from);
+  PathState state;
+  if (t < leg) {
+    state.along = t * p.speed;
+  } else if (t < leg + p.pause) {
+    state.along = length;
+    state.outbound = false;
+    state.pause_left = leg + p.pause - t;
+  } else if (t < 2.0 * leg + p.pause) {
+    state.along = length - (t - leg - p.pause) * p.speed;
+    state.outbound = false;
+  } else {
+    state.along = 0.0;
+    state.pause_left = cycle - t;
+  }
+  state.along = std::clamp(state.along, 0.0, length);
+  return state;
+}
+
+}  // namespace detail
+
+Vec2 position(const Pedestrian& p, double time) {
+  const double length = norm(p.to - p.from);
+  if (!(length > 0.0)) return p.from;
+  return p.from + (detail::path_state(p, time).along / length) * (p.to - p.from);
 }
 
 void validate(const CrowdParams& p) {
@@ -303,6 +335,29 @@ void validate(const CrowdParams& p) {
   detail::require_in("route_offset", p.route_offset, 0.0, kMaxCrowdObstacleSize, "m");
   detail::require_in("keep_clear", p.keep_clear, 0.0, kMaxCrowdDistance, "m");
   detail::require_in("keep_passable", p.keep_passable, 0.0, kMaxCrowdObstacleSize, "m");
+  if (p.reaction != PedestrianReaction::none && p.reaction != PedestrianReaction::social_force)
+    detail::fail("reaction", static_cast<int>(p.reaction), "none (0) or social_force (1)");
+  validate(p.social);
+}
+
+void validate(const SocialForceParams& p) {
+  detail::require_above("social.relaxation_time", p.relaxation_time, 0.0, 100.0, "s");
+  detail::require_in("social.person_strength", p.person_strength, 0.0, 1000.0, "m/s^2");
+  detail::require_above("social.person_range", p.person_range, 0.0, 10.0, "m");
+  detail::require_in("social.chair_strength", p.chair_strength, 0.0, 1000.0, "m/s^2");
+  detail::require_above("social.chair_range", p.chair_range, 0.0, 10.0, "m");
+  detail::require_in("social.wall_strength", p.wall_strength, 0.0, 1000.0, "m/s^2");
+  detail::require_above("social.wall_range", p.wall_range, 0.0, 10.0, "m");
+  detail::require_in("social.side_step", p.side_step, 0.0, 10.0);
+  detail::require_above("social.view_angle", p.view_angle, 0.0, 2.0 * std::numbers::pi, "rad");
+  detail::require_in("social.out_of_view_weight", p.out_of_view_weight, 0.0, 1.0);
+  detail::require_in("social.max_speed_factor", p.max_speed_factor, 1.0, 10.0);
+  detail::require_in("social.chair_notice_range", p.chair_notice_range, 0.0, 1000.0, "m");
+  detail::require_in("social.min_reaction_time", p.min_reaction_time, 0.0, 60.0, "s");
+  detail::require_in("social.max_reaction_time", p.max_reaction_time, p.min_reaction_time, 60.0, "s");
+  detail::require_above("social.arrival_distance", p.arrival_distance, 0.0, 10.0, "m");
+  detail::require_above("social.interaction_range", p.interaction_range, 0.0, 100.0, "m");
+  detail::require_above("social.time_step", p.time_step, 0.0, 1.0, "s");
 }
 
 Crowd make_crowd(const CrowdParams& p, const CollisionMap& map, const std::vector<Vec2>& route) {
@@ -388,7 +443,7 @@ Crowd make_crowd(const CrowdParams& p, const CollisionMap& map, const std::vecto
       else
         shape = Rectangle{centre, size, draw.uniform(p.min_obstacle_size, p.max_obstacle_size),
                           draw.uniform(0.0, std::numbers::pi)};
-      if (!clear_of_ends(shape) || !disc_free(map, centre, shape_radius(shape))) continue;
+      if (!clear_of_ends(shape) || !detail::disc_free(map, centre, shape_radius(shape))) continue;
       if (p.keep_passable > 0.0) {
         ++searches;
         std::vector<Shape> trial = crowd.unmapped;
@@ -402,6 +457,13 @@ Crowd make_crowd(const CrowdParams& p, const CollisionMap& map, const std::vecto
       throw InvalidArgument("unmapped = " + std::to_string(p.unmapped) + ": cannot place obstacle " +
                             std::to_string(i + 1) + " on free space near the route, clear of its ends" +
                             (p.keep_passable > 0.0 ? ", leaving it passable" : ""));
+  }
+  if (p.reaction == PedestrianReaction::social_force) {
+    crowd.reaction = p.reaction;
+    crowd.social = p.social;
+    Draw reactions(mix(p.seed) ^ 0x7265616374696f6eull);  // a generator of its own: the draws above stay
+    for (Pedestrian& person : crowd.people)
+      person.reaction_time = reactions.uniform(p.social.min_reaction_time, p.social.max_reaction_time);
   }
   return crowd;
 }
@@ -464,6 +526,11 @@ double cast_ray(const World& map, const std::vector<Shape>& shapes, Vec2 origin,
 
 RangeScan simulate_scan(const World& map, const Crowd& crowd, const Pose& robot, double time,
                         const LidarParams& params, std::uint64_t scan_index) {
+  return simulate_scan(map, crowd_shapes(crowd, time), robot, time, params, scan_index);
+}
+
+RangeScan simulate_scan(const World& map, const std::vector<Shape>& crowd, const Pose& robot, double time,
+                        const LidarParams& params, std::uint64_t scan_index) {
   validate(params);
   detail::require_coordinate("robot.x", robot.x);
   detail::require_coordinate("robot.y", robot.y);
@@ -480,7 +547,7 @@ RangeScan simulate_scan(const World& map, const Crowd& crowd, const Pose& robot,
   scan.angle_increment = params.beams > 1 ? params.field_of_view / (params.beams - 1) : params.field_of_view;
   // Only the shapes that the laser can reach.
   std::vector<Shape> shapes;
-  for (const Shape& shape : crowd_shapes(crowd, time))
+  for (const Shape& shape : crowd)
     if (norm(shape_centre(shape) - at) - shape_radius(shape) <= params.range_max) shapes.push_back(shape);
   Draw noise(mix(params.seed) ^ mix(scan_index + 0x5bd1e995ull));
   scan.ranges.resize(static_cast<std::size_t>(params.beams));

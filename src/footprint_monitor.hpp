@@ -10,6 +10,7 @@
 #include "tentacles/closed_loop.hpp"
 #include "tentacles/collision.hpp"
 #include "tentacles/crowd.hpp"
+#include "tentacles/crowd_simulation.hpp"
 #include "tentacles/simulator.hpp"
 
 namespace tentacles::detail {
@@ -18,8 +19,11 @@ namespace tentacles::detail {
 // each instant (`speed`, the fastest of them [m/s]). A contact counts as a collision (under its claim) only
 // while the chair moves, its fastest footprint point faster than `moving_speed` [m/s]; a contact at rest
 // (a pedestrian walking into the chair standing still) is recorded apart.
+// With pedestrians that react (PedestrianReaction::social_force), `simulation` holds where they are, stepped
+// by the loop; `speed` is then its speed_bound().
 struct CrowdTruth {
   const Crowd* crowd = nullptr;
+  const CrowdSimulation* simulation = nullptr;
   double speed = 0.0;
   double moving_speed = 0.05;
 };
@@ -125,8 +129,10 @@ class FootprintMonitor {
     const std::size_t c = static_cast<std::size_t>(claim);
     double clearance = footprint_clearance(truth_, state.pose, limit_);
     if (crowd_.crowd) {
-      const double others = polygon_clearance(truth_.robot().footprint.at(state.pose),
-                                              crowd_shapes(*crowd_.crowd, state.time), limit_);
+      const double others = polygon_clearance(
+          truth_.robot().footprint.at(state.pose),
+          crowd_.simulation ? crowd_.simulation->shapes(state.time) : crowd_shapes(*crowd_.crowd, state.time),
+          limit_);
       clearance = std::min(clearance, others);
       result_.closest[c] = std::min(result_.closest[c], clearance);
       if (clearance > 0.0) return clearance;

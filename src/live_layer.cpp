@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <string>
 
 #include "check.hpp"
@@ -193,6 +194,82 @@ LiveObstacleLayer::LiveObstacleLayer(std::shared_ptr<const CollisionMap> static_
   row_low_.assign(height_, 0);
   row_high_.assign(height_, INT_MIN);
   row_version_.assign(height_, 0);
+  if (params_.track_observed) observed_.assign(cells, -std::numeric_limits<float>::infinity());
+}
+
+double LiveObstacleLayer::observed(int x, int y) const {
+  if (observed_.empty()) return -std::numeric_limits<double>::infinity();
+  return observed_[static_cast<std::size_t>(y) * width_ + x];
+}
+
+namespace {
+
+// The distance from `p` to a convex counter-clockwise polygon (at least three vertices), 0 inside.
+double distance_to_polygon(const std::vector<Vec2>& polygon, Vec2 p) {
+  bool inside = true;
+  double best = INFINITY;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Vec2 a = polygon[k], b = polygon[(k + 1) % polygon.size()];
+    if (cross(b - a, p - a) < 0.0) inside = false;
+    best = std::min(best, distance_to_segment(p, a, b));
+  }
+  return inside ? 0.0 : best;
+}
+
+}  // namespace
+
+double observed_turn(const LiveObstacleLayer& layer, const Footprint& footprint, const Pose& pose,
+                     double turn, double since) {
+  detail::require_coordinate("pose.x", pose.x);
+  detail::require_coordinate("pose.y", pose.y);
+  detail::require_finite("pose.theta", pose.theta);
+  detail::require_in("turn", turn, -4.0 * std::numbers::pi, 4.0 * std::numbers::pi, "rad");
+  if (std::isnan(since)) detail::fail("since", since, "a time or -infinity");
+  const double whole = std::abs(turn);
+  if (footprint.is_point() || whole == 0.0) return whole;
+  const OccupancyGrid& grid = layer.live_grid();
+  const CollisionMap& fixed = *layer.static_map();
+  const double resolution = grid.resolution();
+  const double radius = footprint.circumscribed_radius();
+  const double step = resolution / radius;  // [rad]: the farthest point moves a cell a sample
+  const double slack = resolution * (0.5 * std::numbers::sqrt2 + 0.5);
+  // The cells that must have been seen, in the turn's frame: centres relative to the pivot.
+  const double reach = radius + slack;
+  const GridPoint g = grid.to_grid(pose.x, pose.y);
+  const double r = reach / resolution + 1.0;
+  const std::vector<Vec2> start = footprint.at(pose);
+  std::vector<Vec2> unseen;
+  for (int y = static_cast<int>(std::floor(g.y - r)); y <= static_cast<int>(std::ceil(g.y + r)); ++y)
+    for (int x = static_cast<int>(std::floor(g.x - r)); x <= static_cast<int>(std::ceil(g.x + r)); ++x) {
+      double cx, cy;
+      grid.to_world(GridPoint{x + 0.5, y + 0.5}, cx, cy);
+      const Vec2 centre{cx - pose.x, cy - pose.y};
+      if (norm(centre) > reach) continue;
+      if (distance_to_polygon(start, {cx, cy}) <= slack) continue;  // under the chair now
+      if (!grid.contains_cell(x, y)) {
+        unseen.push_back(centre);
+        continue;
+      }
+      if (grid.at(x, y) != 0 || fixed.obstacle(x, y)) continue;
+      if (layer.observed(x, y) >= since) continue;
+      unseen.push_back(centre);
+    }
+  if (unseen.empty()) return whole;
+  // The footprint in the body frame about the pivot, and each unseen centre turned back by the sample's
+  // angle into that frame.
+  const std::vector<Vec2> body = footprint.at(Pose{0.0, 0.0, 0.0});
+  const double direction = turn > 0.0 ? 1.0 : -1.0;
+  const int samples = static_cast<int>(std::ceil(whole / step));
+  for (int k = 0; k <= samples; ++k) {
+    const double angle = std::min(whole, k * step);
+    const double heading = pose.theta + direction * angle;
+    const double c = std::cos(heading), s = std::sin(heading);
+    for (const Vec2& centre : unseen) {
+      const Vec2 local{c * centre.x + s * centre.y, -s * centre.x + c * centre.y};
+      if (distance_to_polygon(body, local) <= slack) return std::max(0.0, std::min(whole, (k - 1) * step));
+    }
+  }
+  return whole;
 }
 
 bool LiveObstacleLayer::merged_obstacle(std::size_t cell) const {
@@ -264,6 +341,7 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
   const int beams = static_cast<int>(scan.ranges.size());
   last_update_ = {};
   const std::int8_t* const live_marks = live_grid_.data().data();
+  const float seen_at = static_cast<float>(scan.time);
   // Clear, then mark; each beam's direction as beam_segment() takes it, once.
   directions_.resize(scan.ranges.size());
   for (int i = 0; i < beams; ++i) {
@@ -276,14 +354,25 @@ void LiveObstacleLayer::integrate(const RangeScan& scan) {
     int ex = -1, ey = -1;
     if (returned) end_cell(segment_at(origin, d, range * inverse_resolution), ex, ey);
     const GridSegment segment = segment_at(origin, d, length * inverse_resolution);
-    traverse(segment, width_, height_, [&](int x, int y) {
-      if (x == ex && y == ey) return;
-      const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
+    auto clear = [&](std::size_t cell) {
       if (live_marks[cell] == OccupancyGrid::kOccupied) {  // 1 byte a cell: fewer cache misses than slot_
         unmark(cell);
         ++last_update_.cleared;
       }
-    });
+    };
+    // Two traversals, so that the layer without track_observed pays nothing for it.
+    if (params_.track_observed)
+      traverse(segment, width_, height_, [&](int x, int y) {
+        if (x == ex && y == ey) return;
+        const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
+        observed_[cell] = std::max(observed_[cell], seen_at);
+        clear(cell);
+      });
+    else
+      traverse(segment, width_, height_, [&](int x, int y) {
+        if (x == ex && y == ey) return;
+        clear(static_cast<std::size_t>(y) * width_ + x);
+      });
   }
   for (int i = 0; i < beams; ++i) {
     const double range = scan.ranges[i];

@@ -398,7 +398,7 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
       // A reverse first when the last recoveries came to nothing (turns that alternate).
       const bool reverse_first = config.reverse_distance > 0.0 && recoveries_ >= kRecoveriesBeforeReverse;
       std::optional<Turn> way = reverse_first ? recovery_reverse(pose, checker) : std::nullopt;
-      if (!way) way = recovery_turn(pose, checker);
+      if (!way) way = recovery_turn(pose, checker, input);
       if (!way && config.reverse_distance > 0.0 && !reverse_first) way = recovery_reverse(pose, checker);
       if (way) {
         turn_ = way;
@@ -429,7 +429,8 @@ SessionUpdate PlanningSession::decide(const SessionInput& input, const Admissibl
 // Issue 13 point 5: the turn on the spot.
 
 std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& pose,
-                                                                    const CollisionChecker& checker) const {
+                                                                    const CollisionChecker& checker,
+                                                                    const SessionInput& input) const {
   const PlannerConfig& config = planner_->config();
   const SpeedSet& set = planner_->speed_set();
   constexpr double kStep = std::numbers::pi / 12.0;  // 15 degrees
@@ -442,7 +443,9 @@ std::optional<PlanningSession::Turn> PlanningSession::recovery_turn(const Pose& 
   for (const int direction : {1, -1}) {
     const RotationSweepResult swept = checker.sweep_rotation(pose, direction * kMostSteps * kStep);
     // The turn must be free up to its target and the tolerance past it.
-    const double free = swept.reason == Elimination::none ? INFINITY : std::abs(swept.turned);
+    double free = swept.reason == Elimination::none ? INFINITY : std::abs(swept.turned);
+    // Issue 14: a rear-aware turn goes no further than what was seen free.
+    if (input.seen_turn) free = std::min(free, input.seen_turn(pose, direction * kMostSteps * kStep));
     for (int k = 1; k <= kMostSteps && k * kStep + config.yaw_tolerance < free; ++k) {
       const double heading = pose.theta + direction * k * kStep;
       double score;  // higher is better
@@ -586,6 +589,14 @@ std::optional<SessionUpdate> PlanningSession::drive_turn(const SessionInput& inp
   if (swept.reason != Elimination::none)
     return refused(fmt::format("the turn on the spot of {:.2f} rad is blocked ({}) {:.2f} rad into it", sweep,
                                to_string(swept.reason), std::abs(swept.turned)));
+  if (input.seen_turn) {
+    const double seen = input.seen_turn(pose, sweep);
+    if (seen < std::abs(sweep))
+      return refused(
+          fmt::format("the turn on the spot of {:.2f} rad sweeps what was not seen free {:.2f} rad "
+                      "into it",
+                      sweep, seen));
+  }
   const VelocityCommand command{
       0.0, turn.direction * std::min(config.pivot_yaw_rate, std::sqrt(2.0 * alpha * std::abs(error)))};
   if (admissible_turn && !admissible_turn(command))

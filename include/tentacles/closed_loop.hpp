@@ -47,6 +47,12 @@ struct CrowdLoopParams {
   // while one comes near is walked into while moving.
   double yield_distance = 0.0;
   double yield_time = 1.0;  // [s], in [0, 3600]
+  // A rear-aware turn on the spot: with a positive time, the live layer keeps when each cell was seen free
+  // (LiveLayerParams::track_observed), and a turn on the spot (recovery, final approach, goal heading) may
+  // sweep only cells seen free within this time, or under the chair when it starts (observed_turn,
+  // SessionInput::seen_turn): the 270-degree laser is blind behind, where the chair's back swings [s], in
+  // [0, 3600]; 0: the turn as the merged map allows it.
+  double turn_seen_within = 0.0;
 };
 
 /// The loop's settings, with the node's defaults.

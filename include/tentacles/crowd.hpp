@@ -12,9 +12,10 @@ namespace tentacles {
 
 // Issue 14 point 2: what no map holds, for the simulator. Seeded pedestrians walking back and forth along
 // straight paths on the map's free space (some across the chair's route), unmapped static obstacles on or
-// near the route, and a simulated LIDAR that sees the map, the obstacles and the pedestrians. The people walk
-// blind: they do not avoid the chair, so a chair at rest can be walked into (drive_closed_loop counts that
-// apart from a collision while the chair moves).
+// near the route, and a simulated LIDAR that sees the map, the obstacles and the pedestrians. By default the
+// people walk blind: they do not avoid the chair, so a chair at rest can be walked into (drive_closed_loop
+// counts that apart from a collision while the chair moves); with PedestrianReaction::social_force they avoid
+// it as people do, late (crowd_simulation.hpp).
 
 /// A pedestrian: a disc walking from `from` to `to` and back, forever, at a constant speed, standing still
 /// for `pause` at each end.
@@ -25,6 +26,9 @@ struct Pedestrian {
   double radius = 0.3;         // [m]
   bool crosses_route = false;  // its path was drawn across the route
   double pause = 0.0;          // standing at `to`, then at `from`, before turning back [s]
+  // With PedestrianReaction::social_force: how long after the chair comes into view it starts avoiding
+  // it [s]; the blind pedestrians of position() ignore it.
+  double reaction_time = 0.0;
 };
 
 /// Where the pedestrian's centre is at `time` [s] (any finite time, negative too): at time phase / speed
@@ -32,9 +36,57 @@ struct Pedestrian {
 /// long.
 Vec2 position(const Pedestrian& pedestrian, double time);
 
+/// How the pedestrians walk.
+enum class PedestrianReaction : std::uint8_t {
+  none,          // blind: each walks its path as position() says, through the chair and the others
+  social_force,  // they avoid the chair, each other, the walls and the unmapped obstacles (CrowdSimulation)
+};
+
+/// Helbing & Molnár's social force model (Phys. Rev. E 51, 4282, 1995), per unit mass: a pedestrian relaxes
+/// toward its desired velocity (its own speed toward the end of its path it walks to) with time constant τ,
+/// and is pushed from each other pedestrian, the chair, the walls and the unmapped obstacles by A exp(-gap /
+/// B), the gap between the bodies' edges, each with its own A and B. H&M's potentials V⁰ exp(-b / σ) give
+/// A = V⁰ / σ and B = σ; here they act on the gap rather than on the distance between centres, so that two
+/// discs of 0.3 m feel H&M's push at contact rather than 0.6 m apart. The walls' short-range push is Helbing,
+/// Farkas & Vicsek's (Nature 407, 487, 2000), so that a pedestrian may walk or stand near a wall rather than
+/// being held a metre off it. What lies outside a pedestrian's field of view (2φ about the direction it wants
+/// to walk) pushes it c times as hard; the chair not at all: a pedestrian avoids the chair only reaction_time
+/// (drawn per pedestrian) after it comes into view within chair_notice_range, so that some step in late.
+/// Beyond H&M, a push from something in front of the pedestrian gets a part `side_step` of it across, to the
+/// pedestrian's right, so that it walks round what stands in its way rather than halting in front of it (the
+/// purely repulsive model deadlocks there; H&M's elliptical potentials do the like).
+struct SocialForceParams {
+  double relaxation_time = 0.5;  // τ (H&M: 0.5 s) [s], in (0, 100]
+  double person_strength = 7.0;  // A between people: H&M's V⁰_ab / σ = 2.1 m²/s² / 0.3 m [m/s²], in [0, 1000]
+  double person_range = 0.3;     // B: H&M's σ [m], in (0, 10]
+  double chair_strength = 50.0;  // from the chair: H&M's U⁰_aB / R = 10 m²/s² / 0.2 m [m/s²], in [0, 1000]
+  double chair_range = 0.2;      // H&M's R [m], in (0, 10]
+  double wall_strength = 25.0;  // walls and unmapped obstacles: HFV's A = 2000 N / 80 kg [m/s²], in [0, 1000]
+  double wall_range = 0.08;     // HFV's B [m], in (0, 10]
+  double side_step = 0.5;       // the part of a push from in front turned to the right [-], in [0, 10]
+  double view_angle = 3.490658503988659;  // 2φ (H&M: 200 degrees) [rad], in (0, 2π]
+  double out_of_view_weight = 0.5;        // c (H&M: 0.5) [-], in [0, 1]
+  double max_speed_factor = 1.3;          // the speed is capped at this times the desired one (H&M) [-], in
+                                          // [1, 10]
+  double chair_notice_range = 8.0;        // [m], in [0, 1000]
+  // Each pedestrian's reaction time to the chair is drawn in [min, max]: an assumption, the 0.5-1.5 s of
+  // people's perception-reaction times to an unexpected object (Green 2000, for drivers) [s], in [0, 60].
+  double min_reaction_time = 0.5;
+  double max_reaction_time = 1.5;
+  double arrival_distance = 0.2;   // a pedestrian turns back this near its path's end [m], in (0, 10]
+  double interaction_range = 3.0;  // pushes from farther than this are left out (exp(-10) of A at B = 0.3 m)
+                                   // [m], in (0, 100]
+  double time_step = 0.01;         // the integration's longest step (semi-implicit Euler) [s], in (0, 1]
+};
+
+/// Throws InvalidArgument naming the field and the value (`social.relaxation_time = 0: ...`).
+void validate(const SocialForceParams& params);
+
 struct Crowd {
   std::vector<Pedestrian> people;
   std::vector<Shape> unmapped;  // static obstacles that the map does not hold
+  PedestrianReaction reaction = PedestrianReaction::none;
+  SocialForceParams social;  // with PedestrianReaction::social_force
 };
 
 /// The seeded crowd's settings. Ranges beside each field; the same params, map and route give the same crowd
@@ -63,6 +115,10 @@ struct CrowdParams {
   // 8-connected cells whose centres lie at least this far from every obstacle cell's centre (and from the
   // map's edge) links the start's cell and the end's cell [m], in [0, 100]. 0: no such guarantee.
   double keep_passable = 0.0;
+  // How the pedestrians walk; with social_force each one's reaction time is drawn from a generator of its
+  // own (seeded from `seed`), so that the paths and obstacles stay those drawn without it.
+  PedestrianReaction reaction = PedestrianReaction::none;
+  SocialForceParams social;
 };
 
 /// Throws InvalidArgument naming the field and the value.
@@ -115,6 +171,9 @@ void validate(const LidarParams& params);
 /// range_min, above range_max becomes +inf. A laser off the map sees only the
 /// crowd. Cost: per beam, at most range_max / resolution x 2 + 2 cells, and one test per shape.
 RangeScan simulate_scan(const World& map, const Crowd& crowd, const Pose& robot, double time,
+                        const LidarParams& params, std::uint64_t scan_index = 0);
+/// The same among `shapes` (the crowd's at that time, as a CrowdSimulation has them) instead of a crowd.
+RangeScan simulate_scan(const World& map, const std::vector<Shape>& shapes, const Pose& robot, double time,
                         const LidarParams& params, std::uint64_t scan_index = 0);
 
 /// The noiseless range along one ray from `origin` at heading `angle` [rad], as simulate_scan() finds it,

@@ -8,6 +8,7 @@
 #include "tentacles/collision.hpp"
 #include "tentacles/grid.hpp"
 #include "tentacles/range_scan.hpp"
+#include "tentacles/robot.hpp"
 #include "tentacles/world.hpp"
 
 namespace tentacles {
@@ -29,6 +30,9 @@ struct LiveLayerParams {
   // not depend on it, only how many samples its fast path can skip (at most about the cap less the
   // footprint's discs' radius).
   double distance_cap = 1.0;
+  // Keep, for each cell, when a beam last crossed it (saw it free): observed() and observed_turn(), for a
+  // turn on the spot that may sweep only what was seen. Off: nothing kept, nothing spent.
+  bool track_observed = false;
 };
 
 /// What the last integrate() or decay() changed, for diagnostics and benchmarks.
@@ -131,6 +135,10 @@ class LiveObstacleLayer {
   int distance_cap_cells() const { return cap_; }
   /// What the last integrate() or decay() changed.
   const LiveLayerUpdate& last_update() const { return last_update_; }
+  /// With track_observed: the time of the latest scan whose beam crossed cell (x, y) (on the grid), the
+  /// cells that clearing visits (the return's own cell not, nor cells beyond clearing_range); -infinity when
+  /// none did or without track_observed [s].
+  double observed(int x, int y) const;
 
  private:
   struct Mark {
@@ -190,6 +198,20 @@ class LiveObstacleLayer {
   mutable PoolHandle pool_;
   std::uint64_t version_ = 1;               // counts the updates that changed the merged state
   std::vector<std::uint64_t> row_version_;  // per row: the last update that changed its mask or field
+  std::vector<float> observed_;             // per cell with track_observed: observed(), -inf for never
 };
+
+/// How far [rad, in [0, |turn|]] the footprint at `pose` can turn on the spot by `turn` [rad, signed, |turn|
+/// at most 4π] sweeping only cells that the layer saw free at `since` or later (observed()), or that it does
+/// not need to have seen: cells under the footprint at the start (the chair stands there), and obstacle
+/// cells (static or live), which the collision check refuses anyway. A cell counts as swept when its centre
+/// comes within half a cell's diagonal plus half the sampling's chord of the footprint at one of the turn's
+/// samples, taken every resolution / circumscribed radius radians; the answer is the last sample before
+/// the first that sweeps an unseen cell (or a cell off the map). A point footprint sweeps only its cell: the
+/// whole turn. Without track_observed nothing counts as seen: 0 for any turn that sweeps a cell beyond the
+/// start's. Cost: one pass over the cells within the circumscribed radius plus two cells, and per sample
+/// one footprint distance per unseen cell.
+double observed_turn(const LiveObstacleLayer& layer, const Footprint& footprint, const Pose& pose,
+                     double turn, double since);
 
 }  // namespace tentacles

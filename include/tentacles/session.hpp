@@ -109,6 +109,11 @@ struct SessionInput {
   // stop after an unusable measurement) without a planning step. plan_from, ahead_length and driven are not
   // used; the distance travelled, the progress window and the step count wait for the next planning update.
   bool plan = true;
+  // A rear-aware turn on the spot: how far [rad, in [0, |turn|]] a turn from `pose` by `turn` [rad, signed]
+  // sweeps only what the caller knows to be free (observed_turn(): what a laser saw free lately). The
+  // recovery turns only as far as that, in a direction where it reaches a heading; a turn under way that
+  // would sweep further is refused as a blocked one is. Empty: the map's verdict alone.
+  std::function<double(const Pose& pose, double turn)> seen_turn;
 };
 
 /// What one update returns.
@@ -225,7 +230,8 @@ class PlanningSession {
     int direction;  // +1 counter-clockwise, -1 clockwise; reverse: -1
     Pose from;      // reverse: where it started
   };
-  std::optional<Turn> recovery_turn(const Pose& pose, const CollisionChecker& checker) const;
+  std::optional<Turn> recovery_turn(const Pose& pose, const CollisionChecker& checker,
+                                    const SessionInput& input) const;
   // Issue 13 points 5 and 7: a straight reverse from `pose`, when one of at least kMinReverse is free.
   std::optional<Turn> recovery_reverse(const Pose& pose, const CollisionChecker& checker) const;
   // The robot's footprint (checked by `checker`) driven straight back `length` from `pose`, swept by

@@ -16,7 +16,8 @@ nlohmann::json loop_params_to_json(const LoopParams& p) {
   if (p.mode == LoopMode::replan_on_deviation) json["replan_deviation"] = p.replan_deviation;
   if (const auto& c = p.closed_loop.crowd) {  // issue 14 point 2
     nlohmann::json people = nlohmann::json::array(), unmapped = nlohmann::json::array();
-    for (const Pedestrian& person : c->crowd.people)
+    const bool react = c->crowd.reaction == PedestrianReaction::social_force;
+    for (const Pedestrian& person : c->crowd.people) {
       people.push_back({{"from", {person.from.x, person.from.y}},
                         {"to", {person.to.x, person.to.y}},
                         {"speed", person.speed},
@@ -24,6 +25,8 @@ nlohmann::json loop_params_to_json(const LoopParams& p) {
                         {"radius", person.radius},
                         {"pause", person.pause},
                         {"crosses_route", person.crosses_route}});
+      if (react) people.back()["reaction_time"] = person.reaction_time;
+    }
     for (const Shape& shape : c->crowd.unmapped) {
       if (const auto* circle = std::get_if<Circle>(&shape))
         unmapped.push_back(
@@ -49,6 +52,9 @@ nlohmann::json loop_params_to_json(const LoopParams& p) {
                        {"range_max", c->lidar.range_max},
                        {"range_noise", c->lidar.range_noise},
                        {"seed", c->lidar.seed}}}};
+    // Only when on, so that the runs without them stay as they were.
+    if (react) json["crowd"]["reaction"] = "social_force";
+    if (c->turn_seen_within > 0.0) json["crowd"]["turn_seen_within"] = c->turn_seen_within;
   }
   return json;
 }
