@@ -428,9 +428,8 @@ std::filesystem::path suite_directory(const BenchNavOptions& o) {
 void run_bench_nav(const BenchNavOptions& o, Context& context) {
   naming_option("--method", [&] { parse_method(o.method); });
   naming_option("--heuristic", [&] { parse_heuristic(o.heuristic); });
-  if ((o.crowd.slow_distance || o.crowd.yield_distance) && !o.crowd.wanted())
-    throw UsageError(std::string(o.crowd.slow_distance ? "--slow-distance" : "--yield-distance") +
-                     " needs --people or --unmapped");
+  if (const char* option = o.crowd.needs_crowd())
+    throw UsageError(std::string(option) + " needs --people or --unmapped");
   const io::NavSuite suite = io::read_nav_suite(suite_directory(o));
   std::vector<int> selected;
   const int count = static_cast<int>(suite.tasks.size());
@@ -522,6 +521,9 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
     json["collisions_counted"] =
         "while the chair moves (its fastest footprint point above 0.05 m/s); contacts at rest apart";
     json["rest_contact_rate"] = share(rest_contacts);
+    // Only when asked for, so that the summaries without them stay as they were.
+    if (o.crowd.react) json["people_react"] = "social_force";
+    if (o.crowd.turn_seen_within) json["turn_seen_within"] = *o.crowd.turn_seen_within;
   }
   const std::string title =
       fmt::format("bench-nav {}: {} tentacles, heuristic {}, {} robot, realistic model: worst failures",
