@@ -147,7 +147,7 @@ const Replay& replay() {
 struct LiveRun {
   LiveObstacleLayer layer;
   int next = 0;
-  explicit LiveRun(int warm) : layer(replay().world) {
+  explicit LiveRun(int warm, LiveLayerParams params = {}) : layer(replay().world, params) {
     for (; next < warm; ++next) layer.integrate(scan(next));
   }
   RangeScan scan(int k) const {
@@ -158,8 +158,10 @@ struct LiveRun {
   }
 };
 
-void BM_LiveLayerIntegrate(benchmark::State& state) {
-  LiveRun run(20);
+void integrate_scans(benchmark::State& state, bool track_observed) {
+  LiveLayerParams params;
+  params.track_observed = track_observed;
+  LiveRun run(20, params);
   std::vector<RangeScan> scans;
   for (int k = 0; k < 520; ++k) scans.push_back(run.scan(run.next + k));
   std::size_t k = 0;
@@ -179,7 +181,17 @@ void BM_LiveLayerIntegrate(benchmark::State& state) {
   state.counters["cells"] = static_cast<double>(run.layer.live_grid().data().size());
   state.counters["live_marks"] = marks / static_cast<double>(k);
 }
+void BM_LiveLayerIntegrate(benchmark::State& state) {
+  integrate_scans(state, false);
+}
 BENCHMARK(BM_LiveLayerIntegrate)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// Issue 14: the same with the layer keeping when each cell was seen free (the rear-aware turn's record), to
+// be read as a ratio to BM_LiveLayerIntegrate in the same run.
+void BM_LiveLayerIntegrateTrackingObserved(benchmark::State& state) {
+  integrate_scans(state, true);
+}
+BENCHMARK(BM_LiveLayerIntegrateTrackingObserved)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
 void BM_LiveLayerMerged(benchmark::State& state) {
   LiveRun run(20);

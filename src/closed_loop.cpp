@@ -556,8 +556,8 @@ ClosedLoopResult drive_closed_loop(const Planner& planner, const CollisionChecke
   auto see = [&](const RobotState& now) {
     const auto scan_index = static_cast<std::uint64_t>(result.scans);
     layer->integrate(
-        people ? simulate_scan(*seen_world, people->shapes(now.time), now.pose, now.time, crowd->lidar,
-                               scan_index)
+        people ? simulate_scan_among(*seen_world, people->shapes(now.time), now.pose, now.time, crowd->lidar,
+                                     scan_index)
                : simulate_scan(*seen_world, crowd->crowd, now.pose, now.time, crowd->lidar, scan_index));
     ++result.scans;
     const Planner* base = &planner;

@@ -356,6 +356,7 @@ void validate(const SocialForceParams& p) {
   detail::require_in("social.min_reaction_time", p.min_reaction_time, 0.0, 60.0, "s");
   detail::require_in("social.max_reaction_time", p.max_reaction_time, p.min_reaction_time, 60.0, "s");
   detail::require_above("social.arrival_distance", p.arrival_distance, 0.0, 10.0, "m");
+  detail::require_above("social.give_up_time", p.give_up_time, 0.0, 3600.0, "s");
   detail::require_above("social.interaction_range", p.interaction_range, 0.0, 100.0, "m");
   detail::require_above("social.time_step", p.time_step, 0.0, 1.0, "s");
 }
@@ -526,11 +527,11 @@ double cast_ray(const World& map, const std::vector<Shape>& shapes, Vec2 origin,
 
 RangeScan simulate_scan(const World& map, const Crowd& crowd, const Pose& robot, double time,
                         const LidarParams& params, std::uint64_t scan_index) {
-  return simulate_scan(map, crowd_shapes(crowd, time), robot, time, params, scan_index);
+  return simulate_scan_among(map, crowd_shapes(crowd, time), robot, time, params, scan_index);
 }
 
-RangeScan simulate_scan(const World& map, const std::vector<Shape>& crowd, const Pose& robot, double time,
-                        const LidarParams& params, std::uint64_t scan_index) {
+RangeScan simulate_scan_among(const World& map, const std::vector<Shape>& crowd, const Pose& robot,
+                              double time, const LidarParams& params, std::uint64_t scan_index) {
   validate(params);
   detail::require_coordinate("robot.x", robot.x);
   detail::require_coordinate("robot.y", robot.y);

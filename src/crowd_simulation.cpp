@@ -123,7 +123,9 @@ Vec2 CrowdSimulation::force(std::size_t i, const std::vector<Vec2>& chair, doubl
   const GridPoint g = grid.to_grid(me.position.x, me.position.y);
   const int cx = static_cast<int>(std::floor(g.x)), cy = static_cast<int>(std::floor(g.y));
   if (grid.contains_cell(cx, cy)) {
-    const double range_cells = p.interaction_range / resolution;
+    // Beyond ten of the walls' ranges their push is below 5e-5 of its strength: not worth the search.
+    const double wall_reach = std::min(p.interaction_range, person.radius + 10.0 * p.wall_range);
+    const double range_cells = wall_reach / resolution;
     const double field = walls_->distance_field().cells(cx, cy);
     if (field <= range_cells + 1.0) {
       const int r = static_cast<int>(std::ceil(field)) + 2;
@@ -136,7 +138,7 @@ Vec2 CrowdSimulation::force(std::size_t i, const std::vector<Vec2>& chair, doubl
           const double d = std::hypot(q.x - g.x, q.y - g.y);
           if (d < best) best = d, nearest = q;
         }
-      if (best * resolution <= p.interaction_range) {
+      if (best * resolution <= wall_reach) {
         Vec2 q;
         grid.to_world(nearest, q.x, q.y);
         push(q, best * resolution - person.radius, p.wall_strength, p.wall_range, 1.0);
@@ -181,6 +183,10 @@ void CrowdSimulation::step(double duration, const std::vector<Vec2>& chair) {
           norm((me.outbound ? person.to : person.from) - me.position) <= p.arrival_distance) {
         me.outbound = !me.outbound;
         me.pause_left = person.pause;
+        me.held_up = 0.0;
+      } else if (me.held_up >= p.give_up_time) {
+        me.outbound = !me.outbound;
+        me.held_up = 0.0;
       }
     }
     for (std::size_t i = 0; i < states_.size(); ++i) forces[i] = force(i, chair, now);
@@ -203,6 +209,7 @@ void CrowdSimulation::step(double duration, const std::vector<Vec2>& chair) {
         v = {0.0, 0.0};
       }
       me.velocity = v;
+      me.held_up = me.pause_left <= 0.0 && norm(v) < 0.2 * person.speed ? me.held_up + h : 0.0;
       // What the steps' round-off leaves of a pause ends it.
       me.pause_left = me.pause_left - h > 1e-9 * h ? me.pause_left - h : 0.0;
     }

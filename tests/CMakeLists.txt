@@ -27,6 +27,8 @@ add_executable(tentacles_tests
   test_mrpb.cpp
   # Issue 14 point 2: pedestrians, unmapped obstacles, the simulated laser.
   test_crowd.cpp
+  # Issue 14: pedestrians that react (the social force model).
+  test_crowd_simulation.cpp
   # Issue 14 points 1 and 6: the live obstacle layer.
   test_live_layer.cpp
 )

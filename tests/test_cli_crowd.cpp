@@ -47,7 +47,10 @@ TEST(CliCrowd, RefusesBadCrowdOptionsWithOneLineNamingTheValue) {
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--people", "1001"}, "--people = 1001: must be a whole number in 0..1000"},
            {{"--unmapped", "1.5"}, "--unmapped = 1.5: must be a whole number in 0..1000"},
-           {{"--slow-distance", "0.5"}, "--slow-distance needs --people or --unmapped"}}) {
+           {{"--slow-distance", "0.5"}, "--slow-distance needs --people or --unmapped"},
+           {{"--people-react"}, "--people-react needs --people or --unmapped"},
+           {{"--turn-seen-within", "2"}, "--turn-seen-within needs --people or --unmapped"},
+           {{"--people", "1", "--turn-seen-within", "0"}, "--turn-seen-within = 0"}}) {
     std::vector<std::string> command = bench;
     command.insert(command.end(), args.begin(), args.end());
     std::ostringstream out, err;
@@ -92,6 +95,22 @@ TEST(CliCrowd, BenchNavCountsContactsAtRestApart) {
   EXPECT_TRUE(summary["runs"][0].contains("rest_contact"));
   const std::string csv = read_text(dir / "runs.csv");
   EXPECT_NE(csv.substr(0, csv.find('\n')).find(",reason,rest_contact"), std::string::npos);
+}
+
+// Issue 14: the reacting pedestrians and the rear-aware turn are opt-in, and the summary says when they were
+// on: the same run without them has neither key.
+TEST(CliCrowd, BenchNavSaysWhenThePeopleReactAndTurnsAreRearAware) {
+  const auto dir = test::fresh_directory("cli-crowd-react");
+  const auto r = run_tentacles({"bench-nav", "--suite", kSuite.string(), "--people", "2", "--tasks", "0",
+                                "--people-react", "--turn-seen-within", "2", "--out", (dir / "on").string()});
+  const nlohmann::json on = read_json(dir / "on" / "summary.json");
+  EXPECT_EQ(on["people_react"], "social_force");
+  EXPECT_EQ(on["turn_seen_within"], 2.0);
+  run_tentacles({"bench-nav", "--suite", kSuite.string(), "--people", "2", "--tasks", "0", "--out",
+                 (dir / "off").string()});
+  const nlohmann::json off = read_json(dir / "off" / "summary.json");
+  EXPECT_FALSE(off.contains("people_react"));
+  EXPECT_FALSE(off.contains("turn_seen_within"));
 }
 
 }  // namespace

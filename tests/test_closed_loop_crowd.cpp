@@ -98,6 +98,31 @@ TEST(CrowdClosedLoop, APedestrianCrossingAt1_4MetresASecondMakesTheChairStopShor
   EXPECT_EQ(seeing.outcome, LoopOutcome::arrived) << to_string(seeing.outcome);
 }
 
+// Issue 14: a pedestrian that reacts (the social force model) keeps out of the way of a chair that cannot
+// see it: the blind chair that drove into the blind pedestrian above drives past this one without a contact
+// while moving, the pedestrian stepping away once it has noticed the chair. The seeing chair among reacting
+// people still never touches one while moving, and arrives. Both runs are deterministic.
+TEST(CrowdClosedLoop, AReactingPedestrianStepsOutOfABlindChairsWay) {
+  const SteppingIn c;
+  ClosedLoopParams loop;
+  loop.time_limit = 90.0;
+  const RobotModelParams model = realistic(1);
+  const Planner planner = chair_planner(c.scenario, c.map, model, loop);
+  for (const bool blind : {true, false}) {
+    CrowdLoopParams crowd = c.crowd(4.4, 8.0, blind);
+    crowd.crowd.reaction = PedestrianReaction::social_force;
+    crowd.crowd.people[0].reaction_time = 1.0;
+    loop.crowd = crowd;
+    const ClosedLoopResult r = drive_closed_loop(planner, c.truth, c.start, c.goal, model, loop);
+    EXPECT_FALSE(r.moving_contact) << (blind ? "blind" : "seeing") << " at t = " << r.moving_contact->time;
+    EXPECT_FALSE(r.rest_contact) << (blind ? "blind" : "seeing");
+    EXPECT_EQ(r.outcome, LoopOutcome::arrived) << to_string(r.outcome);
+    const ClosedLoopResult again = drive_closed_loop(planner, c.truth, c.start, c.goal, model, loop);
+    EXPECT_EQ(again.time, r.time);
+    EXPECT_EQ(again.driven_length, r.driven_length);
+  }
+}
+
 // Without a crowd the loop is the one it was: the crowd block is opt-in, and an empty crowd seen by the laser
 // changes no decision on an open hall (the laser sees nothing the map does not hold).
 TEST(CrowdClosedLoop, AnEmptyCrowdDrivesAsTheMapAlone) {

@@ -17,6 +17,7 @@
 
 #include "random_worlds.hpp"
 #include "tentacles/collision.hpp"
+#include "tentacles/crowd.hpp"
 #include "tentacles/distance_field.hpp"
 #include "tentacles/error.hpp"
 #include "tentacles/live_layer.hpp"
@@ -628,6 +629,180 @@ TEST(LiveLayerParams, BadInputNamesTheFieldAndTheValue) {
   EXPECT_EQ(error_with([](LiveLayerParams& p) { p.distance_cap = 12.8; }), "no error");
   EXPECT_THROW(LiveObstacleLayer(std::shared_ptr<const World>()), InvalidArgument);
   EXPECT_THROW(LiveObstacleLayer(std::shared_ptr<const CollisionMap>()), InvalidArgument);
+}
+
+// Issue 14: when each cell was last seen free, against the cells that each beam's segment meets.
+TEST(LiveObstacleLayer, ObservedIsTheLastScanWhoseBeamCrossedTheCell) {
+  std::mt19937_64 rng(14);
+  for (int trial = 0; trial < 4; ++trial) {
+    World world = test::random_small_world(rng, 12.0, 0.1, 6);
+    if (trial % 2 == 1) world.grid = OccupancyGrid({120, 120, 0.1, {3.0, -2.0, 0.4}});  // a turned grid
+    const auto shared = std::make_shared<const World>(world);
+    LiveLayerParams params;
+    params.clearing_range = uniform(rng, 2.0, 7.0);
+    LiveLayerParams tracking = params;
+    tracking.track_observed = true;
+    LiveObstacleLayer layer(shared, tracking), plain(shared, params);
+    const OccupancyGrid& grid = world.grid;
+    std::vector<float> expected(static_cast<std::size_t>(grid.width()) * grid.height(),
+                                -std::numeric_limits<float>::infinity());
+    for (int k = 0; k < 10; ++k) {
+      double x, y;
+      grid.to_world({uniform(rng, 1.0, grid.width() - 1.0), uniform(rng, 1.0, grid.height() - 1.0)}, x, y);
+      const RangeScan scan = random_scan(rng, {x, y, uniform(rng, -3.2, 3.2)}, 0.1 * k, 300);
+      for (int i = 0; i < static_cast<int>(scan.ranges.size()); ++i) {
+        const double r = scan.ranges[i];
+        if (std::isnan(r) || r < scan.range_min) continue;
+        const bool returned = r <= scan.range_max;
+        std::optional<Cell> end;
+        if (returned) {
+          const GridPoint e = beam_segment(grid, scan, i, r).to;
+          if (e.x >= 0 && e.y >= 0 && e.x < grid.width() && e.y < grid.height())
+            end = Cell{int(std::floor(e.x)), int(std::floor(e.y))};
+        }
+        const double length = std::min(returned ? r : scan.range_max, params.clearing_range);
+        for (const Cell& c :
+             brute_force_cells(beam_segment(grid, scan, i, length), grid.width(), grid.height()))
+          if (!end || c != *end)
+            expected[static_cast<std::size_t>(c.second) * grid.width() + c.first] = float(scan.time);
+      }
+      layer.integrate(scan);
+      plain.integrate(scan);
+    }
+    int seen = 0;
+    for (int y = 0; y < grid.height(); ++y)
+      for (int x = 0; x < grid.width(); ++x) {
+        const float e = expected[static_cast<std::size_t>(y) * grid.width() + x];
+        ASSERT_EQ(layer.observed(x, y), double(e)) << "cell " << x << ", " << y;
+        EXPECT_EQ(plain.observed(x, y), -INFINITY);
+        seen += std::isfinite(e);
+      }
+    EXPECT_GT(seen, 1000);
+    // Keeping the times changes nothing else.
+    EXPECT_EQ(layer.live_grid().data(), plain.live_grid().data());
+  }
+}
+
+// Whether two convex polygons meet (their closed sets intersect): no separating axis among the edges'
+// normals.
+bool polygons_meet(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  for (const auto* p : {&a, &b})
+    for (std::size_t k = 0; k < p->size(); ++k) {
+      const Vec2 e = (*p)[(k + 1) % p->size()] - (*p)[k];
+      const Vec2 n{-e.y, e.x};
+      double lo_a = INFINITY, hi_a = -INFINITY, lo_b = INFINITY, hi_b = -INFINITY;
+      for (const Vec2& v : a) lo_a = std::min(lo_a, dot(n, v)), hi_a = std::max(hi_a, dot(n, v));
+      for (const Vec2& v : b) lo_b = std::min(lo_b, dot(n, v)), hi_b = std::max(hi_b, dot(n, v));
+      if (hi_a < lo_b || hi_b < lo_a) return false;
+    }
+  return true;
+}
+
+// The distance from a point to a convex polygon, 0 inside: the simulator's clearance to a disc of radius 0.
+double distance_to_polygon(const std::vector<Vec2>& polygon, Vec2 p) {
+  return polygon_clearance(polygon, {Circle{p, 0.0}}, 100.0);
+}
+
+TEST(ObservedTurn, NeverSweepsACellNotSeenFreeAndStopsAtTheFirstOne) {
+  std::mt19937_64 rng(1415);
+  const Footprint footprint{{{-0.3, -0.35}, {0.9, -0.35}, {0.9, 0.35}, {-0.3, 0.35}}};
+  int limited = 0, whole = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const double resolution = uniform(rng, 0.04, 0.1);
+    World world = test::random_small_world(rng, 8.0, resolution, 3);
+    const auto shared = std::make_shared<const World>(world);
+    LiveLayerParams params;
+    params.track_observed = true;
+    LiveObstacleLayer layer(shared, params);
+    const OccupancyGrid& grid = world.grid;
+    for (int k = 0; k < 6; ++k)
+      layer.integrate(random_scan(
+          rng, {uniform(rng, 2.0, 6.0), uniform(rng, 2.0, 6.0), uniform(rng, -3.2, 3.2)}, 0.1 * k, 200));
+    const Pose pose{uniform(rng, 3.0, 5.0), uniform(rng, 3.0, 5.0), uniform(rng, -3.2, 3.2)};
+    const double turn = (uniform(rng, 0.0, 1.0) < 0.5 ? -1.0 : 1.0) * uniform(rng, 0.3, 3.0);
+    const double since = uniform(rng, 0.0, 0.5);
+    const double got = observed_turn(layer, footprint, pose, turn, since);
+    ASSERT_GE(got, 0.0);
+    ASSERT_LE(got, std::abs(turn));
+    const double slack = resolution * (0.5 * std::numbers::sqrt2 + 0.5);
+    const std::vector<Vec2> start = footprint.at(pose);
+    auto needs_seeing = [&](int x, int y) {
+      double cx, cy;
+      grid.cell_centre(x, y, cx, cy);
+      if (distance_to_polygon(start, {cx, cy}) <= slack) return false;  // under the chair
+      if (!grid.contains_cell(x, y)) return true;
+      return layer.live_grid().at(x, y) == 0 && !layer.static_map()->obstacle(x, y) &&
+             layer.observed(x, y) < since;
+    };
+    // Finely sampled, up to what it allows: no cell's square that the footprint meets needs seeing.
+    const double step = resolution / footprint.circumscribed_radius() / 4.0;
+    // The cells within 1.2 m of the pivot, which holds the footprint's circumscribed disc and a cell.
+    const GridPoint g = grid.to_grid(pose.x, pose.y);
+    const int reach = static_cast<int>(std::ceil(1.2 / resolution)) + 1;
+    const int x0 = std::max(0, int(g.x) - reach), x1 = std::min(grid.width() - 1, int(g.x) + reach);
+    const int y0 = std::max(0, int(g.y) - reach), y1 = std::min(grid.height() - 1, int(g.y) + reach);
+    const double direction = turn > 0.0 ? 1.0 : -1.0;
+    for (double a = 0.0; a <= got; a += step) {
+      const std::vector<Vec2> at = footprint.at({pose.x, pose.y, pose.theta + direction * a});
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          double cx, cy;
+          grid.cell_centre(x, y, cx, cy);
+          if (norm(Vec2{cx - pose.x, cy - pose.y}) > 1.2) continue;
+          const double h = resolution / 2.0;
+          if (polygons_meet(at, {{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}}))
+            ASSERT_FALSE(needs_seeing(x, y))
+                << "trial " << trial << ": cell " << x << ", " << y << " at " << a;
+        }
+    }
+    // Short of the whole turn, a cell that needs seeing comes within the slack a sample later.
+    if (got < std::abs(turn)) {
+      ++limited;
+      const double next =
+          std::min(std::abs(turn), got + resolution / footprint.circumscribed_radius() + 1e-9);
+      bool found = false;
+      for (double a = 0.0; a <= next && !found; a += step) {
+        const std::vector<Vec2> at = footprint.at({pose.x, pose.y, pose.theta + direction * a});
+        for (int y = y0; y <= y1 && !found; ++y)
+          for (int x = x0; x <= x1 && !found; ++x) {
+            double cx, cy;
+            grid.cell_centre(x, y, cx, cy);
+            found = distance_to_polygon(at, {cx, cy}) <= slack + 1e-9 && needs_seeing(x, y);
+          }
+      }
+      EXPECT_TRUE(found) << "trial " << trial;
+    } else {
+      ++whole;
+    }
+  }
+  EXPECT_GT(limited, 5);
+}
+
+TEST(ObservedTurn, AllSeenAllowsTheWholeTurnAndNothingSeenAlmostNone) {
+  const auto shared = std::make_shared<const World>(empty_world(8.0, 8.0, 0.05));
+  const Footprint footprint{{{-0.3, -0.35}, {0.9, -0.35}, {0.9, 0.35}, {-0.3, 0.35}}};
+  const Pose pose{4.0, 4.0, 0.3};
+  LiveLayerParams params;
+  params.track_observed = true;
+  LiveObstacleLayer layer(shared, params), untracked(shared, {});
+  RangeScan scan;  // all round, nothing returned: clears every cell within 3 m
+  scan.sensor = {4.0, 4.0, 0.0};
+  scan.time = 1.0;
+  scan.angle_min = -std::numbers::pi;
+  scan.angle_increment = 2.0 * std::numbers::pi / 3600;
+  scan.range_min = 0.05;
+  scan.range_max = 3.0;
+  scan.ranges.assign(3600, std::numeric_limits<float>::infinity());
+  layer.integrate(scan);
+  untracked.integrate(scan);
+  for (const double turn : {0.5, -2.0, 4.0 * std::numbers::pi}) {
+    EXPECT_EQ(observed_turn(layer, footprint, pose, turn, 1.0), std::abs(turn));
+    EXPECT_LT(observed_turn(layer, footprint, pose, turn, 1.5), 0.1);  // seen, but too long ago
+    EXPECT_LT(observed_turn(untracked, footprint, pose, turn, -1e300), 0.1);
+  }
+  EXPECT_EQ(observed_turn(layer, Footprint{}, pose, 2.0, 5.0), 2.0);  // a point sweeps nothing new
+  EXPECT_THROW(observed_turn(layer, footprint, pose, 13.0, 0.0), InvalidArgument);
+  EXPECT_THROW(observed_turn(layer, footprint, {NAN, 0.0, 0.0}, 1.0, 0.0), InvalidArgument);
 }
 
 }  // namespace

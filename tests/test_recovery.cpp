@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 #include <string>
@@ -215,6 +216,43 @@ TEST(Recovery, SaysSoWhenNoTurnIsFree) {
   EXPECT_NE(u.message.find("recovery failed: no turn on the spot"), std::string::npos) << u.message;
   EXPECT_EQ(u.command.speed, 0.0);
   EXPECT_EQ(u.command.yaw_rate, 0.0);
+}
+
+// Issue 14: a rear-aware recovery turns only as far as the caller's seen_turn says was seen free: toward
+// the side seen, or not at all; and a turn under way that would sweep further is refused.
+TEST(Recovery, TurnsOnlyTowardWhatWasSeenFree) {
+  const Corner c;
+  PlannerConfig config = indoor();
+  config.pivot_recovery = true;
+  const Planner planner(c.map, norma(), config);
+  auto update_with = [&](std::function<double(const Pose&, double)> seen) {
+    SessionParams params;
+    params.progress_timeout = 30.0;
+    PlanningSession session(planner, c.goal, c.start, params);
+    SessionInput input;
+    input.measured = c.start;
+    input.seen_turn = std::move(seen);
+    return session.update(input);
+  };
+  const SessionUpdate free = update_with({});
+  ASSERT_EQ(free.status, SessionStatus::recovering) << free.message;
+  const double way = free.command.yaw_rate > 0.0 ? 1.0 : -1.0;
+  // That side unseen: the other way, if the map leaves it free (the corner is symmetric about the chair).
+  int asked = 0;
+  const SessionUpdate other = update_with([&](const Pose&, double turn) {
+    ++asked;
+    return turn * way > 0.0 ? 0.0 : std::abs(turn);
+  });
+  EXPECT_GT(asked, 0);
+  ASSERT_EQ(other.status, SessionStatus::recovering) << other.message;
+  EXPECT_LT(other.command.yaw_rate * way, 0.0) << other.message;
+  // Seen 20 degrees each way: less than a 15-degree heading plus the tolerance on neither side? 15 + the
+  // 0.1 rad tolerance is 23.7 degrees: no heading is reached, so no turn.
+  const SessionUpdate none =
+      update_with([](const Pose&, double turn) { return std::min(std::abs(turn), 0.35); });
+  EXPECT_EQ(none.status, SessionStatus::blocked) << none.message;
+  EXPECT_NE(none.message.find("recovery failed: no turn on the spot"), std::string::npos) << none.message;
+  EXPECT_EQ(none.command.yaw_rate, 0.0);
 }
 
 // --- the final approach and the goal heading ------------------------------------------------------------

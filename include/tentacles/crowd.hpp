@@ -74,8 +74,13 @@ struct SocialForceParams {
   double min_reaction_time = 0.5;
   double max_reaction_time = 1.5;
   double arrival_distance = 0.2;   // a pedestrian turns back this near its path's end [m], in (0, 10]
-  double interaction_range = 3.0;  // pushes from farther than this are left out (exp(-10) of A at B = 0.3 m)
-                                   // [m], in (0, 100]
+  // A pedestrian that has walked slower than a fifth of its speed for this long (held up by the chair or
+  // others, not standing at its path's end) turns back, as people give up a way that stays blocked: an
+  // assumption [s], in (0, 3600]; without it the model's people wait in front of the chair for good.
+  double give_up_time = 3.0;
+  // Pushes from farther than this are left out (exp(-10) of A at B = 0.3 m), and the walls' from farther
+  // than the radius plus ten wall_range [m], in (0, 100].
+  double interaction_range = 3.0;
   double time_step = 0.01;         // the integration's longest step (semi-implicit Euler) [s], in (0, 1]
 };
 
@@ -173,8 +178,8 @@ void validate(const LidarParams& params);
 RangeScan simulate_scan(const World& map, const Crowd& crowd, const Pose& robot, double time,
                         const LidarParams& params, std::uint64_t scan_index = 0);
 /// The same among `shapes` (the crowd's at that time, as a CrowdSimulation has them) instead of a crowd.
-RangeScan simulate_scan(const World& map, const std::vector<Shape>& shapes, const Pose& robot, double time,
-                        const LidarParams& params, std::uint64_t scan_index = 0);
+RangeScan simulate_scan_among(const World& map, const std::vector<Shape>& shapes, const Pose& robot,
+                              double time, const LidarParams& params, std::uint64_t scan_index = 0);
 
 /// The noiseless range along one ray from `origin` at heading `angle` [rad], as simulate_scan() finds it,
 /// up to `range_max` (infinity when nothing is within it) [m].

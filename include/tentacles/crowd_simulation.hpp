@@ -17,18 +17,20 @@ struct PedestrianState {
   bool outbound = true;       // walking (or standing) toward its path's `to`
   double pause_left = 0.0;    // how long it still stands at the end it reached [s]
   double noticed = INFINITY;  // when the chair came into its view (infinity: not in view now) [s]
+  double held_up = 0.0;       // how long it has walked slower than a fifth of its speed [s]
 };
 
 /// The pedestrians of a Crowd with PedestrianReaction::social_force, stepped with the loop: each walks its
 /// path back and forth (standing `pause` at its ends), at its own speed as the desired one, and avoids the
 /// others, the walls (the map's obstacle cells), the unmapped obstacles and the chair by Helbing & Molnár's
-/// social forces (SocialForceParams). It sees the chair only within its field of view and reaction_time after
-/// the chair came into it. Integrated by semi-implicit Euler in steps of at most time_step, all pedestrians
-/// at once from the same state; the speed is capped at max_speed_factor times the desired one, and a step
-/// that would take a disc onto an obstacle cell (by disc_free's conservative test) keeps the component of the
-/// move that stays clear, or stands: no pedestrian enters a wall. Between two step() calls a pedestrian moves
-/// in a straight line at constant speed (shapes()), so that no point of it moves faster than speed_bound().
-/// Deterministic: no random draws (the reaction times were drawn by make_crowd).
+/// social forces (SocialForceParams); held up for give_up_time, it turns back. It sees the chair only within
+/// its field of view and reaction_time after the chair came into it. Integrated by semi-implicit Euler in
+/// steps of at most time_step, all pedestrians at once from the same state; the speed is capped at
+/// max_speed_factor times the desired one, and a step that would take a disc onto an obstacle cell (by
+/// disc_free's conservative test) keeps the component of the move that stays clear, or stands: no pedestrian
+/// enters a wall. Between two step() calls a pedestrian moves in a straight line at constant speed
+/// (shapes()), so that no point of it moves faster than speed_bound(). Deterministic: no random draws (the
+/// reaction times were drawn by make_crowd).
 class CrowdSimulation {
  public:
   /// Every pedestrian where position() puts it at `time` [s] (finite), walking as it would there. `walls`
