@@ -601,6 +601,9 @@ void run_bench_nav(const BenchNavOptions& o, Context& context) {
     json["collisions_counted"] =
         "while the chair moves (its fastest footprint point above 0.05 m/s); contacts at rest apart";
     json["rest_contact_rate"] = share(rest_contacts);
+    // Only when asked for, so that the summaries without them stay as they were.
+    if (o.crowd.react) json["people_react"] = "social_force";
+    if (o.crowd.turn_seen_within) json["turn_seen_within"] = *o.crowd.turn_seen_within;
   }
   const std::string title =
       fmt::format("bench-nav {}: {} tentacles, heuristic {}, {} robot, realistic model: worst failures",

@@ -1,8 +1,8 @@
 #pragma once
 
-// Issue 14 points 2-3: --people N --unmapped N (and --slow-distance M, --yield-distance M, --predict), which
-// the closed-loop runs (simulate
-// --loop receding) and bench-nav share; --seed seeds the crowd.
+// Issue 14 points 2-3: --people N --unmapped N (and --slow-distance M, --yield-distance M, --predict,
+// --people-react, --turn-seen-within S), which the closed-loop runs (simulate --loop receding) and
+// bench-nav share; --seed seeds the crowd.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -19,7 +19,11 @@ struct CrowdOptions {
   std::optional<double> slow_distance;   // [m]
   std::optional<double> yield_distance;  // [m]
   bool predict = false;                  // CrowdLoopParams::predict
+  bool react = false;                    // --people-react: PedestrianReaction::social_force
+  std::optional<double> turn_seen_within;  // --turn-seen-within [s]
   bool wanted() const { return people.has_value() || unmapped.has_value(); }
+  /// The first option given that needs --people or --unmapped, or nullptr.
+  const char* needs_crowd() const;
 };
 
 /// Throws UsageError naming --slow-distance, --yield-distance or --predict when one is given without a crowd
@@ -32,7 +36,8 @@ void require_crowd_for_options(const CrowdOptions& options);
 std::vector<Vec2> crowd_route(const std::shared_ptr<const CollisionMap>& map, const Robot& robot, Vec2 start,
                               Vec2 goal);
 
-/// --people N, --unmapped N (each 0..1000), --slow-distance M.
+/// --people N, --unmapped N (each 0..1000), --slow-distance M, --yield-distance M, --people-react,
+/// --turn-seen-within S.
 void add_crowd_options(CLI::App& command, CrowdOptions& options);
 
 /// The loop among people for one run on `map` along `route` (start first, goal last): make_crowd() with
