@@ -12,6 +12,10 @@
 
 namespace tentacles::cli {
 
+namespace {
+constexpr double kPassageSpare = 0.15;  // [m] a side, beyond the footprint's half width
+}  // namespace
+
 std::vector<Vec2> crowd_route(const std::shared_ptr<const CollisionMap>& map, const Robot& robot, Vec2 start,
                               Vec2 goal) {
   RouteParams params;
@@ -85,10 +89,13 @@ CrowdLoopParams crowd_loop_params(const CrowdOptions& o, const CollisionMap& map
   // People stop now and then: 0-10 s at each end of their paths. Pacing without rest across a 2 m hallway,
   // a pedestrian would be a moving wall that no chair passes.
   params.max_pause = 10.0;
-  // The narrower half of the footprint, so that the chair can pass by the obstacles.
+  // A passage 0.15 m a side wider than the footprint (0.94 m for Norma, a doorway's width), so that the
+  // chair, padded for its tracking error, can pass by the obstacles: with the bare half width the passage
+  // was the chair's own width, and in the corridor no run with 3 unmapped obstacles got past them (20 of 20
+  // no_progress, against 10 of 20 with this).
   double half_width = 0.0;
   for (const Vec2& v : robot.footprint.vertices) half_width = std::max(half_width, std::abs(v.y));
-  params.keep_passable = half_width;
+  params.keep_passable = half_width + kPassageSpare;
   if (o.react) params.reaction = PedestrianReaction::social_force;
   CrowdLoopParams loop;
   try {
