@@ -99,8 +99,11 @@ def run(ctx):
     wait_for("odometry from tentacles_sim", lambda: rec.odom_count > 10, 30.0)
     wait_for("the planner to prepare the map", lambda: any("map of 300 x 200 cells" in m for _, m in rec.infos),
              20.0)
-    check(any("recovery reverses up to 0.3 m at 0.1 m/s" in m for _, m in rec.infos),
-          "the planner did not say that its recovery reverses")
+    # The node says so on /diagnostics (once a second), not only in its start-up log line, which /rosout does
+    # not latch: a subscriber that connects after the node has logged it never hears it (so it was lost in
+    # the sanitizer build, whose node starts sooner relative to the test's subscriptions).
+    wait_for("the node's reverse bound on /diagnostics",
+             lambda: rec.diagnostic("max command reverse speed [m/s]") == "0.1", 20.0)
     started = rec.now()
     n = goals.drive(*GOAL)
     sent = rec.now()
