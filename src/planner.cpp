@@ -20,6 +20,16 @@ namespace tentacles {
 
 namespace {
 
+// A prerequisite's reason valid and its name new to the tally, whose counts it keys.
+void require_new_reason(const EliminationReason& reason, const std::string& field,
+                        const std::vector<ReasonCount>& tally) {
+  validate(reason, field);
+  if (std::any_of(tally.begin(), tally.end(),
+                  [&](const ReasonCount& r) { return r.reason.name == reason.name; }))
+    throw InvalidArgument(
+        fmt::format("{}.name = \"{}\": must be unique: another prerequisite gives it", field, reason.name));
+}
+
 // What tentacle() does to a length when the control period is set: whole periods, at least one.
 double quantised_length(double length, double speed, double control_period) {
   if (control_period <= 0.0) return length;
@@ -219,12 +229,8 @@ Planner::Planner(std::shared_ptr<const CollisionMap> map, Robot robot, PlannerCo
       std::vector<EliminationReason> reasons = prerequisite->reasons();
       for (std::size_t j = 0; j < reasons.size(); ++j) {
         EliminationReason& reason = reasons[j];
-        const std::string field = fmt::format("prerequisite {}: reasons[{}]", prerequisite->name(), j);
-        validate(reason, field);
-        if (std::any_of(empty_tally_.reasons.begin(), empty_tally_.reasons.end(),
-                        [&](const ReasonCount& r) { return r.reason.name == reason.name; }))
-          throw InvalidArgument(fmt::format("{}.name = \"{}\": must be unique: another prerequisite gives it",
-                                            field, reason.name));
+        require_new_reason(reason, fmt::format("prerequisite {}: reasons[{}]", prerequisite->name(), j),
+                           empty_tally_.reasons);
         empty_tally_.reasons.push_back({std::move(reason), prerequisite->stage(), 0});
       }
     }
@@ -293,14 +299,9 @@ Planner Planner::with_prerequisite(std::shared_ptr<const Prerequisite> prerequis
                                         prerequisite->name()));
     *same = prerequisite;
   } else {
-    for (std::size_t j = 0; j < reasons.size(); ++j) {
-      const std::string field = fmt::format("prerequisite {}: reasons[{}]", prerequisite->name(), j);
-      validate(reasons[j], field);
-      if (std::any_of(planner.empty_tally_.reasons.begin(), planner.empty_tally_.reasons.end(),
-                      [&](const ReasonCount& r) { return r.reason.name == reasons[j].name; }))
-        throw InvalidArgument(fmt::format("{}.name = \"{}\": must be unique: another prerequisite gives it",
-                                          field, reasons[j].name));
-    }
+    for (std::size_t j = 0; j < reasons.size(); ++j)
+      require_new_reason(reasons[j], fmt::format("prerequisite {}: reasons[{}]", prerequisite->name(), j),
+                         planner.empty_tally_.reasons);
     // The tally lists the reasons stage by stage, in the prerequisites' order: the new ones after the last of
     // their stage.
     auto& tally = planner.empty_tally_.reasons;
